@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(furrowsim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+
+option(FURROW_NATIVE "Tune for this machine's CPU (-march=native); off for portable builds" OFF)
+option(FURROW_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(FURROW_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+# DART is not used by the DEM core yet; finding it proves the dependency path (mbd/ uses it later).
+find_package(DART 6.12 REQUIRED COMPONENTS utils-urdf CONFIG)
+
+# Project-wide warnings, applied to our own targets only.
+add_library(furrow_warnings INTERFACE)
+target_compile_options(furrow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                 -Wno-sign-conversion)
+if(FURROW_NATIVE)
+  target_compile_options(furrow_warnings INTERFACE -march=native)
+endif()
+
+# Code version written into every output: git describe at configure time, plus a dirty flag.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE FURROW_GIT_VERSION
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT FURROW_GIT_VERSION)
+  set(FURROW_GIT_VERSION "unknown")
+endif()
+configure_file(app/version.h.in ${CMAKE_BINARY_DIR}/generated/furrow_version.h @ONLY)
+
+add_subdirectory(dem)
+add_subdirectory(io)
+add_subdirectory(scenarios)
+add_subdirectory(app)
+if(FURROW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FURROW_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,2 @@
+add_executable(furrowsim furrowsim_main.cpp)
+target_link_libraries(furrowsim PRIVATE furrow_scenarios CLI11::CLI11 furrow_warnings)

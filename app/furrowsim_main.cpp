@@ -1,0 +1,75 @@
+// furrowsim command line: `furrowsim run SCENARIO.yaml [--out DIR] [--set key=value]...
+// [--threads N] [--quiet]`. The scenario's `kind` selects the runner.
+#include "dem/solver.h"
+#include "furrow_version.h"
+#include "scenarios/config_reader.h"
+#include "scenarios/settle_config.h"
+#include "scenarios/settle_scene.h"
+
+#include <CLI/CLI.hpp>
+#include <omp.h>
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <iostream>
+
+namespace {
+
+// The scenario's kind, read before the full schema check so the right schema applies.
+std::string scenario_kind(const std::string& path) {
+  auto src = furrow::scenarios::load_config_file(path);
+  if (!src.root.IsMap() || !src.root["kind"])
+    throw furrow::scenarios::ConfigError(path + ": missing required key 'kind' (allowed: settle)",
+                                         path, 1, 1, "kind");
+  return src.root["kind"].as<std::string>();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"furrowsim: open MBD-DEM co-simulation of a furrow opener in sticky clay"};
+  app.set_version_flag("--version", std::string(furrow::kVersion) + " (" + furrow::kGitVersion + ")");
+  app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "Run a scenario file");
+  std::string scenario;
+  std::string out_dir;
+  std::vector<std::string> sets;
+  int threads = 0;
+  bool quiet = false;
+  run->add_option("scenario", scenario, "Scenario YAML file")->required()->check(CLI::ExistingFile);
+  run->add_option("--out", out_dir, "Output directory (default: out/<scenario name>)");
+  run->add_option("--set", sets, "Override a key: --set time.duration_s=0.1 (repeatable)");
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  run->add_flag("--quiet", quiet, "No progress line");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (threads > 0) omp_set_num_threads(threads);
+    if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(scenario).stem().string();
+    const std::string kind = scenario_kind(scenario);
+    if (kind == "settle") {
+      const auto cfg = furrow::scenarios::load_settle_config(scenario, sets);
+      const auto summary = furrow::scenarios::run_settle(cfg, out_dir, quiet);
+      std::cout << summary.to_text() << "  outputs in " << out_dir
+                << " (run.h5, series.csv, particles/particles.pvd, summary.json, config.yaml)\n";
+    } else {
+      std::cerr << "error: " << scenario << ": key 'kind' = '" << kind
+                << "': unknown scenario kind (allowed: settle)\n";
+      return 2;
+    }
+  } catch (const furrow::scenarios::ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const furrow::dem::InstabilityError& e) {
+    std::cerr << "simulation stopped, unstable: " << e.what()
+              << "\n(outputs written so far stay readable in " << out_dir << ")\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,226 @@
+#include "dem/solver.h"
+
+#include "dem/forces.h"
+#include "dem/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace furrow::dem {
+
+namespace {
+
+// Sum over [0, n) of f(i) in fixed blocks, so the rounding is the same for any thread count.
+template <class F>
+double deterministic_sum(std::size_t n, F&& f) {
+  constexpr std::size_t kBlock = 4096;
+  const std::size_t nb = (n + kBlock - 1) / kBlock;
+  std::vector<double> partial(nb, 0.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t b = 0; b < nb; ++b) {
+    double acc = 0.0;
+    const std::size_t end = std::min(n, (b + 1) * kBlock);
+    for (std::size_t i = b * kBlock; i < end; ++i) acc += f(i);
+    partial[b] = acc;
+  }
+  double total = 0.0;
+  for (double p : partial) total += p;
+  return total;
+}
+
+}  // namespace
+
+Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState state)
+    : settings_(std::move(settings)), materials_(std::move(materials)), state_(std::move(state)) {
+  if (!(settings_.dt > 0.0)) throw std::invalid_argument("Solver: time step must be > 0");
+  if (!(settings_.skin > 0.0)) throw std::invalid_argument("Solver: Verlet skin must be > 0");
+  switch (settings_.rolling) {
+    case RollingModel::kNone: engine_.emplace<Engine<HertzMindlinNoRolling>>(); break;
+    case RollingModel::kStandard: engine_.emplace<Engine<HertzMindlinStandardRolling>>(); break;
+    case RollingModel::kEpsd: engine_.emplace<Engine<HertzMindlinEpsdRolling>>(); break;
+  }
+  double rmin = 0.0, rmax = 0.0;
+  if (state_.size() > 0) {
+    const auto [lo, hi] = std::minmax_element(state_.radius.begin(), state_.radius.end());
+    rmin = *lo;
+    rmax = *hi;
+  }
+  register_settings_ = {settings_.skin, rmax, rmin};
+  const Vec3 len = settings_.domain.length();
+  for (int k = 0; k < 3; ++k) {
+    if (settings_.domain.periodic[k] && len[k] < 2.0 * (2.0 * rmax + settings_.skin)) {
+      std::ostringstream os;
+      os << "periodic length along axis " << k << " (" << len[k]
+         << " m) must be at least twice the largest contact reach 2*(2*r_max + skin) = "
+         << 2.0 * (2.0 * rmax + settings_.skin) << " m";
+      throw std::invalid_argument(os.str());
+    }
+  }
+  // Every material pair that can meet must have an interaction.
+  std::vector<bool> used(materials_.size(), false);
+  for (auto m : state_.material) used[m] = true;
+  for (std::size_t a = 0; a < used.size(); ++a) {
+    if (!used[a]) continue;
+    for (std::size_t b = 0; b < used.size(); ++b)
+      if (used[b] && !materials_.has_pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)))
+        throw std::invalid_argument("no interaction set for materials '" + materials_.material(static_cast<std::uint16_t>(a)).name +
+                                    "' and '" + materials_.material(static_cast<std::uint16_t>(b)).name + "'");
+    for (const Plane& w : settings_.walls)
+      if (!materials_.has_pair(static_cast<std::uint16_t>(a), w.material))
+        throw std::invalid_argument("no interaction set for materials '" + materials_.material(static_cast<std::uint16_t>(a)).name +
+                                    "' and wall material '" + materials_.material(w.material).name + "'");
+  }
+  // Energy bound: initial kinetic energy plus the work gravity can do across the domain
+  // (×10 margin; walls that move may add more — their scenarios widen it).
+  const double g = settings_.gravity.norm();
+  const double height = len.norm();
+  double mass = 0.0;
+  for (double m : state_.mass) mass += m;
+  energy_bound_ = 10.0 * (kinetic_energy() + mass * g * height) + 1e-12;
+
+  std::visit([this](auto& e) {
+    rebuild(e);
+    using Law = typename std::decay_t<decltype(e)>::LawType;
+    compute_forces<Law>({settings_.gravity, settings_.dt}, materials_, settings_.walls,
+                        settings_.domain, e.reg, state_);
+  }, engine_);
+}
+
+template <class E>
+void Solver::rebuild(E& e) {
+  e.reg.rebuild(state_, settings_.domain, settings_.walls, register_settings_);
+}
+
+template <class E>
+void Solver::step_with(E& e) {
+  using Law = typename E::LawType;
+  const double dt = settings_.dt;
+  kick_drift(state_, dt);
+  for (Plane& w : settings_.walls) w.point += dt * w.velocity;
+  if (e.reg.needs_rebuild(state_, settings_.walls)) rebuild(e);
+  compute_forces<Law>({settings_.gravity, dt}, materials_, settings_.walls, settings_.domain,
+                      e.reg, state_);
+  kick(state_, dt);
+  time_ += dt;
+  ++steps_;
+}
+
+void Solver::step() {
+  std::visit([this](auto& e) { step_with(e); }, engine_);
+}
+
+void Solver::set_wall_motion(std::size_t wall, const Vec3& point, const Vec3& velocity) {
+  settings_.walls.at(wall).point = point;
+  settings_.walls.at(wall).velocity = velocity;
+}
+
+double Solver::kinetic_energy() const {
+  const ParticleState& s = state_;
+  return deterministic_sum(s.size(), [&s](std::size_t i) {
+    return 0.5 * s.mass[i] * s.velocity[i].squaredNorm() +
+           0.5 / s.inv_inertia[i] * s.angular_velocity[i].squaredNorm();
+  });
+}
+
+Vec3 Solver::wall_force(std::size_t w) const {
+  return std::visit([w](const auto& e) {
+    Vec3 f = Vec3::Zero();
+    for (std::size_t k = 0; k < e.reg.wall_index.size(); ++k)
+      if (e.reg.wall_index[k] == w) f -= e.reg.wall_force[k];
+    return f;
+  }, engine_);
+}
+
+std::size_t Solver::contact_count() const {
+  const ParticleState& s = state_;
+  const Domain& d = settings_.domain;
+  return std::visit([&](const auto& e) {
+    std::size_t c = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      for (std::uint32_t k = e.reg.row_start[i]; k < e.reg.row_start[i + 1]; ++k) {
+        const std::uint32_t j = e.reg.partner[k];
+        const double rs = s.radius[i] + s.radius[j];
+        if (d.minimum_image(s.position[i] - s.position[j]).squaredNorm() < rs * rs) ++c;
+      }
+    return c;
+  }, engine_);
+}
+
+std::size_t Solver::neighbor_pair_count() const {
+  return std::visit([](const auto& e) { return e.reg.pair_count(); }, engine_);
+}
+
+std::uint64_t Solver::neighbor_builds() const {
+  return std::visit([](const auto& e) { return e.reg.builds; }, engine_);
+}
+
+double Solver::max_relative_overlap() const {
+  const ParticleState& s = state_;
+  const Domain& d = settings_.domain;
+  return std::visit([&](const auto& e) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (std::uint32_t k = e.reg.row_start[i]; k < e.reg.row_start[i + 1]; ++k) {
+        const std::uint32_t j = e.reg.partner[k];
+        const double ov = s.radius[i] + s.radius[j] -
+                          d.minimum_image(s.position[i] - s.position[j]).norm();
+        worst = std::max(worst, ov / std::min(s.radius[i], s.radius[j]));
+      }
+      for (std::uint32_t k = e.reg.wall_start[i]; k < e.reg.wall_start[i + 1]; ++k) {
+        const double ov = s.radius[i] - settings_.walls[e.reg.wall_index[k]].distance(s.position[i]);
+        worst = std::max(worst, ov / s.radius[i]);
+      }
+    }
+    return worst;
+  }, engine_);
+}
+
+void Solver::check_health() const {
+  const ParticleState& s = state_;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (!s.position[i].allFinite() || !s.velocity[i].allFinite() ||
+        !s.angular_velocity[i].allFinite()) {
+      std::ostringstream os;
+      os << "particle id " << s.id[i] << " has a non-finite position or velocity at t = " << time_
+         << " s (step " << steps_ << "); likely cause: a time step above the stable one or a "
+         << "non-physical input (zero radius or mass); remedy: reduce dt_s or check the inputs";
+      throw InstabilityError(os.str());
+    }
+  }
+  const double ov = max_relative_overlap();
+  if (ov > 0.5) {
+    std::ostringstream os;
+    os << "an overlap of " << ov * 100 << " % of the smaller radius at t = " << time_
+       << " s (step " << steps_ << "): contacts are far too soft for the impact speeds, or the "
+       << "time step is too large; remedy: raise the modulus, lower impact speeds or dt_s";
+    throw InstabilityError(os.str());
+  }
+  const double ke = kinetic_energy();
+  if (ke > energy_bound_) {
+    std::ostringstream os;
+    os << "kinetic energy " << ke << " J at t = " << time_ << " s exceeds " << energy_bound_
+       << " J, ten times what gravity and the initial motion can supply: an energy blow-up "
+       << "(time step above the stable one?); remedy: reduce dt_s";
+    throw InstabilityError(os.str());
+  }
+}
+
+std::size_t Solver::memory_bytes() const {
+  const ParticleState& s = state_;
+  std::size_t b = s.size() * (5 * sizeof(Vec3) + 4 * sizeof(double) + sizeof(Quat) +
+                              sizeof(std::uint16_t) + sizeof(std::uint32_t));
+  b += std::visit([](const auto& e) {
+    const auto& r = e.reg;
+    return r.row_start.capacity() * 4 + r.partner.capacity() * 4 +
+           r.history.capacity() * sizeof(typename decltype(r.history)::value_type) +
+           r.pair_force.capacity() * sizeof(Vec3) + r.pair_torque_j.capacity() * sizeof(Vec3) +
+           r.in_start.capacity() * 4 + r.incoming.capacity() * 4 + r.wall_start.capacity() * 4 +
+           r.wall_index.capacity() * 2 +
+           r.wall_history.capacity() * sizeof(typename decltype(r.wall_history)::value_type) +
+           r.wall_force.capacity() * sizeof(Vec3);
+  }, engine_);
+  return b;
+}
+
+}  // namespace furrow::dem

@@ -1,0 +1,105 @@
+// The DEM time loop: one velocity-Verlet step over (settings, materials, state), with the
+// contact-law composition chosen once, at construction.
+//
+// Stages of a step (the fields each writes are listed in particle_state.h):
+//   integrate  kick_drift: v, ω half-kick; x drift; orientation
+//   walls      planes translate by their velocity
+//   broad      contact register rebuilt if the skin is used up (re-sorts particles)
+//   forces     contact laws + gravity → force, torque
+//   integrate  kick: second half-kick
+#pragma once
+
+#include "dem/contact_law.h"
+#include "dem/contact_register.h"
+#include "dem/domain.h"
+#include "dem/material.h"
+#include "dem/particle_state.h"
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace furrow::dem {
+
+enum class RollingModel : std::uint8_t { kNone, kStandard, kEpsd };
+
+struct SolverSettings {
+  Domain domain;
+  std::vector<Plane> walls;
+  Vec3 gravity = Vec3(0, 0, -9.81);  ///< m/s², world frame
+  double dt = 0.0;                   ///< s, > 0 (see time_step.h)
+  double skin = 0.0;                 ///< Verlet skin, m, > 0
+  RollingModel rolling = RollingModel::kStandard;
+};
+
+/// Thrown when the state goes non-physical; what() says which particle, when, and why.
+class InstabilityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Solver {
+ public:
+  /// Takes the materials (finalised) and the initial state; builds the contact register
+  /// and the initial forces.
+  Solver(SolverSettings settings, MaterialTable materials, ParticleState state);
+
+  /// Advances one time step.
+  void step();
+
+  [[nodiscard]] double time() const { return time_; }               ///< s
+  [[nodiscard]] std::uint64_t step_count() const { return steps_; }
+  [[nodiscard]] const ParticleState& state() const { return state_; }
+  [[nodiscard]] const SolverSettings& settings() const { return settings_; }
+  [[nodiscard]] const MaterialTable& materials() const { return materials_; }
+
+  /// Moves a wall (its point and velocity); takes effect from the next step. m, m/s.
+  void set_wall_motion(std::size_t wall, const Vec3& point, const Vec3& velocity);
+
+  /// Translational + rotational kinetic energy, J (a deterministic sum).
+  [[nodiscard]] double kinetic_energy() const;
+  /// Force exerted by the particles on wall w in the last force stage, N, world frame.
+  [[nodiscard]] Vec3 wall_force(std::size_t w) const;
+  /// Particle–particle pairs with overlap > 0 in the last force stage.
+  [[nodiscard]] std::size_t contact_count() const;
+  /// Candidate pairs in the neighbour list (contacts plus pairs within the skin).
+  [[nodiscard]] std::size_t neighbor_pair_count() const;
+  [[nodiscard]] std::uint64_t neighbor_builds() const;
+  /// Largest overlap relative to the smaller radius over all contacts, 1.
+  [[nodiscard]] double max_relative_overlap() const;
+
+  /// Throws InstabilityError if any position or velocity is not finite, an overlap exceeds
+  /// half the smaller radius, or the kinetic energy exceeds what gravity and the initial
+  /// motion can supply (energy blow-up).
+  void check_health() const;
+
+  /// Bytes held by the state and the contact register (for the benchmarks).
+  [[nodiscard]] std::size_t memory_bytes() const;
+
+ private:
+  template <class Law>
+  struct Engine {
+    using LawType = Law;
+    ContactRegister<typename Law::History> reg;
+  };
+  using EngineVariant = std::variant<Engine<HertzMindlinNoRolling>, Engine<HertzMindlinStandardRolling>,
+                                     Engine<HertzMindlinEpsdRolling>>;
+
+  template <class E>
+  void step_with(E& e);
+  template <class E>
+  void rebuild(E& e);
+
+  SolverSettings settings_;
+  MaterialTable materials_;
+  ParticleState state_;
+  EngineVariant engine_;
+  RegisterSettings register_settings_;
+  double time_ = 0.0;
+  std::uint64_t steps_ = 0;
+  double energy_bound_ = 0.0;  // J, see check_health()
+};
+
+}  // namespace furrow::dem

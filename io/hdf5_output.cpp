@@ -1,0 +1,513 @@
+#include "io/hdf5_output.h"
+
+#include <hdf5.h>
+
+#include <array>
+#include <cstdio>
+#include <iostream>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace furrow::io {
+namespace {
+
+constexpr int kFormatVersion = 1;
+// 1024 doubles = 8 KiB per chunk: small enough that a block of rows rewrites little,
+// large enough that a long run does not create millions of chunks.
+constexpr hsize_t kSeriesChunk = 1024;
+
+// Silences HDF5's automatic error-stack printing for the current scope and restores the
+// caller's setting afterwards, so other HDF5 users in the process keep their behaviour.
+class QuietHdf5Errors {
+ public:
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &old_func_, &old_data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, old_func_, old_data_); }
+  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+
+ private:
+  H5E_auto2_t old_func_ = nullptr;
+  void* old_data_ = nullptr;
+};
+
+// Owns one HDF5 identifier and the function that closes it.
+class Handle {
+ public:
+  using Closer = herr_t (*)(hid_t);
+  Handle() = default;
+  Handle(hid_t id, Closer closer) : id_(id), closer_(closer) {}
+  ~Handle() { reset(); }
+  Handle(Handle&& other) noexcept
+      : id_(std::exchange(other.id_, H5I_INVALID_HID)), closer_(other.closer_) {}
+  Handle& operator=(Handle&& other) noexcept {
+    if (this != &other) {
+      reset();
+      id_ = std::exchange(other.id_, H5I_INVALID_HID);
+      closer_ = other.closer_;
+    }
+    return *this;
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+
+  [[nodiscard]] hid_t get() const { return id_; }
+  [[nodiscard]] bool valid() const { return id_ >= 0; }
+  // Closes now and reports the status (negative on failure), for callers that must know.
+  herr_t reset() {
+    herr_t status = 0;
+    if (id_ >= 0 && closer_ != nullptr) status = closer_(id_);
+    id_ = H5I_INVALID_HID;
+    return status;
+  }
+
+ private:
+  hid_t id_ = H5I_INVALID_HID;
+  Closer closer_ = nullptr;
+};
+
+// Innermost HDF5 error description (the most specific one, e.g. "errno = 2 ..."), then
+// clears the stack so the next failure starts clean.
+std::string last_hdf5_error() {
+  std::string message;
+  auto walker = [](unsigned n, const H5E_error2_t* err, void* data) -> herr_t {
+    if (n == 0 && err != nullptr && err->desc != nullptr) {
+      *static_cast<std::string*>(data) = err->desc;
+    }
+    return 0;
+  };
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, walker, &message);
+  H5Eclear2(H5E_DEFAULT);
+  return message;
+}
+
+std::vector<double> pack_vec3(const std::vector<dem::Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const auto& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
+  return out;
+}
+
+std::vector<double> pack_quat_wxyz(const std::vector<dem::Quat>& q) {
+  std::vector<double> out;
+  out.reserve(4 * q.size());
+  for (const auto& x : q) out.insert(out.end(), {x.w(), x.x(), x.y(), x.z()});
+  return out;
+}
+
+void check_state_sizes(const dem::ParticleState& s) {
+  const std::size_t n = s.size();
+  const std::array<std::pair<const char*, std::size_t>, 8> sizes{{
+      {"velocity", s.velocity.size()},
+      {"angular_velocity", s.angular_velocity.size()},
+      {"force", s.force.size()},
+      {"orientation", s.orientation.size()},
+      {"radius", s.radius.size()},
+      {"mass", s.mass.size()},
+      {"material", s.material.size()},
+      {"id", s.id.size()},
+  }};
+  for (const auto& [field, size] : sizes) {
+    if (size != n) {
+      throw std::invalid_argument("ParticleState." + std::string(field) + " has " +
+                                  std::to_string(size) + " entries but position has " +
+                                  std::to_string(n));
+    }
+  }
+}
+
+}  // namespace
+
+struct Hdf5Output::Impl {
+  std::filesystem::path path;
+  Handle file;
+  Handle string_type;  // variable-length UTF-8 string, shared by all string writes
+  std::size_t snapshots = 0;
+  std::vector<std::string> series_names;
+  std::vector<Handle> series;  // [0] is /timeseries/time, then one per add_series()
+  std::vector<std::vector<double>> pending;  // buffered rows, column-major like `series`
+  hsize_t rows_on_disk = 0;
+  std::size_t rows_appended = 0;
+  std::size_t rows_per_flush = kDefaultRowsPerFlush;
+
+  explicit Impl(std::filesystem::path p) : path(std::move(p)) {}
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  ~Impl() {
+    try {
+      close();
+    } catch (const std::exception& e) {
+      // Destructors must not throw; losing the tail of a result silently would be worse.
+      std::cerr << "furrow::io::Hdf5Output: " << e.what() << '\n';
+    }
+  }
+
+  [[noreturn]] void fail(const std::string& what) const {
+    std::string message = "HDF5 output '" + path.string() + "': " + what + " failed";
+    if (const std::string detail = last_hdf5_error(); !detail.empty()) {
+      message += " (" + detail + ")";
+    }
+    throw std::runtime_error(message);
+  }
+  hid_t check(hid_t id, const std::string& what) const {
+    if (id < 0) fail(what);
+    return id;
+  }
+  void check_status(herr_t status, const std::string& what) const {
+    if (status < 0) fail(what);
+  }
+  void require_open() const {
+    if (!file.valid()) {
+      throw std::logic_error("HDF5 output '" + path.string() + "' is already closed");
+    }
+  }
+
+  void set_string_attribute(hid_t object, const std::string& name, std::string_view value) {
+    const std::string text(value);  // vlen strings need a NUL terminator
+    const char* ptr = text.c_str();
+    delete_attribute_if_present(object, name);
+    Handle space(check(H5Screate(H5S_SCALAR), "creating scalar dataspace"), H5Sclose);
+    Handle attr(check(H5Acreate2(object, name.c_str(), string_type.get(), space.get(),
+                                 H5P_DEFAULT, H5P_DEFAULT),
+                      "creating attribute '" + name + "'"),
+                H5Aclose);
+    check_status(H5Awrite(attr.get(), string_type.get(), &ptr),
+                 "writing attribute '" + name + "'");
+  }
+
+  template <typename T>
+  void set_scalar_attribute(hid_t object, const std::string& name, hid_t file_type,
+                            hid_t mem_type, T value) {
+    delete_attribute_if_present(object, name);
+    Handle space(check(H5Screate(H5S_SCALAR), "creating scalar dataspace"), H5Sclose);
+    Handle attr(check(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                                 H5P_DEFAULT),
+                      "creating attribute '" + name + "'"),
+                H5Aclose);
+    check_status(H5Awrite(attr.get(), mem_type, &value), "writing attribute '" + name + "'");
+  }
+
+  void delete_attribute_if_present(hid_t object, const std::string& name) {
+    const htri_t exists = H5Aexists(object, name.c_str());
+    check_status(exists, "checking attribute '" + name + "'");
+    if (exists > 0) check_status(H5Adelete(object, name.c_str()), "deleting '" + name + "'");
+  }
+
+  void write_string_dataset(const std::string& name, std::string_view value) {
+    const htri_t exists = H5Lexists(file.get(), name.c_str(), H5P_DEFAULT);
+    check_status(exists, "checking '" + name + "'");
+    // Unlinking leaves the old bytes in the file (HDF5 does not reclaim them); fine for
+    // the rare replacement of a small text.
+    if (exists > 0) {
+      check_status(H5Ldelete(file.get(), name.c_str(), H5P_DEFAULT), "deleting '" + name + "'");
+    }
+    const std::string text(value);
+    const char* ptr = text.c_str();
+    Handle space(check(H5Screate(H5S_SCALAR), "creating scalar dataspace"), H5Sclose);
+    Handle dset(check(H5Dcreate2(file.get(), name.c_str(), string_type.get(), space.get(),
+                                 H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "creating dataset '" + name + "'"),
+                H5Dclose);
+    check_status(H5Dwrite(dset.get(), string_type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, &ptr),
+                 "writing dataset '" + name + "'");
+  }
+
+  // rows×cols (cols == 0 means 1-D of length rows) dataset with a units attribute.
+  void write_array(hid_t group, const std::string& name, const void* data, hsize_t rows,
+                   hsize_t cols, hid_t file_type, hid_t mem_type, std::string_view units) {
+    const std::array<hsize_t, 2> dims{rows, cols};
+    const int rank = cols == 0 ? 1 : 2;
+    Handle space(check(H5Screate_simple(rank, dims.data(), nullptr), "creating dataspace"),
+                 H5Sclose);
+    Handle dset(check(H5Dcreate2(group, name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                                 H5P_DEFAULT, H5P_DEFAULT),
+                      "creating dataset '" + name + "'"),
+                H5Dclose);
+    // An empty vector may hand out a null pointer, which H5Dwrite rejects.
+    if (rows > 0) {
+      check_status(H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data),
+                   "writing dataset '" + name + "'");
+    }
+    set_string_attribute(dset.get(), "units", units);
+  }
+
+  Handle create_series_dataset(const std::string& name, std::string_view units) {
+    const hsize_t dims = 0;
+    const hsize_t max_dims = H5S_UNLIMITED;
+    Handle space(check(H5Screate_simple(1, &dims, &max_dims), "creating dataspace"), H5Sclose);
+    Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "creating property list"), H5Pclose);
+    check_status(H5Pset_chunk(dcpl.get(), 1, &kSeriesChunk), "setting chunk size");
+    const std::string full = "/timeseries/" + name;
+    Handle dset(check(H5Dcreate2(file.get(), full.c_str(), H5T_IEEE_F64LE, space.get(),
+                                 H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+                      "creating dataset '" + full + "'"),
+                H5Dclose);
+    set_string_attribute(dset.get(), "units", units);
+    return dset;
+  }
+
+  // Appends the buffered rows to every series dataset. Does not flush.
+  void write_pending_rows() {
+    const hsize_t n = pending.empty() ? 0 : pending[0].size();
+    if (n == 0) return;
+    const hsize_t new_size = rows_on_disk + n;
+    for (std::size_t c = 0; c < series.size(); ++c) {
+      const hid_t dset = series[c].get();
+      const std::string what = "appending rows to series " + std::to_string(c);
+      check_status(H5Dset_extent(dset, &new_size), what);
+      Handle file_space(check(H5Dget_space(dset), what), H5Sclose);
+      check_status(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &rows_on_disk,
+                                       nullptr, &n, nullptr),
+                   what);
+      Handle mem_space(check(H5Screate_simple(1, &n, nullptr), what), H5Sclose);
+      check_status(H5Dwrite(dset, H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(),
+                            H5P_DEFAULT, pending[c].data()),
+                   what);
+      pending[c].clear();
+    }
+    rows_on_disk = new_size;
+  }
+
+  void flush() {
+    require_open();
+    write_pending_rows();
+    check_status(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing");
+  }
+
+  void close() {
+    if (!file.valid()) return;
+    write_pending_rows();
+    check_status(H5Fflush(file.get(), H5F_SCOPE_GLOBAL), "flushing");
+    series.clear();
+    string_type.reset();
+    check_status(file.reset(), "closing");
+  }
+};
+
+Hdf5Output::Hdf5Output(const std::filesystem::path& path, std::string_view resolved_config_yaml,
+                       std::string_view code_version, std::uint64_t seed)
+    : impl_(std::make_unique<Impl>(path)) {
+  const QuietHdf5Errors quiet;
+  Impl& im = *impl_;
+  if (path.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(path.parent_path(), ec);
+    if (ec) {
+      throw std::runtime_error("HDF5 output '" + path.string() +
+                               "': cannot create directory: " + ec.message());
+    }
+  }
+  Handle fapl(im.check(H5Pcreate(H5P_FILE_ACCESS), "creating file access list"), H5Pclose);
+  // STRONG: closing the file also closes any object id still open, so close() cannot
+  // silently leave the file open.
+  im.check_status(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "setting close degree");
+  im.file = Handle(im.check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
+                            "creating file"),
+                   H5Fclose);
+  im.string_type = Handle(im.check(H5Tcopy(H5T_C_S1), "creating string type"), H5Tclose);
+  im.check_status(H5Tset_size(im.string_type.get(), H5T_VARIABLE), "creating string type");
+  im.check_status(H5Tset_cset(im.string_type.get(), H5T_CSET_UTF8), "creating string type");
+
+  const hid_t root = im.file.get();
+  im.set_string_attribute(root, "furrowsim_version", code_version);
+  im.set_scalar_attribute(root, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed);
+  im.set_scalar_attribute(root, "format_version", H5T_STD_I32LE, H5T_NATIVE_INT,
+                          kFormatVersion);
+  im.write_string_dataset("/config", resolved_config_yaml);
+
+  for (const char* group : {"/snapshots", "/timeseries"}) {
+    Handle g(im.check(H5Gcreate2(root, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      std::string("creating group '") + group + "'"),
+             H5Gclose);
+  }
+  im.series.push_back(im.create_series_dataset("time", "s"));
+  im.pending.emplace_back();
+  im.flush();
+}
+
+Hdf5Output::Impl& Hdf5Output::live() const {
+  if (impl_ == nullptr) throw std::logic_error("furrow::io::Hdf5Output used after move");
+  return *impl_;
+}
+
+Hdf5Output::~Hdf5Output() {
+  if (impl_ == nullptr) return;
+  const QuietHdf5Errors quiet;
+  impl_.reset();
+}
+
+Hdf5Output::Hdf5Output(Hdf5Output&&) noexcept = default;
+
+Hdf5Output& Hdf5Output::operator=(Hdf5Output&& other) noexcept {
+  if (this != &other) {
+    const QuietHdf5Errors quiet;
+    impl_ = std::move(other.impl_);
+  }
+  return *this;
+}
+
+void Hdf5Output::write_snapshot(double time_s, const dem::ParticleState& state) {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.require_open();
+  check_state_sizes(state);
+
+  std::array<char, 32> name{};
+  std::snprintf(name.data(), name.size(), "/snapshots/%06zu", im.snapshots);
+  Handle group(im.check(H5Gcreate2(im.file.get(), name.data(), H5P_DEFAULT, H5P_DEFAULT,
+                                   H5P_DEFAULT),
+                        std::string("creating group '") + name.data() + "'"),
+               H5Gclose);
+  const hid_t g = group.get();
+  im.set_scalar_attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, time_s);
+  im.set_string_attribute(g, "time_units", "s");
+
+  const hsize_t n = state.size();
+  const auto f64 = H5T_IEEE_F64LE;
+  const auto dbl = H5T_NATIVE_DOUBLE;
+  im.write_array(g, "position", pack_vec3(state.position).data(), n, 3, f64, dbl, "m");
+  im.write_array(g, "velocity", pack_vec3(state.velocity).data(), n, 3, f64, dbl, "m/s");
+  im.write_array(g, "angular_velocity", pack_vec3(state.angular_velocity).data(), n, 3, f64,
+                 dbl, "rad/s");
+  im.write_array(g, "force", pack_vec3(state.force).data(), n, 3, f64, dbl, "N");
+  im.write_array(g, "orientation", pack_quat_wxyz(state.orientation).data(), n, 4, f64, dbl,
+                 "1");
+  {
+    Handle dset(im.check(H5Dopen2(g, "orientation", H5P_DEFAULT), "opening orientation"),
+                H5Dclose);
+    im.set_string_attribute(dset.get(), "component_order", "w,x,y,z");
+  }
+  im.write_array(g, "radius", state.radius.data(), n, 0, f64, dbl, "m");
+  im.write_array(g, "mass", state.mass.data(), n, 0, f64, dbl, "kg");
+  im.write_array(g, "id", state.id.data(), n, 0, H5T_STD_U32LE, H5T_NATIVE_UINT32, "1");
+  im.write_array(g, "material", state.material.data(), n, 0, H5T_STD_U16LE,
+                 H5T_NATIVE_UINT16, "1");
+  group.reset();
+  ++im.snapshots;
+  im.flush();
+}
+
+void Hdf5Output::add_series(const std::string& name, const std::string& unit) {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.require_open();
+  if (im.rows_appended > 0) {
+    throw std::logic_error("Hdf5Output::add_series('" + name + "') after the first row");
+  }
+  if (name.empty() || name == "time" || name == "." || name.find('/') != std::string::npos) {
+    throw std::invalid_argument("Hdf5Output::add_series: invalid series name '" + name + "'");
+  }
+  for (const auto& existing : im.series_names) {
+    if (existing == name) {
+      throw std::invalid_argument("Hdf5Output::add_series: duplicate series '" + name + "'");
+    }
+  }
+  im.series.push_back(im.create_series_dataset(name, unit));
+  im.series_names.push_back(name);
+  im.pending.emplace_back();
+}
+
+void Hdf5Output::append_row(double time_s, std::span<const double> values) {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.require_open();
+  if (values.size() != im.series_names.size()) {
+    throw std::invalid_argument("Hdf5Output::append_row: got " + std::to_string(values.size()) +
+                                " values for " + std::to_string(im.series_names.size()) +
+                                " series");
+  }
+  im.pending[0].push_back(time_s);
+  for (std::size_t c = 0; c < values.size(); ++c) im.pending[c + 1].push_back(values[c]);
+  ++im.rows_appended;
+  if (im.pending[0].size() >= im.rows_per_flush) im.flush();
+}
+
+void Hdf5Output::write_summary_json(std::string_view json_text) {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.require_open();
+  im.write_string_dataset("/summary", json_text);
+  im.flush();
+}
+
+void Hdf5Output::write_attribute(const std::string& object_path, const std::string& name,
+                                 std::string_view value) {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.require_open();
+  Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
+                        "opening object '" + object_path + "'"),
+                H5Oclose);
+  im.set_string_attribute(object.get(), name, value);
+  object.reset();
+  im.flush();
+}
+
+void Hdf5Output::write_attribute(const std::string& object_path, const std::string& name,
+                                 double value) {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.require_open();
+  Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
+                        "opening object '" + object_path + "'"),
+                H5Oclose);
+  im.set_scalar_attribute(object.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value);
+  object.reset();
+  im.flush();
+}
+
+void Hdf5Output::write_attribute(const std::string& object_path, const std::string& name,
+                                 std::int64_t value) {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.require_open();
+  Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
+                        "opening object '" + object_path + "'"),
+                H5Oclose);
+  im.set_scalar_attribute(object.get(), name, H5T_STD_I64LE, H5T_NATIVE_INT64, value);
+  object.reset();
+  im.flush();
+}
+
+void Hdf5Output::flush() {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.flush();
+}
+
+void Hdf5Output::close() {
+  Impl& im = live();
+  const QuietHdf5Errors quiet;
+  im.close();
+}
+
+void Hdf5Output::set_rows_per_flush(std::size_t rows) {
+  Impl& im = live();
+  if (rows == 0) throw std::invalid_argument("Hdf5Output::set_rows_per_flush: need >= 1");
+  im.rows_per_flush = rows;
+}
+
+std::size_t Hdf5Output::rows_per_flush() const {
+  Impl& im = live();
+  return im.rows_per_flush;
+}
+
+const std::filesystem::path& Hdf5Output::path() const {
+  Impl& im = live();
+  return im.path;
+}
+
+std::size_t Hdf5Output::snapshot_count() const {
+  Impl& im = live();
+  return im.snapshots;
+}
+
+std::size_t Hdf5Output::row_count() const {
+  Impl& im = live();
+  return im.rows_appended;
+}
+
+}  // namespace furrow::io

@@ -1,0 +1,39 @@
+# Material set of the clay soil-bin study (Qianxi clay, DEM in EDEM 2022.3).
+# Schema: docs/scenario-schema.md ("Material-set files").
+#
+# Source of the values, per key:
+#   clay density 1689 kg/m3, Poisson's ratio 0.4: the study's clay parameters.
+#   clay modulus: the study gives E = 1e9 Pa. Here the DEM shear modulus is reduced to
+#     G = 1e7 Pa, as DEM practice does, so that the Rayleigh time step is feasible
+#     (the peers' benchmark uses the same G). E then follows as 2 G (1 + nu) = 2.8e7 Pa.
+#   65Mn steel: density 7850 kg/m3, Poisson's ratio 0.3, modulus 7.9e10 Pa; the study
+#     calls it the "elastic modulus", we treat it as Young's modulus.
+#   clay-clay contact: the study's Table 7 (calibrated static friction 0.742,
+#     rolling friction 0.104, restitution 0.355).
+#   clay-65Mn contact: the study's Table 10 (static friction 0.438,
+#     rolling friction 0.069, restitution 0.238).
+materials:
+  clay:
+    density_kgm3: 1689
+    poisson: 0.4
+    shear_modulus_pa: 1.0e7      # reduced DEM value; the study's E is 1e9 Pa
+  steel_65Mn:
+    density_kgm3: 7850
+    poisson: 0.3
+    youngs_modulus_pa: 7.9e10    # the study's "elastic modulus"
+
+interactions:
+  - pair: [clay, clay]           # Table 7
+    static_friction: 0.742
+    rolling_friction: 0.104
+    restitution: 0.355
+  - pair: [clay, steel_65Mn]     # Table 10
+    static_friction: 0.438
+    rolling_friction: 0.069
+    restitution: 0.238
+  # PLACEHOLDER, not from the study: steel-steel contact does not occur in these scenarios
+  # (walls and tools do not touch each other), but the schema requires every pair.
+  - pair: [steel_65Mn, steel_65Mn]
+    static_friction: 0.5
+    rolling_friction: 0.01
+    restitution: 0.5

@@ -1,0 +1,88 @@
+#include "scenarios/run_recorder.h"
+
+#include "furrow_version.h"
+
+#include <fstream>
+
+namespace furrow::scenarios {
+
+RunRecorder::RunRecorder(RecorderSettings settings) : settings_(std::move(settings)) {
+  std::filesystem::create_directories(settings_.directory);
+  {
+    std::ofstream cfg(settings_.directory / "config.yaml");
+    cfg << "# furrowsim " << kVersion << " (" << kGitVersion << "), resolved configuration\n"
+        << settings_.resolved_yaml;
+  }
+  const std::string version = std::string(kVersion) + " (" + kGitVersion + ")";
+  std::vector<std::pair<std::string, std::string>> cols = {
+      {"kinetic_energy", "J"}, {"contacts", "1"}, {"max_relative_overlap", "1"}};
+  for (const std::string& w : settings_.wall_names) {
+    cols.emplace_back("wall_" + w + "_fx", "N");
+    cols.emplace_back("wall_" + w + "_fy", "N");
+    cols.emplace_back("wall_" + w + "_fz", "N");
+  }
+  if (settings_.hdf5) {
+    hdf5_.emplace(settings_.directory / "run.h5", settings_.resolved_yaml, version, settings_.seed);
+    for (auto& [name, unit] : cols) hdf5_->add_series(name, unit);
+  }
+  if (settings_.vtk) vtp_.emplace(settings_.directory / "particles", "particles");
+  if (settings_.csv) {
+    csv_.emplace(settings_.directory / "series.csv");
+    for (auto& [name, unit] : cols) csv_->add_series(name, unit);
+  }
+}
+
+void RunRecorder::write_snapshot(const dem::Solver& solver) {
+  if (solver.time() == last_snapshot_time_) return;
+  last_snapshot_time_ = solver.time();
+  if (hdf5_) hdf5_->write_snapshot(solver.time(), solver.state());
+  if (vtp_) vtp_->write(solver.time(), solver.state());
+}
+
+void RunRecorder::write_row(const dem::Solver& solver) {
+  std::vector<double> v = {solver.kinetic_energy(), static_cast<double>(solver.contact_count()),
+                           solver.max_relative_overlap()};
+  for (std::size_t w = 0; w < settings_.wall_names.size(); ++w) {
+    const dem::Vec3 f = solver.wall_force(w);
+    v.insert(v.end(), {f.x(), f.y(), f.z()});
+  }
+  if (hdf5_) hdf5_->append_row(solver.time(), v);
+  if (csv_) csv_->append_row(solver.time(), v);
+}
+
+void RunRecorder::record(const dem::Solver& solver) {
+  const double t = solver.time();
+  const double eps = 1e-12;
+  if (t + eps >= next_row_) {
+    try {
+      solver.check_health();
+    } catch (...) {
+      if (hdf5_) hdf5_->flush();
+      if (csv_) csv_->flush();
+      throw;
+    }
+    write_row(solver);
+    next_row_ += settings_.series_interval;
+    if (next_row_ < t) next_row_ = t + settings_.series_interval;
+  }
+  if (t + eps >= next_snapshot_) {
+    write_snapshot(solver);
+    next_snapshot_ += settings_.snapshot_interval;
+    if (next_snapshot_ < t) next_snapshot_ = t + settings_.snapshot_interval;
+  }
+}
+
+void RunRecorder::finish(const dem::Solver& solver, const std::string& summary_json) {
+  write_snapshot(solver);
+  {
+    std::ofstream js(settings_.directory / "summary.json");
+    js << summary_json << "\n";
+  }
+  if (hdf5_) {
+    hdf5_->write_summary_json(summary_json);
+    hdf5_->close();
+  }
+  if (csv_) csv_->flush();
+}
+
+}  // namespace furrow::scenarios

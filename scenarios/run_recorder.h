@@ -1,0 +1,58 @@
+// Writes a run's outputs as it goes: HDF5 (snapshots + time series + config + summary),
+// a ParaView .vtp/.pvd particle series, a CSV time series, and config.yaml. Reused by
+// every scenario runner. Checks the solver's health at every series row, so a blow-up
+// stops the run with a diagnosis while what was written stays readable (every writer
+// flushes as it goes).
+#pragma once
+
+#include "dem/solver.h"
+#include "io/csv_series.h"
+#include "io/hdf5_output.h"
+#include "io/vtk_output.h"
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace furrow::scenarios {
+
+struct RecorderSettings {
+  std::filesystem::path directory;  ///< created if missing
+  std::string resolved_yaml;        ///< full resolved configuration
+  std::uint64_t seed = 0;
+  double snapshot_interval = 0.05;  ///< s
+  double series_interval = 0.001;   ///< s
+  bool hdf5 = true;
+  bool vtk = true;
+  bool csv = true;
+  std::vector<std::string> wall_names;  ///< one per solver wall, for series column names
+};
+
+class RunRecorder {
+ public:
+  explicit RunRecorder(RecorderSettings settings);
+
+  /// Call after every step (and once before the first): writes what is due. Throws
+  /// dem::InstabilityError (after flushing) if the state has gone non-physical.
+  void record(const dem::Solver& solver);
+  /// Writes the final snapshot and the summary (JSON text) and closes the files.
+  void finish(const dem::Solver& solver, const std::string& summary_json);
+
+  [[nodiscard]] const RecorderSettings& settings() const { return settings_; }
+
+ private:
+  void write_snapshot(const dem::Solver& solver);
+  void write_row(const dem::Solver& solver);
+
+  RecorderSettings settings_;
+  std::optional<io::Hdf5Output> hdf5_;
+  std::optional<io::VtpSeries> vtp_;
+  std::optional<io::CsvSeries> csv_;
+  double next_snapshot_ = 0.0;
+  double next_row_ = 0.0;
+  double last_snapshot_time_ = -1.0;
+};
+
+}  // namespace furrow::scenarios

@@ -1,0 +1,304 @@
+#include "scenarios/settle_config.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <utility>
+
+namespace furrow::scenarios {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kMassFractionTolerance = 1e-6;
+constexpr const char* kModulusChoice = "exactly one of shear_modulus_pa / youngs_modulus_pa";
+
+std::string list_text(const std::vector<std::string>& items) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
+  return out;
+}
+
+std::string triple_text(const std::array<double, 3>& v) {
+  return "[" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + "]";
+}
+
+constexpr const char* kAxis[3] = {"x", "y", "z"};
+
+MaterialSpec read_material(const std::string& name, const ConfigValue& value) {
+  const ConfigMap m =
+      value.map({"density_kgm3", "poisson", "shear_modulus_pa", "youngs_modulus_pa"});
+  MaterialSpec spec;
+  spec.name = name;
+  spec.density = m.number("density_kgm3", Range::above(0.0));
+  spec.poisson = m.number("poisson", Range::open(-1.0, 0.5));
+  const auto g = m.find("shear_modulus_pa");
+  const auto e = m.find("youngs_modulus_pa");
+  // Giving both would invite an inconsistent pair; the other one is derived.
+  if (g && e) e->fail("both moduli given", kModulusChoice);
+  if (!g && !e) m.fail("no elastic modulus given", kModulusChoice);
+  const double two_one_plus_nu = 2.0 * (1.0 + spec.poisson);
+  if (g) {
+    spec.shear_modulus = g->number(Range::above(0.0));
+    spec.youngs_modulus = spec.shear_modulus * two_one_plus_nu;
+  } else {
+    spec.youngs_modulus = e->number(Range::above(0.0));
+    spec.shear_modulus = spec.youngs_modulus / two_one_plus_nu;
+  }
+  return spec;
+}
+
+// Loads a material-set file with its own reader (so errors name that file) and hands
+// back what it read, for embedding in the scenario's resolved config.
+MaterialSetSpec load_material_set_impl(const std::string& path,
+                                       const std::vector<std::string>& overrides,
+                                       YAML::Node* resolved) {
+  ConfigSource src = load_config_file(path);
+  apply_overrides(src, overrides);
+  const ConfigReader reader(std::move(src));
+  MaterialSetSpec set = read_material_set(reader.document());
+  if (resolved != nullptr) *resolved = YAML::Clone(reader.resolved());
+  return set;
+}
+
+}  // namespace
+
+int MaterialSetSpec::index_of(std::string_view name) const {
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    if (materials[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+const InteractionSpec* MaterialSetSpec::interaction(std::string_view a, std::string_view b) const {
+  for (const auto& it : interactions) {
+    if ((it.a == a && it.b == b) || (it.a == b && it.b == a)) return &it;
+  }
+  return nullptr;
+}
+
+std::string_view to_string(RollingModel model) {
+  switch (model) {
+    case RollingModel::kNone: return "none";
+    case RollingModel::kStandard: return "standard";
+    case RollingModel::kEpsd: return "epsd";
+  }
+  return "?";
+}
+
+MaterialSetSpec read_material_set(const ConfigValue& value) {
+  const ConfigMap root = value.map({"materials", "interactions"});
+  MaterialSetSpec set;
+
+  const ConfigValue mats =
+      root.at("materials", "a map from material name to {density_kgm3, poisson, "
+                           "shear_modulus_pa or youngs_modulus_pa}");
+  const auto entries = mats.free_map().entries();
+  if (entries.empty()) mats.fail("no materials", "at least one material");
+  std::vector<std::string> names;
+  for (const auto& [name, v] : entries) {
+    if (name.empty()) v.fail("empty material name", "a non-empty name");
+    set.materials.push_back(read_material(name, v));
+    names.push_back(name);
+  }
+
+  const ConfigValue inter = root.at("interactions", "a list of {pair, static_friction, "
+                                                    "rolling_friction, restitution}");
+  const auto items = inter.list(1);
+  // Which list entry defined each unordered pair, to name both sides of a repeat.
+  std::vector<std::pair<std::pair<int, int>, std::size_t>> seen;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const ConfigMap m =
+        items[k].map({"pair", "static_friction", "rolling_friction", "restitution"});
+    const ConfigValue pair_value = m.at("pair", "a list of 2 material names");
+    const auto pair_items = pair_value.list(2, 2);
+    InteractionSpec spec;
+    spec.a = pair_items[0].one_of(names);
+    spec.b = pair_items[1].one_of(names);
+    const int ia = set.index_of(spec.a);
+    const int ib = set.index_of(spec.b);
+    const std::pair<int, int> key{std::min(ia, ib), std::max(ia, ib)};
+    const auto prev = std::find_if(seen.begin(), seen.end(),
+                                   [&](const auto& s) { return s.first == key; });
+    if (prev != seen.end()) {
+      pair_value.fail("repeated pair (already given at " + inter.path() + "[" +
+                          std::to_string(prev->second) + "])",
+                      "each unordered pair of materials exactly once");
+    }
+    seen.emplace_back(key, k);
+    spec.static_friction = m.number("static_friction", Range::closed(0.0, 10.0));
+    spec.rolling_friction = m.number("rolling_friction", Range::closed(0.0, 10.0));
+    spec.restitution = m.number("restitution", Range::open_closed(0.0, 1.0));
+    set.interactions.push_back(spec);
+  }
+  // Every pair, including a material with itself, needs contact parameters.
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    for (std::size_t j = i; j < names.size(); ++j) {
+      const std::pair<int, int> key{static_cast<int>(i), static_cast<int>(j)};
+      const bool found = std::any_of(seen.begin(), seen.end(),
+                                     [&](const auto& s) { return s.first == key; });
+      if (!found) {
+        inter.fail("missing pair [" + names[i] + ", " + names[j] + "]",
+                   "each unordered pair of the materials (" + list_text(names) +
+                       ") exactly once");
+      }
+    }
+  }
+  return set;
+}
+
+MaterialSetSpec load_material_set(const std::string& path,
+                                  const std::vector<std::string>& overrides) {
+  return load_material_set_impl(path, overrides, nullptr);
+}
+
+SettleConfig load_settle_config(const std::string& path, const std::vector<std::string>& overrides) {
+  ConfigSource src = load_config_file(path);
+  apply_overrides(src, overrides);
+  const ConfigReader reader(std::move(src));
+  SettleConfig cfg;
+  cfg.source_path = path;
+
+  const ConfigMap root = reader.root({"kind", "seed", "materials", "time", "gravity_mps2",
+                                      "domain", "particles", "contact", "neighbor", "output"});
+  root.choice("kind", {"settle"});
+  cfg.seed = root.uint64("seed", 1);
+
+  // --- materials: a file path (relative to this file) or the set itself, inline.
+  const ConfigValue mv = root.at("materials", "a material-set file path or an inline material set");
+  if (mv.is_map()) {
+    cfg.material_set = read_material_set(mv);
+  } else {
+    constexpr const char* kExpected =
+        "a path to a material-set file (relative to the scenario file's directory) or an "
+        "inline {materials, interactions} map";
+    if (!mv.is_scalar() || mv.node().Scalar().empty()) mv.fail("wrong type", kExpected);
+    fs::path p(mv.node().Scalar());
+    if (p.is_relative()) p = fs::path(path).parent_path() / p;
+    p = p.lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+      mv.fail("material-set file not found (looked for '" + p.string() + "')", kExpected);
+    }
+    YAML::Node resolved;
+    cfg.material_set = load_material_set_impl(p.string(), {}, &resolved);
+    // Embedded, not the path: the resolved config must reproduce the run by itself.
+    mv.record(resolved);
+    cfg.materials_path = p.string();
+  }
+  std::vector<std::string> names;
+  for (const auto& m : cfg.material_set.materials) names.push_back(m.name);
+
+  // --- time
+  const ConfigMap time = root.map("time", {"duration_s", "dt_s", "rayleigh_fraction"});
+  cfg.duration = time.number("duration_s", Range::open_closed(0.0, 1e4));
+  cfg.dt = time.number_or_keyword("dt_s", "auto", Range::above(0.0), true);
+  cfg.rayleigh_fraction = time.number("rayleigh_fraction", Range::open_closed(0.0, 1.0), 0.2);
+
+  cfg.gravity = root.numbers<3>("gravity_mps2", Range::any(), std::array<double, 3>{0, 0, -9.81});
+
+  // --- domain
+  const ConfigMap domain =
+      root.map("domain", {"min_m", "max_m", "periodic", "walls_material", "open_top"});
+  cfg.domain_min = domain.numbers<3>("min_m", Range::any());
+  cfg.domain_max = domain.numbers<3>("max_m", Range::any());
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!(cfg.domain_max[i] > cfg.domain_min[i])) {
+      domain.at("max_m", "").list(3, 3)[i].fail(
+          std::string("max not above min on axis ") + kAxis[i],
+          "a value > min_m[" + std::to_string(i) + "] = " + format_number(cfg.domain_min[i]));
+    }
+  }
+  cfg.periodic = domain.booleans<3>("periodic", std::array<bool, 3>{false, false, false});
+  if (cfg.periodic[2]) {
+    domain.at("periodic", "").list(3, 3)[2].fail(
+        "z cannot be periodic", "false (gravity acts along -z onto the floor wall)");
+  }
+  // z is never periodic, so the floor always is a wall and walls_material is always
+  // required ("required if any face is non-periodic").
+  cfg.walls_material = domain.one_of("walls_material", names);
+  cfg.open_top = domain.boolean("open_top", true);
+
+  // --- particles
+  const ConfigMap particles =
+      root.map("particles", {"material", "count", "radius_scale", "size_classes", "insert_min_m",
+                             "insert_max_m", "initial_velocity_mps"});
+  cfg.particle_material = particles.one_of("material", names);
+  cfg.count = particles.integer("count", 1, 50'000'000);
+  cfg.radius_scale = particles.number("radius_scale", Range::open_closed(0.0, 100.0), 1.0);
+  const auto classes = particles.list("size_classes", 1);
+  double sum = 0.0;
+  for (const auto& c : classes) {
+    const ConfigMap m = c.map({"radius_mm", "mass_fraction"});
+    SizeClass sc;
+    sc.radius = m.number("radius_mm", Range::open_closed(0.0, 1000.0)) / 1000.0;
+    sc.mass_fraction = m.number("mass_fraction", Range::open_closed(0.0, 1.0));
+    sum += sc.mass_fraction;
+    cfg.size_classes.push_back(sc);
+  }
+  if (std::fabs(sum - 1.0) > kMassFractionTolerance) {
+    particles.at("size_classes", "").fail(
+        "mass fractions sum to " + format_number(sum),
+        "mass_fraction values summing to 1 within " + format_number(kMassFractionTolerance));
+  }
+  cfg.insert_min = particles.numbers<3>("insert_min_m", Range::any(), cfg.domain_min);
+  cfg.insert_max = particles.numbers<3>("insert_max_m", Range::any(), cfg.domain_max);
+  // Defaults are the domain bounds, which pass these checks; so a failing bound was
+  // written by the user and has a node to point at.
+  auto element = [&](std::string_view key, std::size_t i) {
+    return particles.at(key, "").list(3, 3)[i];
+  };
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::string axis = std::string(" on axis ") + kAxis[i];
+    const std::string within = "a value within the domain [" + format_number(cfg.domain_min[i]) +
+                               ", " + format_number(cfg.domain_max[i]) + "]";
+    if (cfg.insert_min[i] < cfg.domain_min[i] || cfg.insert_min[i] >= cfg.domain_max[i]) {
+      element("insert_min_m", i).fail("insert box outside the domain" + axis, within);
+    }
+    if (cfg.insert_max[i] > cfg.domain_max[i] || cfg.insert_max[i] <= cfg.domain_min[i]) {
+      element("insert_max_m", i).fail("insert box outside the domain" + axis, within);
+    }
+    if (!(cfg.insert_max[i] > cfg.insert_min[i])) {
+      const bool max_given = particles.has("insert_max_m");
+      element(max_given ? "insert_max_m" : "insert_min_m", i)
+          .fail("empty insert box" + axis,
+                "insert_max_m[" + std::to_string(i) + "] > insert_min_m[" + std::to_string(i) +
+                    "] (insert box " + triple_text(cfg.insert_min) + " to " +
+                    triple_text(cfg.insert_max) + ")");
+    }
+  }
+  cfg.initial_velocity =
+      particles.numbers<3>("initial_velocity_mps", Range::any(), std::array<double, 3>{0, 0, 0});
+
+  // --- contact
+  const ConfigMap contact = root.map("contact", {"rolling_model", "epsd_viscous_damping"});
+  const std::string model = contact.choice("rolling_model", {"none", "standard", "epsd"}, "standard");
+  cfg.rolling_model = model == "none"       ? RollingModel::kNone
+                      : model == "standard" ? RollingModel::kStandard
+                                            : RollingModel::kEpsd;
+  cfg.epsd_viscous_damping = contact.number("epsd_viscous_damping", Range::closed(0.0, 1.0), 0.3);
+
+  // --- neighbour search
+  const ConfigMap neighbor = root.map("neighbor", {"skin_fraction"});
+  cfg.skin_fraction = neighbor.number("skin_fraction", Range::open_closed(0.0, 2.0), 0.3);
+
+  // --- output
+  const ConfigMap output = root.map(
+      "output", {"snapshot_interval_s", "series_interval_s", "hdf5", "vtk", "csv"});
+  cfg.output.snapshot_interval = output.number("snapshot_interval_s", Range::above(0.0), 0.05);
+  cfg.output.series_interval = output.number("series_interval_s", Range::above(0.0), 0.001);
+  cfg.output.hdf5 = output.boolean("hdf5", true);
+  cfg.output.vtk = output.boolean("vtk", true);
+  cfg.output.csv = output.boolean("csv", true);
+
+  std::vector<std::string> header = {"furrowsim resolved settle scenario: every key used, "
+                                     "defaults filled in, materials embedded",
+                                     "source: " + path};
+  if (!cfg.materials_path.empty()) header.push_back("materials from: " + cfg.materials_path);
+  for (const auto& arg : reader.source().overrides.arguments()) header.push_back("--set " + arg);
+  cfg.resolved_yaml = reader.resolved_yaml(header);
+  return cfg;
+}
+
+}  // namespace furrow::scenarios

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs every Debian bookworm package furrowsim needs. Run as root. Idempotent, and fast
+# when everything is already there (no apt-get update then).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  libeigen3-dev            # Eigen 3.4: small fixed-size vectors and quaternions
+  libhdf5-dev              # HDF5 1.10: run output with units as attributes
+  libyaml-cpp-dev          # yaml-cpp: scenario files
+  libcli11-dev             # CLI11: the command line
+  nlohmann-json3-dev       # nlohmann/json: JSON summaries
+  catch2                   # Catch2 2.13: the test suite
+  libdart-dev libdart-utils-urdf-dev libdart-external-ikfast-dev  # DART 6.12 (mbd/)
+  python3                  # bench/ scripts
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages already installed"
+  exit 0
+fi
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup: missing packages (${missing[*]}); run this script as root" >&2
+  exit 1
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"
