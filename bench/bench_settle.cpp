@@ -62,6 +62,7 @@ struct Options {
   furrow::dem::RollingModel rolling = furrow::dem::RollingModel::kStandard;
   std::uint64_t breakdown = 0;
   bool settle_only = false;
+  std::uint64_t settle_steps = 0;  // > 0: stop the settle there (profiling; nothing cached)
 };
 
 const char* rolling_name(furrow::dem::RollingModel m) {
@@ -88,7 +89,8 @@ void usage(std::ostream& os) {
         "  --seed S              radius shuffle seed of the lattice                [12345]\n"
         "  --rolling M           none | standard | epsd                            [standard]\n"
         "  --breakdown S         after the timed run, time the stages of S more steps [0]\n"
-        "  --settle-only         stop after the settle (fills the cache)\n";
+        "  --settle-only         stop after the settle (fills the cache)\n"
+        "  --settle-steps K      profile the settle: stop after K of its steps, cache nothing, exit\n";
 }
 
 Options parse(int argc, char** argv) {
@@ -126,6 +128,7 @@ Options parse(int argc, char** argv) {
     else if (a == "--seed") o.seed = to_u(a, need(i));
     else if (a == "--breakdown") o.breakdown = to_u(a, need(i));
     else if (a == "--settle-only") o.settle_only = true;
+    else if (a == "--settle-steps") o.settle_steps = to_u(a, need(i));
     else if (a == "--rolling") {
       const std::string m = need(i);
       if (m == "none") o.rolling = furrow::dem::RollingModel::kNone;
@@ -144,6 +147,7 @@ Options parse(int argc, char** argv) {
       std::exit(2);
     }
   }
+  if (o.settle_steps > 0) o.use_cache = false;  // a truncated settle always runs
   if (o.n == 0 || o.threads < 1) {
     std::cerr << "furrowsim_bench: --n and --threads must be >= 1\n";
     std::exit(2);
@@ -235,7 +239,8 @@ Bed settle(const Options& o, const furrow::dem::MaterialTable& materials, double
             << "/" << info.counts[1] << "/" << info.counts[2] << "\n";
   auto state = furrow::bench::make_state(lattice, 0);
   for (auto& v : state.velocity) v = Vec3(0.0, 0.0, -Workload::kFallSpeed);
-  const std::uint64_t nset = furrow::bench::settle_steps(info.z_top);
+  const std::uint64_t nset_full = furrow::bench::settle_steps(info.z_top);
+  const std::uint64_t nset = o.settle_steps > 0 ? std::min(o.settle_steps, nset_full) : nset_full;
   const int threads = o.settle_threads > 0 ? o.settle_threads : omp_get_num_procs();
   omp_set_num_threads(threads);
   std::cerr << "settle: " << nset << " steps of " << Workload::kDt << " s on " << threads
@@ -245,6 +250,7 @@ Bed settle(const Options& o, const furrow::dem::MaterialTable& materials, double
   for (std::uint64_t k = 1; k <= nset; ++k) {
     solver.step();
     if (k % 2000 == 0 || k == nset) {
+      if (k == nset && nset < nset_full) break;  // truncated (profiling): skip the diagnostics
       solver.check_health();
       std::cerr << "  settle step " << k << "/" << nset << "  t=" << solver.time()
                 << " s  KE/particle=" << solver.kinetic_energy() / static_cast<double>(o.n)
@@ -269,6 +275,17 @@ struct Breakdown {
   std::uint64_t steps = 0, rebuilds = 0;
 };
 
+// The register's settings as Solver's constructor fills them (fields set by name, so the
+// replica follows dem/ when a field is added or dropped).
+template <class RS>
+RS register_settings(double skin, double min_radius, double max_radius) {
+  RS rs{};
+  rs.skin = skin;
+  if constexpr (requires { rs.min_radius; }) rs.min_radius = min_radius;
+  if constexpr (requires { rs.max_radius; }) rs.max_radius = max_radius;
+  return rs;
+}
+
 template <class Law>
 Breakdown run_breakdown(const furrow::dem::SolverSettings& st,
                         const furrow::dem::MaterialTable& materials, furrow::dem::ParticleState s,
@@ -276,7 +293,7 @@ Breakdown run_breakdown(const furrow::dem::SolverSettings& st,
   namespace d = furrow::dem;
   d::ContactRegister<typename Law::History> reg;
   const auto [lo, hi] = std::minmax_element(s.radius.begin(), s.radius.end());
-  const d::RegisterSettings rs{st.skin, *hi, *lo};
+  const auto rs = register_settings<d::RegisterSettings>(st.skin, *lo, *hi);
   const d::ForceSettings fs{st.gravity, st.dt};
   std::vector<d::Plane> walls = st.walls;
   reg.rebuild(s, st.domain, walls, rs);
@@ -350,6 +367,12 @@ int main(int argc, char** argv) {
         std::cerr << "bed: settled bed from the cache " << path << "\n";
       } else {
         bed = settle(o, materials, &settle_wall, &settle_nsteps);
+        if (o.settle_steps > 0) {
+          std::cout << "settle: " << settle_nsteps << " steps in " << settle_wall << " s, "
+                    << static_cast<double>(o.n) * static_cast<double>(settle_nsteps) / settle_wall
+                    << " particle-steps/s (truncated settle, nothing cached)\n";
+          return 0;
+        }
         furrow::bench::write_bed_cache(path, bed, key);
         source = "settled:" + path;
         std::cerr << "bed: settled in " << settle_wall << " s, cached in " << path << "\n";

@@ -5,8 +5,11 @@
 // Layout (CSR, rebuilt only when some particle has moved more than skin/2 since the last
 // build, or a wall has):
 //   pair k of particle i, k in [row_start[i], row_start[i+1]): partner partner[k];
-//   each unordered pair appears once, in the row of the particle with the smaller stable
-//   id (so a pair keeps its orientation whatever the particle order: history never flips);
+//   each unordered pair appears once, in the row of its owner: the larger particle, or
+//   for equal radii the one with the smaller stable id. The owner depends on neither the
+//   particle order nor the thread count, so a pair keeps its orientation (its history never
+//   flips) across re-sorts; and owning by size means a particle searches only as far as
+//   2 r_i + skin — a 1 mm grain among 5 mm ones scans 27 cells, not 343;
 //   incoming[m], m in [in_start[j], in_start[j+1]): the pairs k whose partner is j, in
 //   increasing k — the fixed order in which j gathers its reaction forces. Summation order
 //   is therefore independent of the thread count (results are bit-identical at 1 and N
@@ -27,7 +30,6 @@ namespace furrow::dem {
 
 struct RegisterSettings {
   double skin = 0.0;       ///< Verlet skin, m
-  double max_radius = 0.0; ///< largest particle radius, m (stencil reach)
   double min_radius = 0.0; ///< smallest particle radius, m (cell size)
 };
 
@@ -125,13 +127,13 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
   const Vec3 cs = grid_.cell_size();
   std::vector<std::uint32_t> count(n + 1, 0);
 
-  // Visits the candidate partners of particle i (stable id smaller than theirs, within
-  // r_i + r_j + skin), calling f(j). The stencil reaches r_i + r_max + skin.
+  // Visits the partners particle i owns (see above) within r_i + r_j + skin, calling f(j).
+  // They are no larger than i, so the stencil reaches 2 r_i + skin.
   auto for_each_partner = [&](std::size_t i, auto&& f) {
     const Vec3 xi = s.position[i];
     const double ri = s.radius[i];
     const std::uint32_t idi = s.id[i];
-    const double reach = ri + rs.max_radius + rs.skin;
+    const double reach = 2.0 * ri + rs.skin;
     const auto c = grid_.coords(xi);
     int lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
@@ -155,8 +157,9 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
           const int cx = d.periodic[0] ? (x % dims[0] + dims[0]) % dims[0] : x;
           const std::uint32_t cell_index = grid_.index(cx, cy, cz);
           for (std::uint32_t j = cell_start_[cell_index]; j < cell_start_[cell_index + 1]; ++j) {
-            if (s.id[j] <= idi) continue;
-            const double cut = ri + s.radius[j] + rs.skin;
+            const double rj = s.radius[j];
+            if (rj > ri || (rj == ri && s.id[j] <= idi)) continue;
+            const double cut = ri + rj + rs.skin;
             if (d.minimum_image(xi - s.position[j]).squaredNorm() < cut * cut) f(j);
           }
         }
@@ -183,10 +186,9 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
     std::uint32_t k = row_start[i];
     const std::uint32_t row_begin = k;
     for_each_partner(i, [&](std::uint32_t j) { partner[k++] = j; });
-    // A fixed order within the row (cell visiting order is already fixed; sort by id so the
-    // order is also independent of how cells were laid out).
-    std::sort(partner.begin() + row_begin, partner.begin() + k,
-              [&](std::uint32_t a, std::uint32_t b) { return s.id[a] < s.id[b]; });
+    // Partners in memory order: a fixed summation order for a given particle order, and
+    // the force loop walks memory forwards (particles are sorted by cell).
+    std::sort(partner.begin() + row_begin, partner.begin() + k);
     if (had_lists) {
       const std::uint32_t oi = order[i];
       for (std::uint32_t q = row_begin; q < k; ++q) {

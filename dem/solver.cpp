@@ -46,7 +46,7 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
     rmin = *lo;
     rmax = *hi;
   }
-  register_settings_ = {settings_.skin, rmax, rmin};
+  register_settings_ = {settings_.skin, rmin};
   const Vec3 len = settings_.domain.length();
   for (int k = 0; k < 3; ++k) {
     if (settings_.domain.periodic[k] && len[k] < 2.0 * (2.0 * rmax + settings_.skin)) {

@@ -63,8 +63,8 @@ void CsvSeries::add_series(const std::string& name, const std::string& unit) {
                            path_.string() + "' was written");
   }
   if (!valid_header_part(name) || !valid_header_part(unit)) {
-    throw std::invalid_argument("CsvSeries::add_series: invalid name '" + name +
-                                "' or unit '" + unit + "'");
+    throw std::invalid_argument("CsvSeries::add_series: invalid name '" + name + "' or unit '" +
+                                unit + "'");
   }
   columns_.push_back(name + "_" + unit);
 }
@@ -75,8 +75,8 @@ void CsvSeries::append_row(double time_s, std::span<const double> values) {
   }
   if (values.size() != columns_.size()) {
     throw std::invalid_argument("CsvSeries::append_row: got " + std::to_string(values.size()) +
-                                " values for " + std::to_string(columns_.size()) +
-                                " series in '" + path_.string() + "'");
+                                " values for " + std::to_string(columns_.size()) + " series in '" +
+                                path_.string() + "'");
   }
   append_number(buffer_, time_s);
   for (const double v : values) {
@@ -118,8 +118,8 @@ void CsvSeries::write_out() {
     buffer_.insert(0, header);
     header_written_ = true;
   }
-  if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get()) !=
-                              buffer_.size()) {
+  if (!buffer_.empty() &&
+      std::fwrite(buffer_.data(), 1, buffer_.size(), file_.get()) != buffer_.size()) {
     throw std::runtime_error("CSV output '" + path_.string() +
                              "': write failed: " + std::strerror(errno));
   }

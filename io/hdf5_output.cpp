@@ -127,7 +127,7 @@ struct Hdf5Output::Impl {
   Handle string_type;  // variable-length UTF-8 string, shared by all string writes
   std::size_t snapshots = 0;
   std::vector<std::string> series_names;
-  std::vector<Handle> series;  // [0] is /timeseries/time, then one per add_series()
+  std::vector<Handle> series;                // [0] is /timeseries/time, then one per add_series()
   std::vector<std::vector<double>> pending;  // buffered rows, column-major like `series`
   hsize_t rows_on_disk = 0;
   std::size_t rows_appended = 0;
@@ -170,23 +170,22 @@ struct Hdf5Output::Impl {
     const char* ptr = text.c_str();
     delete_attribute_if_present(object, name);
     Handle space(check(H5Screate(H5S_SCALAR), "creating scalar dataspace"), H5Sclose);
-    Handle attr(check(H5Acreate2(object, name.c_str(), string_type.get(), space.get(),
-                                 H5P_DEFAULT, H5P_DEFAULT),
-                      "creating attribute '" + name + "'"),
-                H5Aclose);
-    check_status(H5Awrite(attr.get(), string_type.get(), &ptr),
-                 "writing attribute '" + name + "'");
-  }
-
-  template <typename T>
-  void set_scalar_attribute(hid_t object, const std::string& name, hid_t file_type,
-                            hid_t mem_type, T value) {
-    delete_attribute_if_present(object, name);
-    Handle space(check(H5Screate(H5S_SCALAR), "creating scalar dataspace"), H5Sclose);
-    Handle attr(check(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT,
+    Handle attr(check(H5Acreate2(object, name.c_str(), string_type.get(), space.get(), H5P_DEFAULT,
                                  H5P_DEFAULT),
                       "creating attribute '" + name + "'"),
                 H5Aclose);
+    check_status(H5Awrite(attr.get(), string_type.get(), &ptr), "writing attribute '" + name + "'");
+  }
+
+  template <typename T>
+  void set_scalar_attribute(hid_t object, const std::string& name, hid_t file_type, hid_t mem_type,
+                            T value) {
+    delete_attribute_if_present(object, name);
+    Handle space(check(H5Screate(H5S_SCALAR), "creating scalar dataspace"), H5Sclose);
+    Handle attr(
+        check(H5Acreate2(object, name.c_str(), file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT),
+              "creating attribute '" + name + "'"),
+        H5Aclose);
     check_status(H5Awrite(attr.get(), mem_type, &value), "writing attribute '" + name + "'");
   }
 
@@ -241,8 +240,8 @@ struct Hdf5Output::Impl {
     Handle dcpl(check(H5Pcreate(H5P_DATASET_CREATE), "creating property list"), H5Pclose);
     check_status(H5Pset_chunk(dcpl.get(), 1, &kSeriesChunk), "setting chunk size");
     const std::string full = "/timeseries/" + name;
-    Handle dset(check(H5Dcreate2(file.get(), full.c_str(), H5T_IEEE_F64LE, space.get(),
-                                 H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+    Handle dset(check(H5Dcreate2(file.get(), full.c_str(), H5T_IEEE_F64LE, space.get(), H5P_DEFAULT,
+                                 dcpl.get(), H5P_DEFAULT),
                       "creating dataset '" + full + "'"),
                 H5Dclose);
     set_string_attribute(dset.get(), "units", units);
@@ -259,12 +258,12 @@ struct Hdf5Output::Impl {
       const std::string what = "appending rows to series " + std::to_string(c);
       check_status(H5Dset_extent(dset, &new_size), what);
       Handle file_space(check(H5Dget_space(dset), what), H5Sclose);
-      check_status(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &rows_on_disk,
-                                       nullptr, &n, nullptr),
+      check_status(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, &rows_on_disk, nullptr, &n,
+                                       nullptr),
                    what);
       Handle mem_space(check(H5Screate_simple(1, &n, nullptr), what), H5Sclose);
-      check_status(H5Dwrite(dset, H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(),
-                            H5P_DEFAULT, pending[c].data()),
+      check_status(H5Dwrite(dset, H5T_NATIVE_DOUBLE, mem_space.get(), file_space.get(), H5P_DEFAULT,
+                            pending[c].data()),
                    what);
       pending[c].clear();
     }
@@ -304,9 +303,9 @@ Hdf5Output::Hdf5Output(const std::filesystem::path& path, std::string_view resol
   // STRONG: closing the file also closes any object id still open, so close() cannot
   // silently leave the file open.
   im.check_status(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "setting close degree");
-  im.file = Handle(im.check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
-                            "creating file"),
-                   H5Fclose);
+  im.file = Handle(
+      im.check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "creating file"),
+      H5Fclose);
   im.string_type = Handle(im.check(H5Tcopy(H5T_C_S1), "creating string type"), H5Tclose);
   im.check_status(H5Tset_size(im.string_type.get(), H5T_VARIABLE), "creating string type");
   im.check_status(H5Tset_cset(im.string_type.get(), H5T_CSET_UTF8), "creating string type");
@@ -314,8 +313,7 @@ Hdf5Output::Hdf5Output(const std::filesystem::path& path, std::string_view resol
   const hid_t root = im.file.get();
   im.set_string_attribute(root, "furrowsim_version", code_version);
   im.set_scalar_attribute(root, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, seed);
-  im.set_scalar_attribute(root, "format_version", H5T_STD_I32LE, H5T_NATIVE_INT,
-                          kFormatVersion);
+  im.set_scalar_attribute(root, "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, kFormatVersion);
   im.write_string_dataset("/config", resolved_config_yaml);
 
   for (const char* group : {"/snapshots", "/timeseries"}) {
@@ -357,10 +355,10 @@ void Hdf5Output::write_snapshot(double time_s, const dem::ParticleState& state) 
 
   std::array<char, 32> name{};
   std::snprintf(name.data(), name.size(), "/snapshots/%06zu", im.snapshots);
-  Handle group(im.check(H5Gcreate2(im.file.get(), name.data(), H5P_DEFAULT, H5P_DEFAULT,
-                                   H5P_DEFAULT),
-                        std::string("creating group '") + name.data() + "'"),
-               H5Gclose);
+  Handle group(
+      im.check(H5Gcreate2(im.file.get(), name.data(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+               std::string("creating group '") + name.data() + "'"),
+      H5Gclose);
   const hid_t g = group.get();
   im.set_scalar_attribute(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, time_s);
   im.set_string_attribute(g, "time_units", "s");
@@ -370,21 +368,18 @@ void Hdf5Output::write_snapshot(double time_s, const dem::ParticleState& state) 
   const auto dbl = H5T_NATIVE_DOUBLE;
   im.write_array(g, "position", pack_vec3(state.position).data(), n, 3, f64, dbl, "m");
   im.write_array(g, "velocity", pack_vec3(state.velocity).data(), n, 3, f64, dbl, "m/s");
-  im.write_array(g, "angular_velocity", pack_vec3(state.angular_velocity).data(), n, 3, f64,
-                 dbl, "rad/s");
+  im.write_array(g, "angular_velocity", pack_vec3(state.angular_velocity).data(), n, 3, f64, dbl,
+                 "rad/s");
   im.write_array(g, "force", pack_vec3(state.force).data(), n, 3, f64, dbl, "N");
-  im.write_array(g, "orientation", pack_quat_wxyz(state.orientation).data(), n, 4, f64, dbl,
-                 "1");
+  im.write_array(g, "orientation", pack_quat_wxyz(state.orientation).data(), n, 4, f64, dbl, "1");
   {
-    Handle dset(im.check(H5Dopen2(g, "orientation", H5P_DEFAULT), "opening orientation"),
-                H5Dclose);
+    Handle dset(im.check(H5Dopen2(g, "orientation", H5P_DEFAULT), "opening orientation"), H5Dclose);
     im.set_string_attribute(dset.get(), "component_order", "w,x,y,z");
   }
   im.write_array(g, "radius", state.radius.data(), n, 0, f64, dbl, "m");
   im.write_array(g, "mass", state.mass.data(), n, 0, f64, dbl, "kg");
   im.write_array(g, "id", state.id.data(), n, 0, H5T_STD_U32LE, H5T_NATIVE_UINT32, "1");
-  im.write_array(g, "material", state.material.data(), n, 0, H5T_STD_U16LE,
-                 H5T_NATIVE_UINT16, "1");
+  im.write_array(g, "material", state.material.data(), n, 0, H5T_STD_U16LE, H5T_NATIVE_UINT16, "1");
   group.reset();
   ++im.snapshots;
   im.flush();
@@ -408,6 +403,7 @@ void Hdf5Output::add_series(const std::string& name, const std::string& unit) {
   im.series.push_back(im.create_series_dataset(name, unit));
   im.series_names.push_back(name);
   im.pending.emplace_back();
+  im.flush();  // cheap (setup only) and keeps "every change is flushed" true
 }
 
 void Hdf5Output::append_row(double time_s, std::span<const double> values) {
@@ -439,7 +435,7 @@ void Hdf5Output::write_attribute(const std::string& object_path, const std::stri
   const QuietHdf5Errors quiet;
   im.require_open();
   Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
-                        "opening object '" + object_path + "'"),
+                         "opening object '" + object_path + "'"),
                 H5Oclose);
   im.set_string_attribute(object.get(), name, value);
   object.reset();
@@ -452,7 +448,7 @@ void Hdf5Output::write_attribute(const std::string& object_path, const std::stri
   const QuietHdf5Errors quiet;
   im.require_open();
   Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
-                        "opening object '" + object_path + "'"),
+                         "opening object '" + object_path + "'"),
                 H5Oclose);
   im.set_scalar_attribute(object.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value);
   object.reset();
@@ -465,7 +461,7 @@ void Hdf5Output::write_attribute(const std::string& object_path, const std::stri
   const QuietHdf5Errors quiet;
   im.require_open();
   Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
-                        "opening object '" + object_path + "'"),
+                         "opening object '" + object_path + "'"),
                 H5Oclose);
   im.set_scalar_attribute(object.get(), name, H5T_STD_I64LE, H5T_NATIVE_INT64, value);
   object.reset();

@@ -76,8 +76,7 @@ class Hdf5Output {
   void write_attribute(const std::string& object_path, const std::string& name,
                        std::string_view value);
   void write_attribute(const std::string& object_path, const std::string& name, double value);
-  void write_attribute(const std::string& object_path, const std::string& name,
-                       std::int64_t value);
+  void write_attribute(const std::string& object_path, const std::string& name, std::int64_t value);
 
   /// Writes buffered rows and calls H5Fflush.
   void flush();
@@ -95,7 +94,7 @@ class Hdf5Output {
   [[nodiscard]] std::size_t row_count() const;       ///< rows appended (buffered included)
 
  private:
-  struct Impl;  // pimpl keeps <hdf5.h> out of this header and makes moves trivial
+  struct Impl;         // pimpl keeps <hdf5.h> out of this header and makes moves trivial
   Impl& live() const;  // throws std::logic_error on a moved-from object
   std::unique_ptr<Impl> impl_;
 };

@@ -35,11 +35,20 @@ std::string xml_escape(std::string_view text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -154,10 +163,12 @@ std::filesystem::path VtpSeries::write(double time_s, const dem::ParticleState& 
   AppendedWriter blocks;
   std::string xml;
   xml += "<?xml version=\"1.0\"?>\n";
-  xml += "<!-- furrowsim particles. Binary encoding: appended raw, little-endian, UInt64 "
-         "block headers. -->\n";
-  xml += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-         "header_type=\"UInt64\">\n";
+  xml +=
+      "<!-- furrowsim particles. Binary encoding: appended raw, little-endian, UInt64 "
+      "block headers. -->\n";
+  xml +=
+      "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\">\n";
   xml += "  <PolyData>\n";
   xml += "    <FieldData>\n";
   blocks.add(xml, "      ", "TimeValue", std::vector<double>{time_s}, 1);

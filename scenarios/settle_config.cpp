@@ -21,7 +21,14 @@ std::string list_text(const std::vector<std::string>& items) {
 }
 
 std::string triple_text(const std::array<double, 3>& v) {
-  return "[" + format_number(v[0]) + ", " + format_number(v[1]) + ", " + format_number(v[2]) + "]";
+  // Appended piecewise: GCC 12 -O3 gives a false -Wrestrict on "[" + std::string&&.
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i > 0) s += ", ";
+    s += format_number(v[i]);
+  }
+  s += "]";
+  return s;
 }
 
 constexpr const char* kAxis[3] = {"x", "y", "z"};

@@ -38,8 +38,7 @@ std::vector<double> parse_row(const std::string& line) {
 
 }  // namespace
 
-TEST_CASE("CsvSeries writes a unit-tagged header and round-trips doubles exactly",
-          "[io][csv]") {
+TEST_CASE("CsvSeries writes a unit-tagged header and round-trips doubles exactly", "[io][csv]") {
   TempDir dir;
   const auto path = dir.path() / "out" / "series.csv";
   const std::vector<std::array<double, 3>> rows{

@@ -147,7 +147,7 @@ TEST_CASE("Hdf5Output writes root attributes, config and snapshots that read bac
           "[io][hdf5]") {
   TempDir dir;
   const auto path = (dir.path() / "sub" / "run.h5").string();  // parent created by writer
-  const std::uint64_t seed = 0x8000'0000'0000'0005ULL;          // needs all 64 bits
+  const std::uint64_t seed = 0x8000'0000'0000'0005ULL;         // needs all 64 bits
   const auto s0 = make_state(5);
   const auto s1 = make_state(5, 0.5);
   {
@@ -194,9 +194,9 @@ TEST_CASE("Hdf5Output writes root attributes, config and snapshots that read bac
   check_vec3(r.doubles("/snapshots/000000/position", dims), s0.position);
 
   const std::vector<std::pair<std::string, std::string>> units{
-      {"position", "m"},     {"velocity", "m/s"}, {"angular_velocity", "rad/s"},
-      {"force", "N"},        {"radius", "m"},     {"mass", "kg"},
-      {"id", "1"},           {"material", "1"},   {"orientation", "1"}};
+      {"position", "m"}, {"velocity", "m/s"}, {"angular_velocity", "rad/s"},
+      {"force", "N"},    {"radius", "m"},     {"mass", "kg"},
+      {"id", "1"},       {"material", "1"},   {"orientation", "1"}};
   for (const auto& [name, unit] : units) {
     INFO(name);
     CHECK(r.string_attribute(g + name, "units") == unit);
@@ -277,8 +277,7 @@ TEST_CASE("Hdf5Output time series are extendible 1-D datasets with units", "[io]
   H5Dclose(dset);
 }
 
-TEST_CASE("Hdf5Output data survives a process that dies without closing the file",
-          "[io][hdf5]") {
+TEST_CASE("Hdf5Output data survives a process that dies without closing the file", "[io][hdf5]") {
   TempDir dir;
   const auto path = (dir.path() / "crash.h5").string();
   const auto state = make_state(3);
@@ -291,7 +290,7 @@ TEST_CASE("Hdf5Output data survives a process that dies without closing the file
       const std::array<double, 1> v{0.001 * i};
       out.append_row(0.01 * i, v);
     }
-    out.write_snapshot(1.5, state);  // flushes the 50 buffered rows too
+    out.write_snapshot(1.5, state);    // flushes the 50 buffered rows too
     for (int i = 150; i < 170; ++i) {  // never written: lost with the process
       const std::array<double, 1> v{0.001 * i};
       out.append_row(0.01 * i, v);

@@ -94,9 +94,8 @@ Vtp parse_vtp(const std::string& text) {
     std::memcpy(&bytes, text.data() + data_start + offset, 8);  // UInt64 header, LE host
     const std::size_t begin = data_start + offset + 8;
     REQUIRE(begin + bytes <= text.size());
-    v.blocks[t.attrs.at("Name")] = std::vector<char>(text.begin() + static_cast<long>(begin),
-                                                     text.begin() +
-                                                         static_cast<long>(begin + bytes));
+    v.blocks[t.attrs.at("Name")] = std::vector<char>(
+        text.begin() + static_cast<long>(begin), text.begin() + static_cast<long>(begin + bytes));
     v.arrays[t.attrs.at("Name")] = t;
     data_end = std::max(data_end, begin + static_cast<std::size_t>(bytes));
   }
@@ -149,11 +148,16 @@ TEST_CASE("VtpSeries writes .vtp files whose binary blocks decode to the state",
   CHECK(piece.attrs.at("NumberOfVerts") == "6");
 
   const std::map<std::string, std::pair<std::string, std::string>> expected_types{
-      {"Points", {"Float64", "3"}},      {"radius", {"Float64", "1"}},
-      {"mass", {"Float64", "1"}},        {"velocity", {"Float64", "3"}},
-      {"angular_velocity", {"Float64", "3"}}, {"force", {"Float64", "3"}},
-      {"id", {"UInt32", "1"}},           {"material", {"UInt16", "1"}},
-      {"connectivity", {"Int64", "1"}},  {"offsets", {"Int64", "1"}},
+      {"Points", {"Float64", "3"}},
+      {"radius", {"Float64", "1"}},
+      {"mass", {"Float64", "1"}},
+      {"velocity", {"Float64", "3"}},
+      {"angular_velocity", {"Float64", "3"}},
+      {"force", {"Float64", "3"}},
+      {"id", {"UInt32", "1"}},
+      {"material", {"UInt16", "1"}},
+      {"connectivity", {"Int64", "1"}},
+      {"offsets", {"Int64", "1"}},
       {"TimeValue", {"Float64", "1"}}};
   for (const auto& [name, type] : expected_types) {
     INFO(name);
