@@ -139,19 +139,8 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
     spec.restitution = m.number("restitution", Range::open_closed(0.0, 1.0));
     set.interactions.push_back(spec);
   }
-  // Every pair, including a material with itself, needs contact parameters.
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    for (std::size_t j = i; j < names.size(); ++j) {
-      const std::pair<int, int> key{static_cast<int>(i), static_cast<int>(j)};
-      const bool found = std::any_of(seen.begin(), seen.end(),
-                                     [&](const auto& s) { return s.first == key; });
-      if (!found) {
-        inter.fail("missing pair [" + names[i] + ", " + names[j] + "]",
-                   "each unordered pair of the materials (" + list_text(names) +
-                       ") exactly once");
-      }
-    }
-  }
+  // Pairs that never meet (steel on steel when both are walls) may be left out: each
+  // scenario checks the pairs its particles and walls need (see require_interaction).
   return set;
 }
 
@@ -232,6 +221,15 @@ SettleConfig load_settle_config(const std::string& path, const std::vector<std::
       root.map("particles", {"material", "count", "radius_scale", "size_classes", "insert_min_m",
                              "insert_max_m", "initial_velocity_mps"});
   cfg.particle_material = particles.one_of("material", names);
+  // The pairs this scene brings into contact must be in the material set.
+  for (const std::string& other : {cfg.particle_material, cfg.walls_material}) {
+    if (cfg.material_set.interaction(cfg.particle_material, other) == nullptr) {
+      particles.at("material", "").fail(
+          "the material set has no interaction [" + cfg.particle_material + ", " + other + "]",
+          "a material whose pairs with itself and with the walls' material are listed under "
+          "interactions");
+    }
+  }
   cfg.count = particles.integer("count", 1, 50'000'000);
   cfg.radius_scale = particles.number("radius_scale", Range::open_closed(0.0, 100.0), 1.0);
   const auto classes = particles.list("size_classes", 1);

@@ -31,9 +31,3 @@ interactions:
     static_friction: 0.438
     rolling_friction: 0.069
     restitution: 0.238
-  # PLACEHOLDER, not from the study: steel-steel contact does not occur in these scenarios
-  # (walls and tools do not touch each other), but the schema requires every pair.
-  - pair: [steel_65Mn, steel_65Mn]
-    static_friction: 0.5
-    rolling_friction: 0.01
-    restitution: 0.5

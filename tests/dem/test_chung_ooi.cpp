@@ -94,13 +94,25 @@ WallImpact wall_impact(const Elastic& m, const Elastic& wall, const PairInteract
           ref::integrate_impact(a, std::nullopt, law_of(m, wall, in), dt / kReferenceRefinement)};
 }
 
-/// Ratio ∫max(F_n,0)dt / ∫F_n dt for restitution e: the normal force of the damped law turns
-/// attractive near separation, where the Coulomb cap μ max(F_n, 0) is zero; so in gross
-/// sliding the tangential impulse is μ k J_n, not μ J_n. From the independent dimensionless
-/// solve (it depends on β alone); 1 for e = 1.
-double compressive_impulse_factor(double e) {
+/// The gross-sliding impulses of the documented law. The rigid-body closed forms assume a
+/// compressive normal force and a rigid sphere; the law departs from both by design, and
+/// the two corrections below are computed from the independent dimensionless solve:
+///   k = ∫max(F_n,0)dt / ∫F_n dt: the damped normal force turns attractive near separation,
+///       where the cap μ max(F_n, 0) is zero, so J_t = μ k J_n (k = 1.0335 at e = 0.5,
+///       1.00004 at e = 0.98, 1 at e = 1);
+///   ⟨δ⟩ = ∫δ max(F_n,0)dt / ∫max(F_n,0)dt: the torque arm is R − δ/2 (contact_law.h), so the
+///       angular impulse is μ k J_n (R − ⟨δ⟩/2) (1.4 % less than μ k J_n R for the
+///       polyethylene sphere of test 5, whose overlap reaches 3.5 % of R).
+struct Sliding {
+  double k = 1;             ///< 1
+  double mean_overlap = 0;  ///< m
+};
+
+Sliding sliding_law(double e, double e_star, double r_eff, double m_eff, double vn) {
   const auto d = ref::dimensionless_impact(e);
-  return d.compressive_impulse / d.impulse;
+  // Length unit of the dimensionless impact: L^{5/2} = m* v² / (4/3 E* √R*).
+  const double len = std::pow(0.75 * m_eff * vn * vn / (e_star * std::sqrt(r_eff)), 0.4);
+  return {d.compressive_impulse / d.impulse, len * d.compressive_moment / d.compressive_impulse};
 }
 
 }  // namespace
@@ -195,7 +207,6 @@ TEST_CASE("Chung & Ooi 3: rebound restitution equals the input e", "[dem][chung_
 TEST_CASE("Chung & Ooi 4: oblique impact, constant speed, varying angle", "[dem][chung_ooi]") {
   const double r = 0.0025, v = 3.9, mu = 0.092, e = 0.98;
   const PairInteraction in{mu, 0.0, e};
-  const double k = compressive_impulse_factor(e);  // 1 + 4e-5 at e = 0.98: negligible here
   for (int angle = 5; angle <= 85; angle += 5) {
     const double th = angle * kPi / 180.0;
     const double vt = v * std::sin(th), vn = v * std::cos(th);
@@ -213,12 +224,15 @@ TEST_CASE("Chung & Ooi 4: oblique impact, constant speed, varying angle", "[dem]
     check_near("e_t", et_dem, et_ref, 1.0, 0.01);
     check_near("R ω'", r * d.w, r * q.w, vt, 0.01);
     check_near("v_n'", d.vy, q.vy, vn, 0.01);
-    check_near("rebound angle (deg)", reb_dem, reb_ref, std::max(0.1 / 0.01, double(angle)), 0.01);
-    if (std::tan(th) > 3.5 * mu * (1 + e) * k) {
-      // Gross sliding throughout: rigid-body impulse theory.
-      const double et_cf = 1.0 - mu * k * (1 + e) / std::tan(th);
-      const double w_cf = 2.5 * mu * k * (1 + e) * vn / r;  // |ω'| = 5 μ (1+e) v cos θ/(2R)
-      const double reb_cf = deg(std::atan((std::tan(th) - 3.5 * mu * k * (1 + e)) / e));
+    check_near("rebound angle (deg)", reb_dem, reb_ref, std::max(10.0, double(angle)), 0.01);
+    const Sliding sl = sliding_law(e, effective_youngs(kAlumina, kAlAlloy), r, a.mass, vn);
+    if (std::tan(th) > 3.5 * mu * sl.k * (1 + e)) {
+      // Gross sliding throughout: rigid-body impulse theory (corrections k − 1 = 4e-5 and
+      // ⟨δ⟩/2R = 8e-4 here, below the tolerance, kept for consistency with tests 5–7).
+      const double jt = mu * sl.k * (1 + e) * vn;  // per unit mass
+      const double et_cf = 1.0 - jt / vt;          // = 1 − μ(1+e)/tan θ
+      const double w_cf = 2.5 * jt * (r - 0.5 * sl.mean_overlap) / (r * r);  // 5μ(1+e)v cos θ/(2R)
+      const double reb_cf = deg(std::atan((vt - jt - r * w_cf) / (e * vn)));
       INFO("closed forms: e_t " << et_cf << ", |ω'| " << w_cf << ", rebound " << reb_cf << "°");
       CHECK(rel_diff(et_dem, et_cf) < 0.01);
       CHECK(rel_diff(-d.w, w_cf) < 0.01);  // the spin is clockwise (−z) for motion along +x
@@ -252,10 +266,15 @@ TEST_CASE("Chung & Ooi 5: oblique impact, constant normal speed, varying tangent
       check_near("R ω'", r * d.w, r * q.w, vt, 0.01);
       check_near("v_n'", d.vy, q.vy, vn, 0.01);
       check_near("rebound angle (deg)", reb_dem, reb_ref, std::max(10.0, inc), 0.01);
+      const Sliding sl = sliding_law(e, effective_youngs(m, m), r, a.mass, vn);
       if (tan_in > 3.5 * mu * (1 + e)) {
-        CHECK(rel_diff(d.vx / vt, 1.0 - mu * (1 + e) / tan_in) < 0.01);
-        CHECK(rel_diff(-r * d.w, 2.5 * mu * (1 + e) * vn) < 0.01);
-        CHECK(rel_diff(reb_dem, deg(std::atan(tan_in - 3.5 * mu * (1 + e)))) < 0.01);
+        const double jt = mu * sl.k * (1 + e) * vn;  // per unit mass; k = 1 at e = 1
+        const double rw_cf = 2.5 * jt * (r - 0.5 * sl.mean_overlap) / r;
+        INFO("closed forms: e_t " << 1 - jt / vt << ", R|ω'| " << rw_cf << " (rigid arm: "
+                                  << 2.5 * jt << "), ⟨δ⟩/R " << sl.mean_overlap / r);
+        CHECK(rel_diff(d.vx / vt, 1.0 - jt / vt) < 0.01);
+        CHECK(rel_diff(-r * d.w, rw_cf) < 0.01);
+        CHECK(rel_diff(reb_dem, deg(std::atan((vt - jt - rw_cf) / (e * vn)))) < 0.01);
       }
     }
   }
@@ -267,8 +286,8 @@ TEST_CASE("Chung & Ooi 5: oblique impact, constant normal speed, varying tangent
 TEST_CASE("Chung & Ooi 6: normal impact of a spinning sphere on a plane", "[dem][chung_ooi]") {
   const double r = 0.1, vn = 0.2, mu = 0.4, e = 0.5;
   const PairInteraction in{mu, 0.0, e};
-  const double k = compressive_impulse_factor(e);
   for (const Elastic& m : {kAlAlloy, kNylon}) {
+    const Sliding sl = sliding_law(e, effective_youngs(m, m), r, sphere_mass(r, m.density), vn);
     for (double w0 : {0.175, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 12.0, 16.0, 22.0}) {
       const ref::Body a = sphere_on_wall(r, m, 0, vn, w0);
       const WallImpact w = wall_impact(m, m, in, a, vn);
@@ -282,12 +301,12 @@ TEST_CASE("Chung & Ooi 6: normal impact of a spinning sphere on a plane", "[dem]
       check_near("v_t'", d.vx, q.vx, scale, 0.01);
       check_near("R ω'", r * d.w, r * q.w, scale, 0.01);
       check_near("v_n'", d.vy, q.vy, vn, 0.01);
-      if (r * w0 > 3.5 * mu * k * (1 + e) * vn) {
+      if (r * w0 > 3.5 * mu * sl.k * (1 + e) * vn) {
         // Sliding throughout: J_t = μ k J_n, J_n = m (1+e) v_n, pushing the centre along
         // −x (against the contact point's slip) and slowing the spin.
-        const double jt = mu * k * (1 + e) * vn;  // per unit mass
+        const double jt = mu * sl.k * (1 + e) * vn;  // per unit mass
         CHECK(rel_diff(d.vx, -jt) < 0.01);
-        CHECK(rel_diff(d.w, w0 - 2.5 * jt / r) < 0.01);
+        CHECK(rel_diff(d.w, w0 - 2.5 * jt * (r - 0.5 * sl.mean_overlap) / (r * r)) < 0.01);
       }
     }
   }
@@ -302,9 +321,9 @@ TEST_CASE("Chung & Ooi 6: normal impact of a spinning sphere on a plane", "[dem]
 TEST_CASE("Chung & Ooi 7: two identical spinning spheres, normal impact", "[dem][chung_ooi]") {
   const double r = 0.1, v = 0.2, mu = 0.4, e = 0.5;
   const PairInteraction in{mu, 0.0, e};
-  const double k = compressive_impulse_factor(e);
   for (const Elastic& m : {kAlAlloy, kCopper}) {
     const double mass = sphere_mass(r, m.density);
+    const Sliding sl = sliding_law(e, effective_youngs(m, m), r / 2, mass / 2, 2 * v);
     const double dt = contact_time(m, m, r / 2, mass / 2, 2 * v) / kStepsPerContact;
     for (double w0 : {0.175, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 12.0, 16.0, 22.0}) {
       ref::Body a = ref::solid_sphere(r, m.density, -r, 0);
@@ -326,14 +345,15 @@ TEST_CASE("Chung & Ooi 7: two identical spinning spheres, normal impact", "[dem]
       check_near("B R ω'", r * d.b.w, r * q.b.w, scale, 0.01);
       check_near("A v_n'", d.a.vx, q.a.vx, v, 0.01);
       // Sliding throughout when the slip 2Rω₀ exceeds 3.5 μ k (1+e) × relative normal speed.
-      if (2 * r * w0 > 3.5 * mu * k * (1 + e) * 2 * v) {
+      if (2 * r * w0 > 3.5 * mu * sl.k * (1 + e) * 2 * v) {
         // J_n = m*(1+e) 2v with m* = m/2; per unit mass of one sphere: (1+e) v.
-        const double jt = mu * k * (1 + e) * v;
+        const double jt = mu * sl.k * (1 + e) * v;
+        const double dw = 2.5 * jt * (r - 0.5 * sl.mean_overlap) / (r * r);
         // A's contact point moves along +y relative to B's, so friction pushes A along −y.
         CHECK(rel_diff(d.a.vy, -jt) < 0.01);
         CHECK(rel_diff(d.b.vy, jt) < 0.01);
-        CHECK(rel_diff(d.a.w, w0 - 2.5 * jt / r) < 0.01);
-        CHECK(rel_diff(d.b.w, w0 - 2.5 * jt / r) < 0.01);
+        CHECK(rel_diff(d.a.w, w0 - dw) < 0.01);
+        CHECK(rel_diff(d.b.w, w0 - dw) < 0.01);
       }
       // The gear-mesh case: surfaces co-moving at the contact.
       b.w = -w0;
@@ -348,10 +368,14 @@ TEST_CASE("Chung & Ooi 7: two identical spinning spheres, normal impact", "[dem]
 // ------------------------------------------------------------------------------------------
 // Test 8: a sphere of R 0.1 m striking a resting sphere of R 0.2 m (same material) obliquely:
 // normal approach 0.2 m/s, tangential 0.2 tan θ, θ = 5°–85°.
+// Reference: the ODE only. The rigid-body closed forms do not apply at 1 % here: at the
+// grazing angles where the contact slides throughout, A travels v_t t_c (2–5 mm) sideways
+// during contact, the line of centres turns by v_t t_c/(R_a + R_b) ≈ 0.01 rad and the
+// normal approach speed changes by v_t²t_c/(R_a+R_b) — 2–9 % of v_n. The ODE integrates
+// that geometry (positions, not a fixed normal); an impulse theory cannot.
 TEST_CASE("Chung & Ooi 8: oblique impact of two spheres of different size", "[dem][chung_ooi]") {
   const double ra = 0.1, rb = 0.2, vn = 0.2, mu = 0.4, e = 0.5;
   const PairInteraction in{mu, 0.0, e};
-  const double k = compressive_impulse_factor(e);
   for (const Elastic& m : {kAlAlloy, kNylon}) {
     const double ma = sphere_mass(ra, m.density), mb = sphere_mass(rb, m.density);
     const double m_eff = ma * mb / (ma + mb);
@@ -376,16 +400,6 @@ TEST_CASE("Chung & Ooi 8: oblique impact of two spheres of different size", "[de
       check_near("B v_t'", d.b.vy, q.b.vy, vt, 0.01);
       check_near("A R_a ω'", ra * d.a.w, ra * q.a.w, vt, 0.01);
       check_near("B R_b ω'", rb * d.b.w, rb * q.b.w, vt, 0.01);
-      if (tan_in > 3.5 * mu * k * (1 + e)) {
-        // J_n = m*(1+e) v_n; J_t = μ k J_n against the slip (A's contact point moves +y).
-        const double jn = m_eff * (1 + e) * vn, jt = mu * k * jn;
-        CHECK(rel_diff(d.a.vy, vt - jt / ma) < 0.01);
-        CHECK(rel_diff(d.b.vy, jt / mb) < 0.01);
-        // Normal n = −x̂ (B to A), t = ẑ × n = −ŷ; f_t = +J_t along t (opposing A's slip
-        // along +y); τ = −arm f_t about z for both spheres.
-        CHECK(rel_diff(d.a.w, -ra * jt / (0.4 * ma * ra * ra)) < 0.01);
-        CHECK(rel_diff(d.b.w, -rb * jt / (0.4 * mb * rb * rb)) < 0.01);
-      }
     }
   }
 }

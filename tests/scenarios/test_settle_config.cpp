@@ -187,7 +187,7 @@ TEST_CASE("the resolved YAML loads back to the same configuration", "[config]") 
   CHECK(without_comments(b.resolved_yaml) == without_comments(a.resolved_yaml));
 }
 
-TEST_CASE("--set overrides apply to the settle scenario; unknown keys are rejected", "[config]") {
+TEST_CASE("overrides apply to the settle scenario and unknown override keys are rejected", "[config]") {
   TempDir dir;
   const SettleConfig c = load(dir, kScenario,
                               {"particles.count=5e3", "gravity_mps2=[0, 0, -1.62]",
@@ -236,18 +236,20 @@ TEST_CASE("size-class mass fractions must sum to 1", "[config]") {
   CHECK_THAT(e3.what(), Contains("at least 1"));
 }
 
-TEST_CASE("material sets: every pair exactly once, moduli and ranges checked", "[config]") {
+TEST_CASE("material sets: pairs at most once and those the scene needs, moduli and ranges checked", "[config]") {
   TempDir dir;
   auto error_for_materials = [&](const std::string& mats) {
     return config_error_of([&] { load(dir, kScenario, {}, mats); });
   };
-  SECTION("missing pair") {
-    const auto e = error_for_materials(replace(kMaterials, kMaterials.substr(kMaterials.rfind("  - ")), ""));
-    CHECK(e.key_path() == "interactions");
-    CHECK_THAT(e.file(), EndsWith("mats.yaml"));  // the material file, not the scenario
-    CHECK_THAT(e.what(), Contains("mats.yaml:5:"));
-    CHECK_THAT(e.what(), Contains("missing pair [steel, steel]"));
-    CHECK_THAT(e.what(), Contains("(clay, steel) exactly once"));
+  SECTION("a pair that never meets may be left out") {
+    const auto cfg = load(dir, kScenario, {}, replace(kMaterials, kMaterials.substr(kMaterials.rfind("  - ")), ""));
+    CHECK(cfg.material_set.interactions.size() == 2);
+  }
+  SECTION("a pair the scene needs (particles on the walls) is required") {
+    const auto e = error_for_materials(
+        replace(kMaterials, "  - {pair: [steel, clay], static_friction: 0.4, rolling_friction: 0.05, restitution: 0.3}\n", ""));
+    CHECK(e.key_path() == "particles.material");
+    CHECK_THAT(e.what(), Contains("no interaction [clay, steel]"));
   }
   SECTION("repeated pair, in either order") {
     const auto e = error_for_materials(replace(kMaterials, "[steel, steel]", "[clay, steel]"));

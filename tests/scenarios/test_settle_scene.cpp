@@ -54,7 +54,7 @@ TEST_CASE("an insertion box too small for the particles is refused naming the co
   }
 }
 
-TEST_CASE("the same seed builds the same bed; another seed another one", "[scenario]") {
+TEST_CASE("the same seed builds the same bed, another seed another one", "[scenario]") {
   const auto a = load_settle_config(kScenario, {"particles.count=300"});
   const auto b = load_settle_config(kScenario, {"particles.count=300", "seed=7"});
   const auto sa1 = build_settle_scene(a);
