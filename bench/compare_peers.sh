@@ -10,6 +10,7 @@
 # Environment knobs:
 #   NS="20000 100000"   sizes          THREADS="1 2"   furrowsim OpenMP threads (= peer ranks)
 #   REPS=1              repeats (repeats outermost, so cases interleave; median reported)
+#   PEER_REPS=$REPS     repeats of the fresh peer runs (RUN_PEERS=1)
 #   BUILD=/tmp/build-bench   build dir (built here if furrowsim_bench is missing)
 #   CACHE=/tmp          settle cache directory of furrowsim_bench (settle once per N)
 #   PEERS=/work/shared/peers   peers' folder: RESULTS.md, decks, scripts (read-only is fine)
@@ -26,6 +27,7 @@ ROOT=$(dirname "$HERE")
 NS=${NS:-"20000 100000"}
 THREADS=${THREADS:-"1 2"}
 REPS=${REPS:-1}
+PEER_REPS=${PEER_REPS:-$REPS}
 BUILD=${BUILD:-/tmp/build-bench}
 BIN=${BIN:-$BUILD/bench/furrowsim_bench}
 CACHE=${CACHE:-/tmp}
@@ -57,8 +59,10 @@ if [ "$RUN_PEERS" = 1 ]; then
   # shared/ is read-only and run_peers.sh writes next to itself: run a copy.
   cp -r "$PEERS" "$OUT/peers"
   rm -rf "$OUT/peers/logs"
-  echo "== running the peers fresh in $OUT/peers (NS=\"$NS\" RANKS=\"$THREADS\" REPS=$REPS)"
-  (cd "$OUT/peers" && NS="$NS" RANKS="$THREADS" REPS="$REPS" ./run_peers.sh) | tee "$OUT/peers.log"
+  echo "== running the peers fresh in $OUT/peers (NS=\"$NS\" RANKS=\"$THREADS\" REPS=$PEER_REPS)"
+  echo "   load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+  (cd "$OUT/peers" && NS="$NS" RANKS="$THREADS" REPS="$PEER_REPS" ./run_peers.sh) | tee "$OUT/peers.log"
+  echo "   load average after: $(cut -d' ' -f1-3 /proc/loadavg)" | tee -a "$OUT/peers.log"
   python3 "$OUT/peers/parse_logs.py" "$OUT/peers/logs" >"$PEER_TABLE"
   PEERS_DATA=${PEERS_DATA:-$OUT/peers}
   PEER_SOURCE="fresh run in $OUT/peers ($(date -u +%Y-%m-%dT%H:%MZ))"

@@ -4,13 +4,19 @@
 
 namespace furrow::dem {
 
+namespace {
+inline void half_kick(ParticleState& s, std::size_t i, double h) {
+  s.velocity[i] += (h * s.inv_mass[i]) * s.force[i];
+  s.angular_velocity[i] += (h * s.inv_inertia[i]) * s.torque[i];
+}
+}  // namespace
+
 void kick_drift(ParticleState& s, double dt) {
   const std::size_t n = s.size();
   const double h = 0.5 * dt;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
-    s.velocity[i] += (h * s.inv_mass[i]) * s.force[i];
-    s.angular_velocity[i] += (h * s.inv_inertia[i]) * s.torque[i];
+    half_kick(s, i, h);
     s.position[i] += dt * s.velocity[i];
     // q ← q + dt/2 (0, ω) ⊗ q, renormalised: second-order accurate in ω dt (≪ 1 at any
     // stable step) and free of the sin/cos of the exact exponential map.
@@ -26,10 +32,7 @@ void kick(ParticleState& s, double dt) {
   const std::size_t n = s.size();
   const double h = 0.5 * dt;
 #pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    s.velocity[i] += (h * s.inv_mass[i]) * s.force[i];
-    s.angular_velocity[i] += (h * s.inv_inertia[i]) * s.torque[i];
-  }
+  for (std::size_t i = 0; i < n; ++i) half_kick(s, i, h);
 }
 
 }  // namespace furrow::dem

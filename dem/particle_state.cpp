@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace furrow::dem {
 
@@ -18,6 +21,22 @@ void ParticleState::reserve(std::size_t n) {
   mass.reserve(n);
   material.reserve(n);
   id.reserve(n);
+}
+
+void ParticleState::check_consistent() const {
+  const std::size_t n = size();
+  const std::pair<const char*, std::size_t> sizes[] = {
+      {"velocity", velocity.size()},       {"angular_velocity", angular_velocity.size()},
+      {"force", force.size()},             {"torque", torque.size()},
+      {"radius", radius.size()},           {"inv_mass", inv_mass.size()},
+      {"inv_inertia", inv_inertia.size()}, {"orientation", orientation.size()},
+      {"mass", mass.size()},               {"material", material.size()},
+      {"id", id.size()}};
+  for (const auto& [field, count] : sizes)
+    if (count != n)
+      throw std::invalid_argument("ParticleState." + std::string(field) + " has " +
+                                  std::to_string(count) + " entries but position has " +
+                                  std::to_string(n));
 }
 
 std::size_t ParticleState::add_sphere(const Vec3& x, double r, double density,

@@ -43,6 +43,10 @@ struct ParticleState {
 
   void reserve(std::size_t n);
 
+  /// Throws std::invalid_argument naming the first field whose length differs from
+  /// position's (a state assembled by hand, e.g. by a reader, must pass before use).
+  void check_consistent() const;
+
   /// Appends a solid sphere at rest. radius in m, density in kg/m³.
   /// Returns its index. The stable id is the next unused one.
   std::size_t add_sphere(const Vec3& x, double radius, double density, std::uint16_t material);

@@ -98,27 +98,6 @@ std::vector<double> pack_quat_wxyz(const std::vector<dem::Quat>& q) {
   return out;
 }
 
-void check_state_sizes(const dem::ParticleState& s) {
-  const std::size_t n = s.size();
-  const std::array<std::pair<const char*, std::size_t>, 8> sizes{{
-      {"velocity", s.velocity.size()},
-      {"angular_velocity", s.angular_velocity.size()},
-      {"force", s.force.size()},
-      {"orientation", s.orientation.size()},
-      {"radius", s.radius.size()},
-      {"mass", s.mass.size()},
-      {"material", s.material.size()},
-      {"id", s.id.size()},
-  }};
-  for (const auto& [field, size] : sizes) {
-    if (size != n) {
-      throw std::invalid_argument("ParticleState." + std::string(field) + " has " +
-                                  std::to_string(size) + " entries but position has " +
-                                  std::to_string(n));
-    }
-  }
-}
-
 }  // namespace
 
 struct Hdf5Output::Impl {
@@ -351,7 +330,7 @@ void Hdf5Output::write_snapshot(double time_s, const dem::ParticleState& state) 
   Impl& im = live();
   const QuietHdf5Errors quiet;
   im.require_open();
-  check_state_sizes(state);
+  state.check_consistent();
 
   std::array<char, 32> name{};
   std::snprintf(name.data(), name.size(), "/snapshots/%06zu", im.snapshots);

@@ -87,26 +87,6 @@ std::vector<double> pack_vec3(const std::vector<dem::Vec3>& v) {
   return out;
 }
 
-void check_sizes(const dem::ParticleState& s) {
-  const std::size_t n = s.size();
-  const std::array<std::pair<const char*, std::size_t>, 7> sizes{{
-      {"velocity", s.velocity.size()},
-      {"angular_velocity", s.angular_velocity.size()},
-      {"force", s.force.size()},
-      {"radius", s.radius.size()},
-      {"mass", s.mass.size()},
-      {"material", s.material.size()},
-      {"id", s.id.size()},
-  }};
-  for (const auto& [field, size] : sizes) {
-    if (size != n) {
-      throw std::invalid_argument("ParticleState." + std::string(field) + " has " +
-                                  std::to_string(size) + " entries but position has " +
-                                  std::to_string(n));
-    }
-  }
-}
-
 // Writes `content` to `path` via a temporary sibling and a rename, so readers see either
 // the old file or the complete new one.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
@@ -145,7 +125,7 @@ VtpSeries::VtpSeries(std::filesystem::path directory, std::string basename)
 std::filesystem::path VtpSeries::pvd_path() const { return directory_ / (basename_ + ".pvd"); }
 
 std::filesystem::path VtpSeries::write(double time_s, const dem::ParticleState& state) {
-  check_sizes(state);
+  state.check_consistent();
   const std::size_t n = state.size();
 
   std::array<char, 32> counter{};

@@ -3,6 +3,7 @@ include(Catch)
 file(GLOB_RECURSE FURROW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(furrowsim_tests ${FURROW_TEST_SOURCES})
 target_link_libraries(furrowsim_tests PRIVATE furrow_scenarios Catch2::Catch2 furrow_warnings)
+target_include_directories(furrowsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(furrowsim_tests PRIVATE FURROW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 # Default suite: everything not tagged [validation]. Slow validation runs: ctest -L validation.
 catch_discover_tests(furrowsim_tests TEST_SPEC "~[validation]" PROPERTIES LABELS unit)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <omp.h>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -77,6 +78,20 @@ inline std::size_t index_of_id(const ParticleState& s, std::uint32_t id) {
   throw std::out_of_range("no particle with id " + std::to_string(id));
 }
 
+/// Sets the OpenMP thread count for a scope. One- and two-particle runs use one thread:
+/// results do not depend on it (test_analytic.cpp checks) and on a loaded 2-core machine
+/// the barriers of a parallel region cost more than the work.
+class ScopedThreads {
+ public:
+  explicit ScopedThreads(int n) : previous_(omp_get_max_threads()) { omp_set_num_threads(n); }
+  ~ScopedThreads() { omp_set_num_threads(previous_); }
+  ScopedThreads(const ScopedThreads&) = delete;
+  ScopedThreads& operator=(const ScopedThreads&) = delete;
+
+ private:
+  int previous_;
+};
+
 /// One planar impact (motion in x–y, spins about z): body a against body b, or against the
 /// wall y = 0 (normal +y) when b is absent. Bodies are given exactly touching at t = 0.
 struct ImpactSetup {
@@ -100,6 +115,7 @@ struct ImpactOutcome {
 };
 
 inline ImpactOutcome run_dem_impact(const ImpactSetup& in) {
+  const ScopedThreads one_thread(1);
   MaterialTable table;
   const std::uint16_t ma = table.add(to_material(in.material_a));
   const std::uint16_t mb = in.material_b.name == in.material_a.name ? ma : table.add(to_material(in.material_b));

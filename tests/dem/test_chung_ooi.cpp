@@ -87,8 +87,8 @@ struct WallImpact {
 };
 
 WallImpact wall_impact(const Elastic& m, const Elastic& wall, const PairInteraction& in,
-                       const ref::Body& a, double vn) {
-  const double dt = contact_time(m, wall, a.radius, a.mass, vn) / kStepsPerContact;
+                       const ref::Body& a, double vn, double steps_per_contact = kStepsPerContact) {
+  const double dt = contact_time(m, wall, a.radius, a.mass, vn) / steps_per_contact;
   ImpactSetup setup{a, std::nullopt, m, wall, in, dt};
   return {run_dem_impact(setup),
           ref::integrate_impact(a, std::nullopt, law_of(m, wall, in), dt / kReferenceRefinement)};
@@ -103,6 +103,11 @@ WallImpact wall_impact(const Elastic& m, const Elastic& wall, const PairInteract
 ///   ⟨δ⟩ = ∫δ max(F_n,0)dt / ∫max(F_n,0)dt: the torque arm is R − δ/2 (contact_law.h), so the
 ///       angular impulse is μ k J_n (R − ⟨δ⟩/2) (1.4 % less than μ k J_n R for the
 ///       polyethylene sphere of test 5, whose overlap reaches 3.5 % of R).
+double compressive_impulse_factor(double e) {
+  const auto d = ref::dimensionless_impact(e);
+  return d.compressive_impulse / d.impulse;
+}
+
 struct Sliding {
   double k = 1;             ///< 1
   double mean_overlap = 0;  ///< m
@@ -170,32 +175,62 @@ TEST_CASE("Chung & Ooi 2: sphere on a plane, normal elastic impact vs Hertz", "[
     CHECK(rel_diff(out.max_overlap, h.max_overlap) < 0.005);
     CHECK(rel_diff(out.max_normal_force, h.max_force) < 0.005);
     CHECK(rel_diff(out.duration, h.duration) < 0.005);
-    CHECK(rel_diff(-out.a.vy, v) < 0.005);
+    CHECK(rel_diff(out.a.vy, v) < 0.005);  // rebounds with the impact speed
   }
 }
 
 // ------------------------------------------------------------------------------------------
 // Test 3: normal impact on a plane at 3.9 m/s for restitutions 0.05 … 1.
-TEST_CASE("Chung & Ooi 3: rebound restitution equals the input e", "[dem][chung_ooi]") {
+// The law rebounds with exactly e (the dimensionless solve shows it to 1e-6); the solver's
+// damping sees the half-step velocity (integrator.h), an error first order in dt: at
+// t_c/200 the rebound is 0.9 % low at e = 0.1 and 1.9 % low at e = 0.05, below 0.5 % only
+// for e ≥ 0.2. So the law is checked at t_c/2000 (error ≤ 0.25 %), the resolution at
+// t_c/200 separately: the error must halve with dt (first order, so the limit is e) and
+// the Richardson extrapolation 2 e(dt/2) − e(dt) must give e within 0.1 %.
+namespace {
+double rebound_restitution(const Elastic& m, double e, double steps_per_contact) {
   const double r = 0.0025, v = 3.9;
+  const ref::Body a = sphere_on_wall(r, m, 0, v, 0);
+  const double dt = contact_time(m, m, r, a.mass, v) / steps_per_contact;
+  return run_dem_impact({a, std::nullopt, m, m, PairInteraction{0.0, 0.0, e}, dt}).a.vy / v;
+}
+std::vector<double> restitution_sweep() {
   std::vector<double> es{0.05};
   for (int k = 1; k <= 10; ++k) es.push_back(0.1 * k);
-  for (double e : es) {
+  return es;
+}
+}  // namespace
+
+TEST_CASE("Chung & Ooi 3: rebound restitution equals the input e", "[dem][chung_ooi]") {
+  for (double e : restitution_sweep()) {
     // Independent: the dimensionless damped Hertz impact rebounds with e.
     const double e_ode = ref::dimensionless_impact(e).restitution;
     INFO("e = " << e << ": dimensionless RK4 gives " << e_ode);
     CHECK(rel_diff(e_ode, e) < 0.005);
     for (const Elastic& m : {kAlumina, kCastIron}) {
-      const PairInteraction in{0.0, 0.0, e};
-      const ref::Body a = sphere_on_wall(r, m, 0, v, 0);
-      const double dt = contact_time(m, m, r, a.mass, v) / kStepsPerContact;
-      const ImpactOutcome out = run_dem_impact({a, std::nullopt, m, m, in, dt});
-      const double e_dem = out.a.vy / v;
-      INFO(m.name << ", e = " << e << ": solver rebounds with " << e_dem);
+      const double e_dem = rebound_restitution(m, e, 2000);
+      INFO(m.name << ", e = " << e << ": solver (dt = t_c/2000) rebounds with " << e_dem);
       if (verbose()) std::printf("C&O3 %-10s e %.2f solver %.6f ode %.6f\n", m.name.c_str(), e, e_dem, e_ode);
       CHECK(rel_diff(e_dem, e) < 0.005);
       CHECK(rel_diff(e_dem, e_ode) < 0.005);
     }
+  }
+}
+
+TEST_CASE("Chung & Ooi 3: restitution at dt = t_c/200 converges at first order", "[dem][chung_ooi]") {
+  for (double e : restitution_sweep()) {
+    const double e1 = rebound_restitution(kAlumina, e, kStepsPerContact);
+    const double e2 = rebound_restitution(kAlumina, e, 2 * kStepsPerContact);
+    INFO("e = " << e << ": t_c/200 gives " << e1 << ", t_c/400 gives " << e2);
+    if (verbose()) std::printf("C&O3 conv e %.2f  t_c/200 %.6f  t_c/400 %.6f\n", e, e1, e2);
+    CHECK(rel_diff(2 * e2 - e1, e) < 0.001);
+    if (e <= 0.3) {  // larger e: the error (< 2e-3) is no longer dominated by the damping lag
+      const double ratio = (e1 - e) / (e2 - e);
+      INFO("error ratio " << ratio);
+      CHECK(ratio > 1.5);
+      CHECK(ratio < 2.5);
+    }
+    if (e >= 0.2) CHECK(rel_diff(e1, e) < 0.005);  // the 0.5 % statement holds at t_c/200
   }
 }
 
@@ -204,6 +239,12 @@ TEST_CASE("Chung & Ooi 3: rebound restitution equals the input e", "[dem][chung_
 // Quantities: tangential restitution e_t = v_t'/v_t (centre), rebound spin ω', and the
 // rebound angle of the contact point, tan θ' = (v_t' + R ω')/v_n' (sign: + when the
 // contact point keeps moving forward).
+// Step: t_c/1000. In the partial-slip regime (≈ 10°) the stick–slip transitions fall
+// between steps and the contact-point rebound velocity converges slowly (about dt^0.7):
+// at t_c/200 it is 1.3 % of v_t off the reference, above the 1 % tolerance; the
+// convergence itself is checked below.
+constexpr double kTest4StepsPerContact = 1000;
+
 TEST_CASE("Chung & Ooi 4: oblique impact, constant speed, varying angle", "[dem][chung_ooi]") {
   const double r = 0.0025, v = 3.9, mu = 0.092, e = 0.98;
   const PairInteraction in{mu, 0.0, e};
@@ -211,7 +252,7 @@ TEST_CASE("Chung & Ooi 4: oblique impact, constant speed, varying angle", "[dem]
     const double th = angle * kPi / 180.0;
     const double vt = v * std::sin(th), vn = v * std::cos(th);
     const ref::Body a = sphere_on_wall(r, kAlumina, vt, vn, 0);
-    const WallImpact w = wall_impact(kAlumina, kAlAlloy, in, a, vn);
+    const WallImpact w = wall_impact(kAlumina, kAlAlloy, in, a, vn, kTest4StepsPerContact);
     const auto& d = w.dem.a;
     const auto& q = w.ref.a;
     const double et_dem = d.vx / vt, et_ref = q.vx / vt;
@@ -228,16 +269,59 @@ TEST_CASE("Chung & Ooi 4: oblique impact, constant speed, varying angle", "[dem]
     const Sliding sl = sliding_law(e, effective_youngs(kAlumina, kAlAlloy), r, a.mass, vn);
     if (std::tan(th) > 3.5 * mu * sl.k * (1 + e)) {
       // Gross sliding throughout: rigid-body impulse theory (corrections k − 1 = 4e-5 and
-      // ⟨δ⟩/2R = 8e-4 here, below the tolerance, kept for consistency with tests 5–7).
+      // ⟨δ⟩/2R ≤ 2.3e-3 here, below the tolerance, kept for consistency with tests 5–7).
       const double jt = mu * sl.k * (1 + e) * vn;  // per unit mass
       const double et_cf = 1.0 - jt / vt;          // = 1 − μ(1+e)/tan θ
       const double w_cf = 2.5 * jt * (r - 0.5 * sl.mean_overlap) / (r * r);  // 5μ(1+e)v cos θ/(2R)
       const double reb_cf = deg(std::atan((vt - jt - r * w_cf) / (e * vn)));
       INFO("closed forms: e_t " << et_cf << ", |ω'| " << w_cf << ", rebound " << reb_cf << "°");
+      if (verbose()) std::printf("C&O4 %2d° k-1 %.2e <delta>/2R %.2e\n", angle, sl.k - 1, 0.5 * sl.mean_overlap / r);
       CHECK(rel_diff(et_dem, et_cf) < 0.01);
       CHECK(rel_diff(-d.w, w_cf) < 0.01);  // the spin is clockwise (−z) for motion along +x
       CHECK(rel_diff(reb_dem, reb_cf) < 0.01);
     }
+  }
+}
+
+// The solver converges to the reference in the partial-slip regime: at 10° the error of the
+// contact-point rebound velocity falls by more than half from t_c/200 to t_c/1600.
+TEST_CASE("Chung & Ooi 4: partial-slip rebound converges to the reference", "[dem][chung_ooi]") {
+  const double r = 0.0025, v = 3.9, mu = 0.092, e = 0.98;
+  const double th = 10 * kPi / 180.0, vt = v * std::sin(th), vn = v * std::cos(th);
+  const ref::Body a = sphere_on_wall(r, kAlumina, vt, vn, 0);
+  const PairInteraction in{mu, 0.0, e};
+  const double tc = contact_time(kAlumina, kAlAlloy, r, a.mass, vn);
+  const auto q = ref::integrate_impact(a, std::nullopt, law_of(kAlumina, kAlAlloy, in), tc / 2e5);
+  const double vcp_ref = q.a.vx + r * q.a.w;
+  auto error = [&](double n) {
+    const auto d = run_dem_impact({a, std::nullopt, kAlumina, kAlAlloy, in, tc / n}).a;
+    return std::abs(d.vx + r * d.w - vcp_ref) / vt;
+  };
+  const double e200 = error(200), e1600 = error(1600);
+  INFO("contact-point rebound error / v_t: " << e200 << " at t_c/200, " << e1600 << " at t_c/1600");
+  if (verbose()) std::printf("C&O4 conv %.3e %.3e\n", e200, e1600);
+  CHECK(e1600 < 0.5 * e200);
+  CHECK(e1600 < 0.01);
+}
+
+// ------------------------------------------------------------------------------------------
+// The impulse ratio behind the gross-sliding closed forms (tests 4–7): while sliding the
+// tangential force sits at μ max(F_n, 0), so J_t = μ ∫max(F_n,0)dt = μ k(e) J_n with k from
+// the independent dimensionless solve — not μ J_n: the damped normal force turns attractive
+// before separation (k = 1.14 at e = 0.1, 1.034 at e = 0.5). Sphere on a plane at
+// tan θ = 10 (sliding throughout), Al alloy, 0.2 m/s normal speed, μ = 0.3; 0.5 %.
+TEST_CASE("Gross sliding: tangential impulse is μ ∫max(F_n,0)dt", "[dem][chung_ooi]") {
+  const double r = 0.1, vn = 0.2, vt = 2.0, mu = 0.3;
+  for (double e : {0.1, 0.3, 0.5, 0.9, 1.0}) {
+    const PairInteraction in{mu, 0.0, e};
+    const ref::Body a = sphere_on_wall(r, kAlAlloy, vt, vn, 0);
+    const ImpactOutcome d = run_dem_impact(
+        {a, std::nullopt, kAlAlloy, kAlAlloy, in, contact_time(kAlAlloy, kAlAlloy, r, a.mass, vn) / kStepsPerContact});
+    const double jn = d.a.vy + vn, jt = vt - d.a.vx;  // per unit mass
+    const double k = compressive_impulse_factor(e);
+    INFO("e = " << e << ": J_t/(μ J_n) = " << jt / (mu * jn) << ", k(e) = " << k);
+    if (verbose()) std::printf("impulse ratio e %.1f  Jt/(mu Jn) %.6f  k %.6f\n", e, jt / (mu * jn), k);
+    CHECK(rel_diff(jt / (mu * jn), k) < 0.005);
   }
 }
 

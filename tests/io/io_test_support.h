@@ -17,29 +17,12 @@
 #include <system_error>
 
 #include "dem/particle_state.h"
+#include "support/temp_dir.h"
 
 namespace furrow::io::test {
 
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("furrow_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+using furrow::test::TempDir;
 
- private:
-  std::filesystem::path path_;
-};
 
 // Filled field by field (not via add_sphere) so the io tests do not depend on the core's
 // particle_state.cpp. `salt` shifts every value so two snapshots differ.

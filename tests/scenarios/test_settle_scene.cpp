@@ -4,7 +4,7 @@
 #include <hdf5.h>
 
 #include "furrow_version.h"
-#include "config_test_util.h"
+#include "scenarios/config_test_util.h"
 #include "scenarios/settle_config.h"
 #include "scenarios/settle_scene.h"
 
