@@ -181,6 +181,14 @@ long max_rss_kb() {
   return ru.ru_maxrss;  // KiB on Linux
 }
 
+// User + system CPU seconds of the whole process so far (all threads).
+double cpu_seconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
 long current_rss_kb() {
   std::ifstream f("/proc/self/statm");
   long size = 0, resident = 0;
@@ -400,9 +408,13 @@ int main(int argc, char** argv) {
     solver.check_health();
     const std::uint64_t builds0 = solver.neighbor_builds();
 
+    const double cpu0 = cpu_seconds();
     t0 = Clock::now();
     for (std::uint64_t k = 0; k < o.steps; ++k) solver.step();
     const double wall = seconds_since(t0);
+    // CPU time over wall × threads: well below 1 means the threads were not running all the
+    // time (other jobs on the machine); OpenMP spin-waiting still counts as running.
+    const double cpu_use = (cpu_seconds() - cpu0) / (wall * o.threads);
 
     solver.check_health();
     const std::uint64_t builds = solver.neighbor_builds() - builds0;
@@ -419,10 +431,10 @@ int main(int argc, char** argv) {
     std::printf(
         "furrowsim N=%zu threads=%d steps=%llu wall=%.3f s  %.4g particle-steps/s  builds=%llu  "
         "contacts/particle=%.3f  pairs/particle=%.3f  memory=%.0f B/particle  max_rss=%ld KiB "
-        "(%.0f B/particle)  load=[%s]->[%s]\n",
+        "(%.0f B/particle)  cpu_use=%.2f  load=[%s]->[%s]\n",
         n, o.threads, static_cast<unsigned long long>(o.steps), wall, pss,
         static_cast<unsigned long long>(builds), contacts, pairs, mem, rss,
-        1024.0 * static_cast<double>(rss) / nd, load_start.c_str(), load_end.c_str());
+        1024.0 * static_cast<double>(rss) / nd, cpu_use, load_start.c_str(), load_end.c_str());
     std::printf(
         "{\"bench\":\"settle\",\"code\":\"furrowsim\",\"version\":\"%s\",\"n\":%zu,\"threads\":%d,"
         "\"timed_steps\":%llu,\"relax_steps\":%llu,\"wall_s\":%.6f,\"particle_steps_per_s\":%.6g,"
@@ -431,12 +443,12 @@ int main(int argc, char** argv) {
         "\"max_rss_kib\":%ld,\"rss_now_kib\":%ld,\"max_rss_bytes_per_particle\":%.1f,"
         "\"relax_wall_s\":%.4f,\"settle_wall_s\":%.3f,\"settle_steps\":%llu,"
         "\"ke_per_particle_j\":%.4g,\"max_relative_overlap\":%.4g,\"rolling\":\"%s\","
-        "\"bed\":\"%s\",\"loadavg_start\":\"%s\",\"loadavg_end\":\"%s\"}\n",
+        "\"bed\":\"%s\",\"cpu_use\":%.3f,\"loadavg_start\":\"%s\",\"loadavg_end\":\"%s\"}\n",
         furrow::kGitVersion, n, o.threads, static_cast<unsigned long long>(o.steps),
         static_cast<unsigned long long>(relax), wall, pss, static_cast<unsigned long long>(builds),
         contacts, pairs, mem, rss, rss_now, 1024.0 * static_cast<double>(rss) / nd, relax_wall,
         settle_wall, static_cast<unsigned long long>(settle_nsteps), ke,
-        solver.max_relative_overlap(), rolling_name(o.rolling), source.c_str(), load_start.c_str(),
+        solver.max_relative_overlap(), rolling_name(o.rolling), source.c_str(), cpu_use, load_start.c_str(),
         load_end.c_str());
     std::fflush(stdout);
 

@@ -18,6 +18,8 @@
 #                       RUN_PEERS=1 or PEERS_DATA=DIR); default peers with RUN_PEERS=1, else own
 #   PEERS_DATA=DIR      folder with the peers' settled_N.data (default: the fresh run's copy)
 #   OUT=DIR             where logs and JSON lines go (default: a new /tmp/furrow-compare.*)
+#   WAIT_QUIET=0        before each furrowsim run, wait up to this many seconds until the
+#                       other processes use < 10 % of the CPUs (measured over 2 s)
 #   STEPS, RELAX        override the timed / untimed steps (default: the peers' 2000 and
 #                       500 at 20k, 200 at 100k)
 set -euo pipefail
@@ -92,13 +94,33 @@ if [ "$BED" = own ]; then
   done
 fi
 
+# Percent of all CPUs busy over 2 s (from /proc/stat), i.e. what other jobs use right now.
+cpu_busy() {
+  local a b
+  read -r -a a < <(grep '^cpu ' /proc/stat)
+  sleep 2
+  read -r -a b < <(grep '^cpu ' /proc/stat)
+  local idle=$(( (b[4] + b[5]) - (a[4] + a[5]) )) total=0 i
+  for i in 1 2 3 4 5 6 7 8; do total=$(( total + b[i] - a[i] )); done
+  echo $(( total > 0 ? 100 * (total - idle) / total : 0 ))
+}
+wait_quiet() {
+  local waited=0 busy
+  busy=$(cpu_busy)
+  while [ "$busy" -ge 10 ] && [ "$waited" -lt "${WAIT_QUIET:-0}" ]; do
+    sleep 8; waited=$((waited + 10)); busy=$(cpu_busy)
+  done
+  echo "$busy"
+}
+
 JSONL="$OUT/furrowsim.jsonl"
 : >"$JSONL"
 for rep in $(seq 1 "$REPS"); do
   for n in $NS; do
     for t in $THREADS; do
       tag=furrowsim_${n}_t${t}_r${rep}
-      echo "== $tag"
+      busy=$(wait_quiet)
+      echo "== $tag (CPUs busy with other jobs just before: ${busy} %)"
       # shellcheck disable=SC2046
       "$BIN" --n "$n" --threads "$t" $(bed_args "$n") "${extra[@]}" >"$OUT/$tag.log" 2>"$OUT/$tag.err"
       grep '^furrowsim ' "$OUT/$tag.log" | sed 's/^/   /'
@@ -143,8 +165,8 @@ print("ratio = furrowsim particle-steps/s ÷ peer particle-steps/s at the same N
 print()
 print("| N | threads (peer ranks) | furrowsim p-steps/s, median [min-max] (runs) | LAMMPS | ratio | "
       "LIGGGHTS | ratio | contacts/particle fs / LAMMPS / LIGGGHTS | pairs/particle fs / LAMMPS neighs/atom "
-      "| builds fs / LAMMPS | memory B/particle (solver) | max RSS MiB |")
-print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+      "| builds fs / LAMMPS | memory B/particle (solver) | max RSS MiB | cpu_use (median run) |")
+print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for (n, t) in sorted(runs):
     rs = runs[(n, t)]
     v = [r["particle_steps_per_s"] for r in rs]
@@ -159,7 +181,8 @@ for (n, t) in sorted(runs):
           f"{r0['mean_contacts_per_particle']:.2f} / {la['contacts'] if la else '-'} / "
           f"{li['contacts'] if li else '-'} | {r0['neighbor_pairs_per_particle']:.2f} / "
           f"{la['neigh'] if la else '-'} | {r0['neighbor_builds']} / {la['builds'] if la else '-'} | "
-          f"{r0['memory_bytes_per_particle']:.0f} | {r0['max_rss_kib'] / 1024:.0f} |")
+          f"{r0['memory_bytes_per_particle']:.0f} | {r0['max_rss_kib'] / 1024:.0f} | "
+          f"{r0.get('cpu_use', float('nan')):.2f} |")
 print()
 print("load average at the runs' start/end:",
       "; ".join(f"{r['n']}/t{r['threads']}: {r['loadavg_start']} -> {r['loadavg_end']}"

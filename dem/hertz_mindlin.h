@@ -14,9 +14,11 @@
 //   S_t = 8 G* √(R* δ);  δ_t += v_t dt (after turning the stored δ_t into the current
 //   tangent plane);  F_t = −S_t δ_t + 2 √(5/6) β √(S_t m*) v_t;  |F_t| ≤ μ_s F_n.
 // Choices EDEM leaves open (contact-models.md): the Coulomb cap applies to the total
-// tangential force, spring plus damping, with F_n the total normal force clamped at 0 —
-// so that during gross sliding the tangential impulse is exactly μ times the normal one,
-// the rigid-body limit Chung & Ooi tests 4–8 check. On sliding, the spring is reset to
+// tangential force, spring plus damping, with F_n the total normal force clamped at 0.
+// In gross sliding the tangential impulse is then μ·∫max(F_n,0)dt — exactly μ times the
+// normal impulse for e = 1, and k = ∫max(F_n,0)dt/∫F_n dt times that (k = 1.034 at e = 0.5,
+// 1.14 at e = 0.1) when the damped force turns attractive before separation; the
+// rigid-body closed forms of Chung & Ooi hold with that factor (tests/dem). On sliding, the spring is reset to
 // δ_t = −F_t/S_t (the force stays on the cone, the damping is dropped) — the usual choice
 // (LIGGGHTS, LAMMPS).
 // Sources: EDEM Creator help "Hertz-Mindlin (no slip)"; Mindlin & Deresiewicz (1953);

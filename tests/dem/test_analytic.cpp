@@ -16,6 +16,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dem/domain.h"
@@ -159,6 +160,52 @@ TEST_CASE("Incline: rolls without slip below tan θ = 3.5 μ, slides above", "[d
   }
 }
 
+// The same sliding law on walls of other orientations (a vertical wall, normal +x, and an
+// oblique one): the wall frame enters only through its normal, so a sphere pressed onto
+// the wall by g cos θ and pulled along it by g sin θ must slide with a = g (sin θ − μ cos θ)
+// against the pull's direction of friction, whatever the orientation. θ = 70°, μ = 0.5.
+TEST_CASE("Sliding on walls of any orientation", "[dem][analytic]") {
+  const ScopedThreads one_thread(1);
+  const double mu = 0.5, th = 70 * kPi / 180.0, r = 0.01;
+  const Vec3 oblique = Vec3(1, -2, 2).normalized();
+  for (const auto& [n, along] : {std::pair{Vec3(1, 0, 0), Vec3(0, 0, -1)},
+                                 std::pair{oblique, oblique.cross(Vec3(0, 1, 0)).normalized()}}) {
+    MaterialTable table;
+    const auto mat = table.add(to_material(kSoil));
+    table.set_interaction(mat, mat, {mu, 0.0, 0.5});
+    table.finalize(0.0);
+    const double mass = sphere_mass(r, kSoil.density);
+    const double overlap = static_overlap(kSoil, r, mass * kG * std::cos(th));
+    ParticleState s;
+    s.add_sphere(Vec3::Constant(0.1) + (r - overlap) * n, r, kSoil.density, mat);
+    SolverSettings set;
+    set.domain.lo = Vec3::Constant(-1);
+    set.domain.hi = Vec3::Constant(1);
+    Plane wall;
+    wall.point = Vec3::Constant(0.1);
+    wall.normal = n;
+    set.walls.push_back(wall);
+    set.gravity = kG * (std::sin(th) * along - std::cos(th) * n);
+    set.dt = kDefaultRayleighFraction * rayleigh_time_step(r, to_material(kSoil));
+    set.skin = 0.1 * r;
+    set.rolling = RollingModel::kNone;
+    Solver solver(set, table, s);
+    std::vector<double> t, v;
+    while (solver.time() < 0.2) {
+      solver.step();
+      if (solver.time() < 0.05) continue;
+      t.push_back(solver.time());
+      v.push_back(solver.state().velocity[0].dot(along));
+    }
+    const double a = fitted_slope(t, v);
+    INFO("wall normal " << n.transpose() << ": a = " << a);
+    CHECK(rel_diff(a, kG * (std::sin(th) - mu * std::cos(th))) < 0.01);
+    // Friction on the sphere points against its sliding: the wall is pushed along +along.
+    CHECK(solver.wall_force(0).dot(along) > 0);
+    CHECK(std::abs(solver.state().velocity[0].dot(n)) < 1e-6);  // stays on the wall
+  }
+}
+
 // ------------------------------------------------------------------------------------------
 // Rolling resistance stops a rolling sphere (v₀ = 0.5 m/s along x, ω₀ = v₀/arm about y, no
 // slip) on a flat floor, μ_r = 0.1.
@@ -276,10 +323,16 @@ TEST_CASE("EPSD rolling friction stops a rolling sphere; torque bounded by μ_r 
 
 // ------------------------------------------------------------------------------------------
 // A settled bed: spheres (R 4 and 6 mm) dropped into an 8 × 8 cm box settle under gravity.
-// Checked once the kinetic energy is below 1e-7 M g R̄ (Σ m a is then negligible): the sum
-// of all wall forces equals the weight within 1 %, horizontally it is ≈ 0. With
-// frictionless side walls, which can only push horizontally, the floor alone carries the
-// weight (1 %) and the side walls' vertical force is exactly zero.
+// Checked once the translational kinetic energy is below 1e-9 M g R̄ (Σ m a is then
+// negligible): the sum of all wall forces equals the weight within 1 %, horizontally it
+// is ≈ 0. With frictionless side walls, which can only push horizontally, the floor alone
+// carries the weight (1 %) and the side walls' vertical force is exactly zero.
+// Rolling model EPSD (type C): no ω dither, so a bed comes fully to rest. Only the
+// translational energy is used: EPSD, like Hertz–Mindlin, has no twisting resistance, so a
+// sphere with a single frictional contact (alone on the floor, or held by frictionless
+// walls) keeps spinning about that contact's normal for ever — ~1e-5 M g R̄ of rotational
+// energy that exerts no force. (The standard model opposes any spin but dithers, leaving a
+// kinetic-energy floor of ~5e-8 M g R̄ in the 300-sphere bed.)
 namespace {
 struct BedForces {
   double weight = 0;         ///< N
@@ -303,7 +356,7 @@ BedForces settle_bed(std::size_t count, double side_friction, double box, double
   table.set_interaction(soil, soil, {0.5, 0.05, 0.3});
   table.set_interaction(soil, floor, {0.5, 0.05, 0.3});
   table.set_interaction(soil, side, {side_friction, 0.0, 0.3});
-  table.finalize(0.0);
+  table.finalize(0.3);
 
   SolverSettings set;
   set.domain.lo = Vec3(0, 0, 0);
@@ -327,14 +380,20 @@ BedForces settle_bed(std::size_t count, double side_friction, double box, double
   }
   set.dt = kDefaultRayleighFraction * rayleigh_time_step(0.004, to_material(kSoil));
   set.skin = 0.001;
-  set.rolling = RollingModel::kStandard;
+  set.rolling = RollingModel::kEpsd;
   Solver solver(set, table, s);
 
-  const double ke_tiny = 1e-7 * out.weight * rbar;
+  const double ke_tiny = 1e-9 * out.weight * rbar;
+  auto translational_energy = [&solver]() {
+    const ParticleState& p = solver.state();
+    double e = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) e += 0.5 * p.mass[i] * p.velocity[i].squaredNorm();
+    return e;
+  };
   const auto chunk = static_cast<long>(0.02 / set.dt);
-  while (solver.time() < 4.0 && !out.settled) {
+  while (solver.time() < 3.0 && !out.settled) {
     for (long k = 0; k < chunk; ++k) solver.step();
-    out.settled = solver.kinetic_energy() < ke_tiny;
+    out.settled = translational_energy() < ke_tiny;
   }
   solver.check_health();
   for (std::size_t w = 0; w < solver.settings().walls.size(); ++w) {
@@ -354,25 +413,39 @@ BedForces settle_bed(std::size_t count, double side_friction, double box, double
 
 TEST_CASE("A settled bed: the floor carries the weight", "[dem][analytic][bed]") {
   const ScopedThreads one_thread(1);
-  const BedForces b = settle_bed(300, 0.0, 0.08, 0.15);
-  INFO("settled at t = " << b.time << " s; weight " << b.weight << " N, floor " << b.floor
-                         << " N, all walls " << b.total.transpose() << " N");
-  if (verbose())
-    std::printf("bed: t %.3f weight %.6f floor %.6f total z %.6f side vertical %.3e horiz %.3e\n", b.time,
-                b.weight, b.floor, -b.total.z(), b.side_vertical, b.total.head<2>().norm());
-  REQUIRE(b.settled);
-  CHECK(rel_diff(b.floor, b.weight) < 0.01);
-  CHECK(rel_diff(-b.total.z(), b.weight) < 0.01);
-  CHECK(b.side_vertical == 0.0);  // frictionless planes push along their normals only
-  CHECK(b.total.head<2>().norm() < 0.01 * b.weight);
+  SECTION("frictionless side walls: the floor alone carries it") {
+    const BedForces b = settle_bed(300, 0.0, 0.08, 0.15);
+    INFO("settled at t = " << b.time << " s; weight " << b.weight << " N, floor " << b.floor
+                           << " N, all walls " << b.total.transpose() << " N");
+    if (verbose())
+      std::printf("bed: t %.3f weight %.6f floor %.6f total z %.6f side vertical %.3e horiz %.3e\n", b.time,
+                  b.weight, b.floor, -b.total.z(), b.side_vertical, b.total.head<2>().norm());
+    REQUIRE(b.settled);
+    CHECK(rel_diff(b.floor, b.weight) < 0.01);
+    CHECK(rel_diff(-b.total.z(), b.weight) < 0.01);
+    CHECK(b.side_vertical == 0.0);  // frictionless planes push along their normals only
+    CHECK(b.total.head<2>().norm() < 0.01 * b.weight);
+  }
+  SECTION("frictional side walls (μ 0.5): floor and walls together carry it") {
+    const BedForces b = settle_bed(300, 0.5, 0.08, 0.15);
+    INFO("settled at t = " << b.time << " s; weight " << b.weight << " N, floor " << b.floor
+                           << " N, side walls (up) " << b.side_support << " N");
+    if (verbose())
+      std::printf("bed (frictional walls): t %.3f weight %.6f floor %.6f side support %.6f total z %.6f\n",
+                  b.time, b.weight, b.floor, b.side_support, -b.total.z());
+    REQUIRE(b.settled);
+    CHECK(rel_diff(-b.total.z(), b.weight) < 0.01);
+    CHECK(rel_diff(b.floor + b.side_support, b.weight) < 0.01);
+    CHECK(b.total.head<2>().norm() < 0.01 * b.weight);
+  }
 }
 
-// A deeper bed (2000 spheres, about 12 layers) with frictional side walls (μ 0.5): the
-// walls now carry part of the weight by friction (Janssen), but all wall forces together
-// still balance it within 1 %.
+// A deep bed (1500 spheres, about 9 layers) with frictional side walls (μ 0.5): the walls
+// may carry part of the weight by friction (how much, and even its sign, depends on the
+// last relative motion), but all wall forces together balance it within 1 %.
 TEST_CASE("A deep bed with frictional walls: all walls together carry the weight",
           "[dem][analytic][bed][validation]") {
-  const BedForces b = settle_bed(2000, 0.5, 0.08, 0.6);
+  const BedForces b = settle_bed(1500, 0.5, 0.08, 0.45);
   INFO("settled at t = " << b.time << " s; weight " << b.weight << " N, floor " << b.floor
                          << " N, side walls (up) " << b.side_support << " N, all walls "
                          << b.total.transpose() << " N");

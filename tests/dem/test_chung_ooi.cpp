@@ -3,10 +3,12 @@
 //
 // Every impact runs through the real Solver (one or two spheres, gravity off, rolling
 // resistance off, dt = t_c/200 with t_c the elastic Hertz duration at the normal approach
-// speed). The references are
+// speed; finer only where a test says why: the restitution sweep of test 3 and test 4).
+// The references are
 //   * the analytic elastic Hertz impact (tests 1, 2),
 //   * an independent RK4 solve of the documented law (tests/dem/reference/), 100× finer,
-//   * the rigid-body gross-sliding closed forms (tests 4–8).
+//   * the rigid-body gross-sliding closed forms (tests 4–7), with the two corrections the
+//     documented law implies (see Sliding below).
 // All motion is planar (x–y) with spins about z; a wall is the plane y = 0, normal +y, of
 // the same material as the sphere unless the paper says otherwise.
 //
@@ -103,11 +105,6 @@ WallImpact wall_impact(const Elastic& m, const Elastic& wall, const PairInteract
 ///   ⟨δ⟩ = ∫δ max(F_n,0)dt / ∫max(F_n,0)dt: the torque arm is R − δ/2 (contact_law.h), so the
 ///       angular impulse is μ k J_n (R − ⟨δ⟩/2) (1.4 % less than μ k J_n R for the
 ///       polyethylene sphere of test 5, whose overlap reaches 3.5 % of R).
-double compressive_impulse_factor(double e) {
-  const auto d = ref::dimensionless_impact(e);
-  return d.compressive_impulse / d.impulse;
-}
-
 struct Sliding {
   double k = 1;             ///< 1
   double mean_overlap = 0;  ///< m
@@ -118,6 +115,11 @@ Sliding sliding_law(double e, double e_star, double r_eff, double m_eff, double 
   // Length unit of the dimensionless impact: L^{5/2} = m* v² / (4/3 E* √R*).
   const double len = std::pow(0.75 * m_eff * vn * vn / (e_star * std::sqrt(r_eff)), 0.4);
   return {d.compressive_impulse / d.impulse, len * d.compressive_moment / d.compressive_impulse};
+}
+
+double compressive_impulse_factor(double e) {
+  const auto d = ref::dimensionless_impact(e);
+  return d.compressive_impulse / d.impulse;
 }
 
 }  // namespace
