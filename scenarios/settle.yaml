@@ -6,7 +6,7 @@ seed: 12345
 materials: ../models/materials/clay_study.yaml   # relative to this file
 
 time:
-  duration_s: 0.6
+  duration_s: 0.35             # the bed is at rest by 0.3 s (kinetic energy < 1e-4 J)
   dt_s: auto                 # rayleigh_fraction of the Rayleigh step
   rayleigh_fraction: 0.2
 

@@ -78,7 +78,7 @@ TEST_CASE("the shipped settle scenario and clay material set load", "[config]") 
   CHECK(c.source_path == path);
   CHECK_THAT(c.materials_path, EndsWith("models/materials/clay_study.yaml"));
   CHECK(c.seed == 12345);
-  CHECK(c.duration == Approx(0.6));
+  CHECK(c.duration == Approx(0.35));
   CHECK_FALSE(c.dt.has_value());
   CHECK(c.rayleigh_fraction == Approx(0.2));
   CHECK(c.gravity == std::array<double, 3>{0, 0, -9.81});
