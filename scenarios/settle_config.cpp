@@ -14,12 +14,6 @@ namespace fs = std::filesystem;
 constexpr double kMassFractionTolerance = 1e-6;
 constexpr const char* kModulusChoice = "exactly one of shear_modulus_pa / youngs_modulus_pa";
 
-std::string list_text(const std::vector<std::string>& items) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
-  return out;
-}
-
 std::string triple_text(const std::array<double, 3>& v) {
   // Appended piecewise: GCC 12 -O3 gives a false -Wrestrict on "[" + std::string&&.
   std::string s = "[";
