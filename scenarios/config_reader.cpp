@@ -172,7 +172,7 @@ void check_duplicates(const YAML::Node& node, const std::string& file,
   if (node.IsMap()) {
     std::vector<std::pair<std::string, int>> seen;  // (key text, 1-based line)
     for (auto it = node.begin(); it != node.end(); ++it) {
-      const YAML::Node& key = it->first;
+      const YAML::Node key = it->first;  // a copy: it-> yields a temporary proxy
       if (!key.IsScalar()) {
         path.push_back({"<key>", 0, false});
         throw make_error(file, key.Mark(), format_path(path), nullptr,
@@ -186,7 +186,7 @@ void check_duplicates(const YAML::Node& node, const std::string& file,
       if (prev != seen.end()) {
         throw make_error(file, key.Mark(), format_path(path), nullptr,
                          "duplicate key: got '" + k + "' again (value " +
-                             describe_value(it->second) + "), first defined at line " +
+                             describe_value(YAML::Node(it->second)) + "), first defined at line " +
                              std::to_string(prev->second) + "; expected each key at most once per map");
       }
       seen.emplace_back(k, key.Mark().line + 1);
@@ -704,7 +704,7 @@ void ConfigMap::check_keys() const {
   // Duplicates were rejected at load, but documents built in code or by --set get here too.
   std::vector<std::string> seen;
   for (auto it = n.begin(); it != n.end(); ++it) {
-    const YAML::Node& key = it->first;
+    const YAML::Node key = it->first;  // a copy: it-> yields a temporary proxy
     const std::string key_text = key.IsScalar() ? key.Scalar() : std::string("<complex key>");
     std::vector<PathSegment> p = self_.path_;
     p.push_back({key_text, 0, false});
@@ -726,7 +726,7 @@ void ConfigMap::check_keys() const {
           self_.path().empty() ? std::string("at the top level") : "in '" + self_.path() + "'";
       throw self_.reader_->error(
           key_path, key.Mark(),
-          "unknown key: got '" + key_text + "' (value " + describe_value(it->second) +
+          "unknown key: got '" + key_text + "' (value " + describe_value(YAML::Node(it->second)) +
               "); expected one of the keys allowed " + where + ": " + join(allowed_, ", ") +
               suggestion(key_text, allowed_));
     }
@@ -750,7 +750,7 @@ std::optional<ConfigValue> ConfigMap::find(std::string_view key) const {
   if (!n.IsDefined() || !n.IsMap()) return std::nullopt;
   for (auto it = n.begin(); it != n.end(); ++it) {
     if (!it->first.IsScalar() || it->first.Scalar() != key) continue;
-    const YAML::Node& v = it->second;
+    const YAML::Node v = it->second;  // a copy: it-> yields a temporary proxy
     // Empty values have no useful mark of their own (yaml-cpp puts it on the next line).
     const YAML::Mark m = (v.IsNull() || !mark_valid(v.Mark())) ? it->first.Mark() : v.Mark();
     return self_.child({std::string(key), 0, false}, v, mark_valid(m) ? m : self_.mark_);
@@ -905,7 +905,7 @@ std::vector<std::pair<std::string, ConfigValue>> ConfigMap::entries() const {
   if (!n.IsDefined() || !n.IsMap()) return out;
   for (auto it = n.begin(); it != n.end(); ++it) {
     const std::string k = it->first.Scalar();
-    const YAML::Node& v = it->second;
+    const YAML::Node v = it->second;  // a copy: it-> yields a temporary proxy
     const YAML::Mark m = (v.IsNull() || !mark_valid(v.Mark())) ? it->first.Mark() : v.Mark();
     out.emplace_back(k, self_.child({k, 0, false}, v, mark_valid(m) ? m : self_.mark_));
   }
