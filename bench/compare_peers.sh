@@ -20,6 +20,9 @@
 #   OUT=DIR             where logs and JSON lines go (default: a new /tmp/furrow-compare.*)
 #   WAIT_QUIET=0        before each furrowsim run, wait up to this many seconds until the
 #                       other processes use < 10 % of the CPUs (measured over 2 s)
+#   CLEAN_MIN=0.97      runs whose cpu_use (CPU time / (wall x threads)) is below this were
+#                       starved by other jobs: left out of the median, counted as "excluded"
+#   TABLE_ONLY="F1 F2"  only print the table from these furrowsim JSON-lines files (no runs)
 #   STEPS, RELAX        override the timed / untimed steps (default: the peers' 2000 and
 #                       500 at 20k, 200 at 100k)
 set -euo pipefail
@@ -37,11 +40,13 @@ PEERS=${PEERS:-/work/shared/peers}
 RUN_PEERS=${RUN_PEERS:-0}
 OUT=${OUT:-$(mktemp -d /tmp/furrow-compare.XXXXXX)}
 mkdir -p "$OUT" "$CACHE"
+CLEAN_MIN=${CLEAN_MIN:-0.97}
 if [ -z "${BED:-}" ]; then  # default: the peers' bed when they ran here, else our own
   if [ "$RUN_PEERS" = 1 ]; then BED=peers; else BED=own; fi
 fi
 
-if [ ! -x "$BIN" ]; then
+if [ -n "${TABLE_ONLY:-}" ]; then RUN_PEERS=0; fi
+if [ ! -x "$BIN" ] && [ -z "${TABLE_ONLY:-}" ]; then
   echo "== building furrowsim_bench in $BUILD"
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release >"$OUT/cmake.log"
   cmake --build "$BUILD" -j2 --target furrowsim_bench >>"$OUT/cmake.log"
@@ -115,6 +120,11 @@ wait_quiet() {
 
 JSONL="$OUT/furrowsim.jsonl"
 : >"$JSONL"
+if [ -n "${TABLE_ONLY:-}" ]; then
+  # shellcheck disable=SC2086
+  cat $TABLE_ONLY >"$JSONL"
+  REPS=0
+fi
 for rep in $(seq 1 "$REPS"); do
   for n in $NS; do
     for t in $THREADS; do
@@ -130,16 +140,21 @@ for rep in $(seq 1 "$REPS"); do
 done
 
 # ---- the table --------------------------------------------------------------------------
-python3 - "$JSONL" "$PEER_TABLE" "$PEER_SOURCE" "$BED" <<'EOF'
+python3 - "$JSONL" "$PEER_TABLE" "$PEER_SOURCE" "$BED" "$CLEAN_MIN" <<'EOF'
 import json, statistics, sys
 
-jsonl, peer_table, peer_source, bed = sys.argv[1:5]
-runs = {}
+jsonl, peer_table, peer_source, bed, clean_min = sys.argv[1:6]
+clean_min = float(clean_min)
+runs, excluded = {}, {}
 for line in open(jsonl):
     d = json.loads(line)
     if d.get("bench") != "settle":
         continue
-    runs.setdefault((d["n"], d["threads"]), []).append(d)
+    key = (d["n"], d["threads"])
+    if d.get("cpu_use", 0.0) < clean_min:  # starved by other jobs (or no cpu_use recorded)
+        excluded.setdefault(key, []).append(d)
+        continue
+    runs.setdefault(key, []).append(d)
 
 # Peer rows of RESULTS.md / parse_logs.py: | code | N | R x 1 | steps | runs | loop | proc | p-s/s | neighs | contacts | pair% | builds |
 peers = {}
@@ -163,7 +178,7 @@ print(f"furrowsim bed: {bed};  peers: {peer_source}")
 print("ratio = furrowsim particle-steps/s ÷ peer particle-steps/s at the same N and "
       "threads = MPI ranks (> 1: furrowsim faster)")
 print()
-print("| N | threads (peer ranks) | furrowsim p-steps/s, median [min-max] (runs) | LAMMPS | ratio | "
+print("| N | threads (peer ranks) | furrowsim p-steps/s, median [min-max] (runs, excluded) | LAMMPS | ratio | "
       "LIGGGHTS | ratio | contacts/particle fs / LAMMPS / LIGGGHTS | pairs/particle fs / LAMMPS neighs/atom "
       "| builds fs / LAMMPS | memory B/particle (solver) | max RSS MiB | cpu_use (median run) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -176,14 +191,21 @@ for (n, t) in sorted(runs):
     ra = f"{med / la['pss']:.2f}" if la else "-"
     ri = f"{med / li['pss']:.2f}" if li else "-"
     steps_note = "" if not la or la["steps"] == r0["timed_steps"] else f" (fs {r0['timed_steps']} steps)"
-    print(f"| {n} | {t} | {med:.3g} [{min(v):.3g}-{max(v):.3g}] ({len(v)}){steps_note} | "
+    nx = len(excluded.get((n, t), []))
+    print(f"| {n} | {t} | {med:.3g} [{min(v):.3g}-{max(v):.3g}] ({len(v)}, {nx}){steps_note} | "
           f"{fmt(la['pss'] if la else None)} | {ra} | {fmt(li['pss'] if li else None)} | {ri} | "
           f"{r0['mean_contacts_per_particle']:.2f} / {la['contacts'] if la else '-'} / "
           f"{li['contacts'] if li else '-'} | {r0['neighbor_pairs_per_particle']:.2f} / "
           f"{la['neigh'] if la else '-'} | {r0['neighbor_builds']} / {la['builds'] if la else '-'} | "
           f"{r0['memory_bytes_per_particle']:.0f} | {r0['max_rss_kib'] / 1024:.0f} | "
           f"{r0.get('cpu_use', float('nan')):.2f} |")
+for key in sorted(set(excluded) - set(runs)):
+    print(f"| {key[0]} | {key[1]} | no clean run ({len(excluded[key])} excluded) | | | | | | | | | | |")
 print()
+if excluded:
+    print(f"excluded (cpu_use < {clean_min}):",
+          "; ".join(f"{r['n']}/t{r['threads']}: {r['particle_steps_per_s']:.3g} at cpu_use "
+                    f"{r.get('cpu_use', float('nan')):.2f}" for k in sorted(excluded) for r in excluded[k]))
 print("load average at the runs' start/end:",
       "; ".join(f"{r['n']}/t{r['threads']}: {r['loadavg_start']} -> {r['loadavg_end']}"
                 for k in sorted(runs) for r in runs[k]))

@@ -62,6 +62,15 @@ class ContactRegister {
 
   [[nodiscard]] std::size_t pair_count() const { return partner.size(); }
 
+  /// Bytes held by every list, public and private, B.
+  [[nodiscard]] std::size_t memory_bytes() const {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    return bytes(row_start) + bytes(partner) + bytes(history) + bytes(pair_force) +
+           bytes(pair_torque_j) + bytes(in_start) + bytes(incoming) + bytes(wall_start) +
+           bytes(wall_index) + bytes(wall_history) + bytes(wall_force) + bytes(cell_start_) +
+           bytes(x_build_) + bytes(wall_build_);
+  }
+
  private:
   CellGrid grid_;
   std::vector<std::uint32_t> cell_start_;

@@ -23,8 +23,16 @@ struct Domain {
   [[nodiscard]] Vec3 minimum_image(Vec3 d) const {
     for (int k = 0; k < 3; ++k) {
       if (periodic[k]) {
+        // Positions are wrapped at every neighbour rebuild and move less than the skin
+        // between rebuilds, so one shift is almost always enough; a division and a libm
+        // call on every pair cost 13-22 % of the force loop (docs/benchmarks.md).
         const double l = hi[k] - lo[k];
-        d[k] -= l * std::nearbyint(d[k] / l);
+        const double half = 0.5 * l;
+        if (d[k] > half)
+          d[k] -= l;
+        else if (d[k] < -half)
+          d[k] += l;
+        if (d[k] > half || d[k] < -half) d[k] -= l * std::nearbyint(d[k] / l);  // far images
       }
     }
     return d;

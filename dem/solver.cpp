@@ -210,16 +210,7 @@ std::size_t Solver::memory_bytes() const {
   const ParticleState& s = state_;
   std::size_t b = s.size() * (5 * sizeof(Vec3) + 4 * sizeof(double) + sizeof(Quat) +
                               sizeof(std::uint16_t) + sizeof(std::uint32_t));
-  b += std::visit([](const auto& e) {
-    const auto& r = e.reg;
-    return r.row_start.capacity() * 4 + r.partner.capacity() * 4 +
-           r.history.capacity() * sizeof(typename decltype(r.history)::value_type) +
-           r.pair_force.capacity() * sizeof(Vec3) + r.pair_torque_j.capacity() * sizeof(Vec3) +
-           r.in_start.capacity() * 4 + r.incoming.capacity() * 4 + r.wall_start.capacity() * 4 +
-           r.wall_index.capacity() * 2 +
-           r.wall_history.capacity() * sizeof(typename decltype(r.wall_history)::value_type) +
-           r.wall_force.capacity() * sizeof(Vec3);
-  }, engine_);
+  b += std::visit([](const auto& e) { return e.reg.memory_bytes(); }, engine_);
   return b;
 }
 
