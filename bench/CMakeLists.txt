@@ -3,4 +3,4 @@
 file(GLOB FURROW_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(furrowsim_bench ${FURROW_BENCH_SOURCES})
 target_include_directories(furrowsim_bench PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(furrowsim_bench PRIVATE furrow_dem furrow_warnings)
+target_link_libraries(furrowsim_bench PRIVATE furrow_scenarios furrow_warnings)

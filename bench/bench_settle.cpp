@@ -8,7 +8,7 @@
 //      --steps timed steps of Solver::step() (steady_clock around the loop only);
 //   3. report one human line and one JSON line; optionally (--breakdown) the time per stage
 //      of a step, from a replica of Solver::step built from the public dem/ API.
-#include "bench/settle_bed.h"
+#include "scenarios/peer_settle_bed.h"
 
 #include "dem/contact_law.h"
 #include "dem/contact_register.h"
@@ -38,8 +38,8 @@
 
 namespace {
 
-using furrow::bench::Bed;
-using furrow::bench::Workload;
+using furrow::scenarios::peers::Bed;
+using furrow::scenarios::peers::Workload;
 using furrow::dem::Vec3;
 using Clock = std::chrono::steady_clock;
 
@@ -240,14 +240,14 @@ Bed extract_bed(const furrow::dem::Solver& solver) {
 
 Bed settle(const Options& o, const furrow::dem::MaterialTable& materials, double* wall_s,
            std::uint64_t* steps_out) {
-  furrow::bench::LatticeInfo info;
-  Bed lattice = furrow::bench::make_lattice(o.n, o.seed, &info);
+  furrow::scenarios::peers::LatticeInfo info;
+  Bed lattice = furrow::scenarios::peers::make_lattice(o.n, o.seed, &info);
   std::cerr << "lattice: N=" << o.n << " n=" << info.n << " L=" << info.length << " m layers="
             << info.layers << " z_top=" << info.z_top << " m counts(r=5,3,2 mm)=" << info.counts[0]
             << "/" << info.counts[1] << "/" << info.counts[2] << "\n";
-  auto state = furrow::bench::make_state(lattice, 0);
+  auto state = furrow::scenarios::peers::make_state(lattice, 0);
   for (auto& v : state.velocity) v = Vec3(0.0, 0.0, -Workload::kFallSpeed);
-  const std::uint64_t nset_full = furrow::bench::settle_steps(info.z_top);
+  const std::uint64_t nset_full = furrow::scenarios::peers::settle_steps(info.z_top);
   const std::uint64_t nset = o.settle_steps > 0 ? std::min(o.settle_steps, nset_full) : nset_full;
   const int threads = o.settle_threads > 0 ? o.settle_threads : omp_get_num_procs();
   omp_set_num_threads(threads);
@@ -342,12 +342,12 @@ int main(int argc, char** argv) {
   namespace d = furrow::dem;
   const std::string load_start = loadavg();
   try {
-    const d::MaterialTable materials = furrow::bench::workload_materials();
+    const d::MaterialTable materials = furrow::scenarios::peers::workload_materials();
 
     if (!o.write_lattice.empty()) {
-      furrow::bench::LatticeInfo info;
-      const Bed lattice = furrow::bench::make_lattice(o.n, o.seed, &info);
-      furrow::bench::write_lammps_data(o.write_lattice, lattice,
+      furrow::scenarios::peers::LatticeInfo info;
+      const Bed lattice = furrow::scenarios::peers::make_lattice(o.n, o.seed, &info);
+      furrow::scenarios::peers::write_lammps_data(o.write_lattice, lattice,
                                        "furrowsim lattice N=" + std::to_string(o.n));
       std::cout << "lattice: N=" << o.n << " n=" << info.n << " L=" << info.length
                 << " m layers=" << info.layers << " z_top=" << info.z_top << " m counts=" << info.counts[0]
@@ -361,14 +361,14 @@ int main(int argc, char** argv) {
     double settle_wall = 0.0;
     std::uint64_t settle_nsteps = 0;
     if (!o.lammps_data.empty()) {
-      bed = furrow::bench::read_lammps_data(o.lammps_data);
+      bed = furrow::scenarios::peers::read_lammps_data(o.lammps_data);
       source = "lammps-data:" + o.lammps_data;
     } else {
       const std::string path = cache_path(o);
-      const furrow::bench::CacheKey key{o.n, o.seed, Workload::kDt, Workload::kFallSpeed,
+      const furrow::scenarios::peers::CacheKey key{o.n, o.seed, Workload::kDt, Workload::kFallSpeed,
                                         Workload::kSettleTail, static_cast<std::uint64_t>(o.rolling)};
       std::optional<Bed> cached;
-      if (o.use_cache) cached = furrow::bench::read_bed_cache(path, key);
+      if (o.use_cache) cached = furrow::scenarios::peers::read_bed_cache(path, key);
       if (cached) {
         bed = std::move(*cached);
         source = "cache:" + path;
@@ -381,20 +381,20 @@ int main(int argc, char** argv) {
                     << " particle-steps/s (truncated settle, nothing cached)\n";
           return 0;
         }
-        furrow::bench::write_bed_cache(path, bed, key);
+        furrow::scenarios::peers::write_bed_cache(path, bed, key);
         source = "settled:" + path;
         std::cerr << "bed: settled in " << settle_wall << " s, cached in " << path << "\n";
       }
     }
     if (!o.write_lammps_data.empty())
-      furrow::bench::write_lammps_data(o.write_lammps_data, bed,
+      furrow::scenarios::peers::write_lammps_data(o.write_lammps_data, bed,
                                        "furrowsim settled bed N=" + std::to_string(bed.size()));
     if (o.settle_only) return 0;
     const std::size_t n = bed.size();
     const std::uint64_t relax = o.relax.value_or(default_relax(n));
 
     // The time step is the workload's; check it against the stability limit all the same.
-    auto state = furrow::bench::make_state(bed, 0);
+    auto state = furrow::scenarios::peers::make_state(bed, 0);
     d::choose_time_step(Workload::kDt, d::kDefaultRayleighFraction,
                         d::rayleigh_time_step(state, materials));
 

@@ -1,4 +1,4 @@
-#include "bench/settle_bed.h"
+#include "scenarios/peer_settle_bed.h"
 
 #include "dem/random.h"
 
@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace furrow::bench {
+namespace furrow::scenarios::peers {
 
 Bed make_lattice(std::size_t n_atoms, std::uint64_t seed, LatticeInfo* info) {
   if (n_atoms == 0) throw std::invalid_argument("make_lattice: N must be > 0");
@@ -272,4 +272,4 @@ dem::ParticleState make_state(const Bed& bed, std::uint16_t material) {
   return s;
 }
 
-}  // namespace furrow::bench
+}  // namespace furrow::scenarios::peers

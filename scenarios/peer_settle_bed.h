@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace furrow::bench {
+namespace furrow::scenarios::peers {
 
 using dem::Vec3;
 
@@ -100,4 +100,4 @@ dem::MaterialTable workload_materials();
 /// A state at rest (zero velocities) for the bed, all of material `material`.
 dem::ParticleState make_state(const Bed& bed, std::uint16_t material);
 
-}  // namespace furrow::bench
+}  // namespace furrow::scenarios::peers
