@@ -249,6 +249,17 @@ struct Hdf5Output::Impl {
     rows_on_disk = new_size;
   }
 
+  // Opens the group or dataset at `object_path`, hands its id to f, closes it, flushes.
+  template <class F>
+  void with_object(const std::string& object_path, F&& f) {
+    Handle object(check(H5Oopen(file.get(), object_path.c_str(), H5P_DEFAULT),
+                        "opening object '" + object_path + "'"),
+                  H5Oclose);
+    f(object.get());
+    object.reset();
+    flush();
+  }
+
   void flush() {
     require_open();
     write_pending_rows();
@@ -413,12 +424,7 @@ void Hdf5Output::write_attribute(const std::string& object_path, const std::stri
   Impl& im = live();
   const QuietHdf5Errors quiet;
   im.require_open();
-  Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
-                         "opening object '" + object_path + "'"),
-                H5Oclose);
-  im.set_string_attribute(object.get(), name, value);
-  object.reset();
-  im.flush();
+  im.with_object(object_path, [&](hid_t id) { im.set_string_attribute(id, name, value); });
 }
 
 void Hdf5Output::write_attribute(const std::string& object_path, const std::string& name,
@@ -426,12 +432,9 @@ void Hdf5Output::write_attribute(const std::string& object_path, const std::stri
   Impl& im = live();
   const QuietHdf5Errors quiet;
   im.require_open();
-  Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
-                         "opening object '" + object_path + "'"),
-                H5Oclose);
-  im.set_scalar_attribute(object.get(), name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value);
-  object.reset();
-  im.flush();
+  im.with_object(object_path, [&](hid_t id) {
+    im.set_scalar_attribute(id, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, value);
+  });
 }
 
 void Hdf5Output::write_attribute(const std::string& object_path, const std::string& name,
@@ -439,12 +442,9 @@ void Hdf5Output::write_attribute(const std::string& object_path, const std::stri
   Impl& im = live();
   const QuietHdf5Errors quiet;
   im.require_open();
-  Handle object(im.check(H5Oopen(im.file.get(), object_path.c_str(), H5P_DEFAULT),
-                         "opening object '" + object_path + "'"),
-                H5Oclose);
-  im.set_scalar_attribute(object.get(), name, H5T_STD_I64LE, H5T_NATIVE_INT64, value);
-  object.reset();
-  im.flush();
+  im.with_object(object_path, [&](hid_t id) {
+    im.set_scalar_attribute(id, name, H5T_STD_I64LE, H5T_NATIVE_INT64, value);
+  });
 }
 
 void Hdf5Output::flush() {
