@@ -6,9 +6,9 @@
 #include "scenarios/settle_config.h"
 #include "scenarios/settle_scene.h"
 
-#include <CLI/CLI.hpp>
 #include <omp.h>
 #include <yaml-cpp/yaml.h>
+#include <CLI/CLI.hpp>
 
 #include <filesystem>
 #include <iostream>
@@ -28,7 +28,8 @@ std::string scenario_kind(const std::string& path) {
 
 int main(int argc, char** argv) {
   CLI::App app{"furrowsim: open MBD-DEM co-simulation of a furrow opener in sticky clay"};
-  app.set_version_flag("--version", std::string(furrow::kVersion) + " (" + furrow::kGitVersion + ")");
+  app.set_version_flag("--version",
+                       std::string(furrow::kVersion) + " (" + furrow::kGitVersion + ")");
   app.require_subcommand(1);
 
   auto* run = app.add_subcommand("run", "Run a scenario file");

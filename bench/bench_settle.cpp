@@ -38,9 +38,9 @@
 
 namespace {
 
+using furrow::dem::Vec3;
 using furrow::scenarios::peers::Bed;
 using furrow::scenarios::peers::Workload;
-using furrow::dem::Vec3;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
@@ -52,7 +52,8 @@ struct Options {
   int threads = 1;
   int settle_threads = 0;  // 0: all processors
   std::uint64_t steps = 2000;
-  std::optional<std::uint64_t> relax;  // default: as the peers (500 at 20k, 200 at 100k, 100 at 300k)
+  std::optional<std::uint64_t>
+      relax;  // default: as the peers (500 at 20k, 200 at 100k, 100 at 300k)
   std::string settle_cache = "/tmp";
   bool use_cache = true;
   std::string lammps_data;
@@ -67,9 +68,12 @@ struct Options {
 
 const char* rolling_name(furrow::dem::RollingModel m) {
   switch (m) {
-    case furrow::dem::RollingModel::kNone: return "none";
-    case furrow::dem::RollingModel::kStandard: return "standard";
-    case furrow::dem::RollingModel::kEpsd: return "epsd";
+    case furrow::dem::RollingModel::kNone:
+      return "none";
+    case furrow::dem::RollingModel::kStandard:
+      return "standard";
+    case furrow::dem::RollingModel::kEpsd:
+      return "epsd";
   }
   return "?";
 }
@@ -79,18 +83,21 @@ void usage(std::ostream& os) {
         "  --n N                 particles (lattice of gen_lattice.py)           [20000]\n"
         "  --threads T           OpenMP threads of the timed run                  [1]\n"
         "  --steps S             timed steps                                      [2000]\n"
-        "  --relax R             untimed steps before timing  [500 if N<=20000, 100 if N>=300000, else 200]\n"
+        "  --relax R             untimed steps before timing  [500 if N<=20000, 100 if N>=300000, "
+        "else 200]\n"
         "  --settle-cache PATH   cache directory (file furrowsim_settled_N.bin) or file [/tmp]\n"
         "  --no-cache            settle afresh (the cache is still written)\n"
         "  --settle-threads T    OpenMP threads of the (untimed) settle  [all processors]\n"
-        "  --lammps-data FILE    bench from a LAMMPS data file instead (the peers' settled_N.data)\n"
+        "  --lammps-data FILE    bench from a LAMMPS data file instead (the peers' "
+        "settled_N.data)\n"
         "  --write-lammps-data F write the bed used as a LAMMPS data file (for the peers)\n"
-"  --write-lattice FILE  write the initial lattice as a LAMMPS data file and exit\n"
+        "  --write-lattice FILE  write the initial lattice as a LAMMPS data file and exit\n"
         "  --seed S              radius shuffle seed of the lattice                [12345]\n"
         "  --rolling M           none | standard | epsd                            [standard]\n"
         "  --breakdown S         after the timed run, time the stages of S more steps [0]\n"
         "  --settle-only         stop after the settle (fills the cache)\n"
-        "  --settle-steps K      profile the settle: stop after K of its steps, cache nothing, exit\n";
+        "  --settle-steps K      profile the settle: stop after K of its steps, cache nothing, "
+        "exit\n";
 }
 
 Options parse(int argc, char** argv) {
@@ -109,33 +116,52 @@ Options parse(int argc, char** argv) {
       if (pos != v.size() || v.front() == '-') throw std::invalid_argument(v);
       return x;
     } catch (const std::exception&) {
-      std::cerr << "furrowsim_bench: " << flag << " expects a non-negative integer, got '" << v << "'\n";
+      std::cerr << "furrowsim_bench: " << flag << " expects a non-negative integer, got '" << v
+                << "'\n";
       std::exit(2);
     }
   };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--n") o.n = to_u(a, need(i));
-    else if (a == "--threads") o.threads = static_cast<int>(to_u(a, need(i)));
-    else if (a == "--settle-threads") o.settle_threads = static_cast<int>(to_u(a, need(i)));
-    else if (a == "--steps") o.steps = to_u(a, need(i));
-    else if (a == "--relax") o.relax = to_u(a, need(i));
-    else if (a == "--settle-cache") o.settle_cache = need(i);
-    else if (a == "--no-cache") o.use_cache = false;
-    else if (a == "--lammps-data") o.lammps_data = need(i);
-    else if (a == "--write-lammps-data") o.write_lammps_data = need(i);
-    else if (a == "--write-lattice") o.write_lattice = need(i);
-    else if (a == "--seed") o.seed = to_u(a, need(i));
-    else if (a == "--breakdown") o.breakdown = to_u(a, need(i));
-    else if (a == "--settle-only") o.settle_only = true;
-    else if (a == "--settle-steps") o.settle_steps = to_u(a, need(i));
+    if (a == "--n")
+      o.n = to_u(a, need(i));
+    else if (a == "--threads")
+      o.threads = static_cast<int>(to_u(a, need(i)));
+    else if (a == "--settle-threads")
+      o.settle_threads = static_cast<int>(to_u(a, need(i)));
+    else if (a == "--steps")
+      o.steps = to_u(a, need(i));
+    else if (a == "--relax")
+      o.relax = to_u(a, need(i));
+    else if (a == "--settle-cache")
+      o.settle_cache = need(i);
+    else if (a == "--no-cache")
+      o.use_cache = false;
+    else if (a == "--lammps-data")
+      o.lammps_data = need(i);
+    else if (a == "--write-lammps-data")
+      o.write_lammps_data = need(i);
+    else if (a == "--write-lattice")
+      o.write_lattice = need(i);
+    else if (a == "--seed")
+      o.seed = to_u(a, need(i));
+    else if (a == "--breakdown")
+      o.breakdown = to_u(a, need(i));
+    else if (a == "--settle-only")
+      o.settle_only = true;
+    else if (a == "--settle-steps")
+      o.settle_steps = to_u(a, need(i));
     else if (a == "--rolling") {
       const std::string m = need(i);
-      if (m == "none") o.rolling = furrow::dem::RollingModel::kNone;
-      else if (m == "standard") o.rolling = furrow::dem::RollingModel::kStandard;
-      else if (m == "epsd") o.rolling = furrow::dem::RollingModel::kEpsd;
+      if (m == "none")
+        o.rolling = furrow::dem::RollingModel::kNone;
+      else if (m == "standard")
+        o.rolling = furrow::dem::RollingModel::kStandard;
+      else if (m == "epsd")
+        o.rolling = furrow::dem::RollingModel::kEpsd;
       else {
-        std::cerr << "furrowsim_bench: --rolling expects none, standard or epsd, got '" << m << "'\n";
+        std::cerr << "furrowsim_bench: --rolling expects none, standard or epsd, got '" << m
+                  << "'\n";
         std::exit(2);
       }
     } else if (a == "--help" || a == "-h") {
@@ -162,7 +188,7 @@ std::uint64_t default_relax(std::size_t n) {
 }
 
 std::string cache_path(const Options& o) {
-  struct stat st{};
+  struct stat st {};
   if (stat(o.settle_cache.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     return o.settle_cache + "/furrowsim_settled_" + std::to_string(o.n) + ".bin";
   return o.settle_cache;
@@ -242,9 +268,10 @@ Bed settle(const Options& o, const furrow::dem::MaterialTable& materials, double
            std::uint64_t* steps_out) {
   furrow::scenarios::peers::LatticeInfo info;
   Bed lattice = furrow::scenarios::peers::make_lattice(o.n, o.seed, &info);
-  std::cerr << "lattice: N=" << o.n << " n=" << info.n << " L=" << info.length << " m layers="
-            << info.layers << " z_top=" << info.z_top << " m counts(r=5,3,2 mm)=" << info.counts[0]
-            << "/" << info.counts[1] << "/" << info.counts[2] << "\n";
+  std::cerr << "lattice: N=" << o.n << " n=" << info.n << " L=" << info.length
+            << " m layers=" << info.layers << " z_top=" << info.z_top
+            << " m counts(r=5,3,2 mm)=" << info.counts[0] << "/" << info.counts[1] << "/"
+            << info.counts[2] << "\n";
   auto state = furrow::scenarios::peers::make_state(lattice, 0);
   for (auto& v : state.velocity) v = Vec3(0.0, 0.0, -Workload::kFallSpeed);
   const std::uint64_t nset_full = furrow::scenarios::peers::settle_steps(info.z_top);
@@ -269,8 +296,8 @@ Bed settle(const Options& o, const furrow::dem::MaterialTable& materials, double
   *wall_s = seconds_since(t0);
   *steps_out = nset;
   std::cerr << "settled: mean contacts/particle="
-            << 2.0 * static_cast<double>(solver.contact_count()) / static_cast<double>(o.n)
-            << "  " << static_cast<double>(o.n) * static_cast<double>(nset) / *wall_s
+            << 2.0 * static_cast<double>(solver.contact_count()) / static_cast<double>(o.n) << "  "
+            << static_cast<double>(o.n) * static_cast<double>(nset) / *wall_s
             << " particle-steps/s\n";
   return extract_bed(solver);
 }
@@ -348,10 +375,11 @@ int main(int argc, char** argv) {
       furrow::scenarios::peers::LatticeInfo info;
       const Bed lattice = furrow::scenarios::peers::make_lattice(o.n, o.seed, &info);
       furrow::scenarios::peers::write_lammps_data(o.write_lattice, lattice,
-                                       "furrowsim lattice N=" + std::to_string(o.n));
+                                                  "furrowsim lattice N=" + std::to_string(o.n));
       std::cout << "lattice: N=" << o.n << " n=" << info.n << " L=" << info.length
-                << " m layers=" << info.layers << " z_top=" << info.z_top << " m counts=" << info.counts[0]
-                << "/" << info.counts[1] << "/" << info.counts[2] << " -> " << o.write_lattice << "\n";
+                << " m layers=" << info.layers << " z_top=" << info.z_top
+                << " m counts=" << info.counts[0] << "/" << info.counts[1] << "/" << info.counts[2]
+                << " -> " << o.write_lattice << "\n";
       return 0;
     }
 
@@ -365,8 +393,12 @@ int main(int argc, char** argv) {
       source = "lammps-data:" + o.lammps_data;
     } else {
       const std::string path = cache_path(o);
-      const furrow::scenarios::peers::CacheKey key{o.n, o.seed, Workload::kDt, Workload::kFallSpeed,
-                                        Workload::kSettleTail, static_cast<std::uint64_t>(o.rolling)};
+      const furrow::scenarios::peers::CacheKey key{o.n,
+                                                   o.seed,
+                                                   Workload::kDt,
+                                                   Workload::kFallSpeed,
+                                                   Workload::kSettleTail,
+                                                   static_cast<std::uint64_t>(o.rolling)};
       std::optional<Bed> cached;
       if (o.use_cache) cached = furrow::scenarios::peers::read_bed_cache(path, key);
       if (cached) {
@@ -387,8 +419,8 @@ int main(int argc, char** argv) {
       }
     }
     if (!o.write_lammps_data.empty())
-      furrow::scenarios::peers::write_lammps_data(o.write_lammps_data, bed,
-                                       "furrowsim settled bed N=" + std::to_string(bed.size()));
+      furrow::scenarios::peers::write_lammps_data(
+          o.write_lammps_data, bed, "furrowsim settled bed N=" + std::to_string(bed.size()));
     if (o.settle_only) return 0;
     const std::size_t n = bed.size();
     const std::uint64_t relax = o.relax.value_or(default_relax(n));
@@ -448,8 +480,8 @@ int main(int argc, char** argv) {
         static_cast<unsigned long long>(relax), wall, pss, static_cast<unsigned long long>(builds),
         contacts, pairs, mem, rss, rss_now, 1024.0 * static_cast<double>(rss) / nd, relax_wall,
         settle_wall, static_cast<unsigned long long>(settle_nsteps), ke,
-        solver.max_relative_overlap(), rolling_name(o.rolling), source.c_str(), cpu_use, load_start.c_str(),
-        load_end.c_str());
+        solver.max_relative_overlap(), rolling_name(o.rolling), source.c_str(), cpu_use,
+        load_start.c_str(), load_end.c_str());
     std::fflush(stdout);
 
     if (o.breakdown > 0) {
@@ -457,14 +489,16 @@ int main(int argc, char** argv) {
       Breakdown b;
       switch (o.rolling) {
         case d::RollingModel::kNone:
-          b = run_breakdown<d::HertzMindlinNoRolling>(settings, materials, solver.state(), warm, o.breakdown);
+          b = run_breakdown<d::HertzMindlinNoRolling>(settings, materials, solver.state(), warm,
+                                                      o.breakdown);
           break;
         case d::RollingModel::kStandard:
-          b = run_breakdown<d::HertzMindlinStandardRolling>(settings, materials, solver.state(), warm,
-                                                            o.breakdown);
+          b = run_breakdown<d::HertzMindlinStandardRolling>(settings, materials, solver.state(),
+                                                            warm, o.breakdown);
           break;
         case d::RollingModel::kEpsd:
-          b = run_breakdown<d::HertzMindlinEpsdRolling>(settings, materials, solver.state(), warm, o.breakdown);
+          b = run_breakdown<d::HertzMindlinEpsdRolling>(settings, materials, solver.state(), warm,
+                                                        o.breakdown);
           break;
       }
       const double per = 1e9 / (nd * static_cast<double>(b.steps));  // ns per particle-step
@@ -473,8 +507,8 @@ int main(int argc, char** argv) {
           "rebuild-check %.1f  rebuild %.1f (%llu builds)  forces %.1f  kick %.1f  total %.1f  "
           "(%.4g particle-steps/s)\n",
           n, o.threads, static_cast<unsigned long long>(b.steps), b.kick_drift * per, b.check * per,
-          b.rebuild * per, static_cast<unsigned long long>(b.rebuilds), b.forces * per, b.kick * per,
-          b.total * per, nd * static_cast<double>(b.steps) / b.total);
+          b.rebuild * per, static_cast<unsigned long long>(b.rebuilds), b.forces * per,
+          b.kick * per, b.total * per, nd * static_cast<double>(b.steps) / b.total);
       std::printf(
           "{\"bench\":\"settle-breakdown\",\"n\":%zu,\"threads\":%d,\"steps\":%llu,"
           "\"ns_per_particle_step\":{\"kick_drift\":%.2f,\"rebuild_check\":%.2f,\"rebuild\":%.2f,"

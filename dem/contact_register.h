@@ -29,8 +29,8 @@
 namespace furrow::dem {
 
 struct RegisterSettings {
-  double skin = 0.0;       ///< Verlet skin, m
-  double min_radius = 0.0; ///< smallest particle radius, m (cell size)
+  double skin = 0.0;        ///< Verlet skin, m
+  double min_radius = 0.0;  ///< smallest particle radius, m (cell size)
 };
 
 template <class History>
@@ -74,8 +74,8 @@ class ContactRegister {
  private:
   CellGrid grid_;
   std::vector<std::uint32_t> cell_start_;
-  std::vector<Vec3> x_build_;      // positions at the last build
-  std::vector<Vec3> wall_build_;   // wall points at the last build
+  std::vector<Vec3> x_build_;     // positions at the last build
+  std::vector<Vec3> wall_build_;  // wall points at the last build
   double skin_ = 0.0;
 };
 
@@ -102,7 +102,8 @@ bool ContactRegister<History>::needs_rebuild(const ParticleState& s,
 
 template <class History>
 void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
-                                       const std::vector<Plane>& walls, const RegisterSettings& rs) {
+                                       const std::vector<Plane>& walls,
+                                       const RegisterSettings& rs) {
   const std::size_t n = s.size();
   skin_ = rs.skin;
   for (std::size_t i = 0; i < n; ++i) s.position[i] = d.wrap(s.position[i]);
@@ -219,7 +220,8 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
   incoming.assign(np, 0);
   {
     std::vector<std::uint32_t> fill(in_start.begin(), in_start.end() - 1);
-    for (std::size_t k = 0; k < np; ++k) incoming[fill[partner[k]]++] = static_cast<std::uint32_t>(k);
+    for (std::size_t k = 0; k < np; ++k)
+      incoming[fill[partner[k]]++] = static_cast<std::uint32_t>(k);
   }
 
   // Wall candidates.

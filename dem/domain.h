@@ -54,10 +54,10 @@ struct Domain {
 /// An infinite rigid plane; particles live on the side the normal points to. It may
 /// translate at a constant velocity (e.g. a moving lid); contacts see that velocity.
 struct Plane {
-  Vec3 point = Vec3::Zero();         ///< a point on the plane, m, world frame
-  Vec3 normal = Vec3::UnitZ();       ///< unit, pointing into the particle side
-  Vec3 velocity = Vec3::Zero();      ///< m/s, world frame
-  std::uint16_t material = 0;        ///< index into MaterialTable
+  Vec3 point = Vec3::Zero();     ///< a point on the plane, m, world frame
+  Vec3 normal = Vec3::UnitZ();   ///< unit, pointing into the particle side
+  Vec3 velocity = Vec3::Zero();  ///< m/s, world frame
+  std::uint16_t material = 0;    ///< index into MaterialTable
 
   /// Signed distance of x from the plane, m (> 0 on the particle side).
   [[nodiscard]] double distance(const Vec3& x) const { return normal.dot(x - point); }

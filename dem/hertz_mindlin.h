@@ -7,8 +7,9 @@
 // δ^{1/4}-scaled damping the rebound restitution equals e exactly at every impact speed
 // (the dimensionless impact depends on β alone; tests/dem/test_chung_ooi.cpp checks it
 // against an independent RK4 solve). Peers that measure another e (RESULTS.md: LIGGGHTS
-// 0.334 for 0.355) differ in their damping form, not in this law. The total normal force may turn slightly attractive near
-// the end of an impact (EDEM does not clamp it); only the limits below use max(F_n, 0).
+// 0.334 for 0.355) differ in their damping form, not in this law. The total normal force may turn
+// slightly attractive near the end of an impact (EDEM does not clamp it); only the limits below use
+// max(F_n, 0).
 //
 // Tangential (Mindlin no-slip):
 //   S_t = 8 G* √(R* δ);  δ_t += v_t dt (after turning the stored δ_t into the current
@@ -18,11 +19,10 @@
 // In gross sliding the tangential impulse is then μ·∫max(F_n,0)dt — exactly μ times the
 // normal impulse for e = 1, and k = ∫max(F_n,0)dt/∫F_n dt times that (k = 1.034 at e = 0.5,
 // 1.14 at e = 0.1) when the damped force turns attractive before separation; the
-// rigid-body closed forms of Chung & Ooi hold with that factor (tests/dem). On sliding, the spring is reset to
-// δ_t = −F_t/S_t (the force stays on the cone, the damping is dropped) — the usual choice
-// (LIGGGHTS, LAMMPS).
-// Sources: EDEM Creator help "Hertz-Mindlin (no slip)"; Mindlin & Deresiewicz (1953);
-// Tsuji et al. (1992) for the δ^{1/4} damping form.
+// rigid-body closed forms of Chung & Ooi hold with that factor (tests/dem). On sliding, the spring
+// is reset to δ_t = −F_t/S_t (the force stays on the cone, the damping is dropped) — the usual
+// choice (LIGGGHTS, LAMMPS). Sources: EDEM Creator help "Hertz-Mindlin (no slip)"; Mindlin &
+// Deresiewicz (1953); Tsuji et al. (1992) for the δ^{1/4} damping form.
 #pragma once
 
 #include "dem/contact_geometry.h"
@@ -37,8 +37,8 @@ inline constexpr double kTwoSqrtFiveSixths = 1.8257418583505538;  // 2√(5/6)
 /// Hertz normal force with EDEM damping. No history.
 struct HertzNormal {
   struct Output {
-    double force;      ///< total normal force on i along n, N (> 0 repulsive)
-    double stiffness;  ///< S_n, N/m
+    double force;           ///< total normal force on i along n, N (> 0 repulsive)
+    double stiffness;       ///< S_n, N/m
     double contact_radius;  ///< a = √(R* δ), m
   };
   static Output compute(const PairParams& p, const ContactGeometry& g) {

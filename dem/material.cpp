@@ -15,8 +15,9 @@ double edem_beta(double e) {
 std::uint16_t MaterialTable::add(const Material& m) {
   if (!(m.density > 0.0) || !(m.youngs_modulus > 0.0) || !(m.shear_modulus > 0.0) ||
       !(m.poisson > -1.0 && m.poisson < 0.5))
-    throw std::invalid_argument("material '" + m.name +
-                                "': density and moduli must be > 0 and Poisson's ratio in (-1, 0.5)");
+    throw std::invalid_argument(
+        "material '" + m.name +
+        "': density and moduli must be > 0 and Poisson's ratio in (-1, 0.5)");
   materials_.push_back(m);
   const std::size_t n = materials_.size();
   interactions_.assign(n * n, PairInteraction{});
@@ -48,7 +49,8 @@ void MaterialTable::finalize(double rolling_damping) {
       PairParams& p = pairs_[a * n + b];
       p.e_star = 1.0 / ((1.0 - ma.poisson * ma.poisson) / ma.youngs_modulus +
                         (1.0 - mb.poisson * mb.poisson) / mb.youngs_modulus);
-      p.g_star = 1.0 / ((2.0 - ma.poisson) / ma.shear_modulus + (2.0 - mb.poisson) / mb.shear_modulus);
+      p.g_star =
+          1.0 / ((2.0 - ma.poisson) / ma.shear_modulus + (2.0 - mb.poisson) / mb.shear_modulus);
       p.beta = edem_beta(in.restitution);
       p.static_friction = in.static_friction;
       p.rolling_friction = in.rolling_friction;

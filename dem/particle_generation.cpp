@@ -43,7 +43,8 @@ struct InsertGrid {
   std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> cells;
   static std::uint64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
     return (static_cast<std::uint64_t>(x & 0x1FFFFF) << 42) |
-           (static_cast<std::uint64_t>(y & 0x1FFFFF) << 21) | static_cast<std::uint64_t>(z & 0x1FFFFF);
+           (static_cast<std::uint64_t>(y & 0x1FFFFF) << 21) |
+           static_cast<std::uint64_t>(z & 0x1FFFFF);
   }
   std::int64_t c(double v) const { return static_cast<std::int64_t>(std::floor(v / cell)); }
   void add(const Vec3& x, std::uint32_t i) { cells[key(c(x[0]), c(x[1]), c(x[2]))].push_back(i); }
@@ -56,7 +57,8 @@ void insert_random(ParticleState& s, const std::vector<SizeClass>& classes, std:
   const auto counts = class_counts(classes, total);
   std::vector<double> radii;
   radii.reserve(total);
-  for (std::size_t k = 0; k < classes.size(); ++k) radii.insert(radii.end(), counts[k], classes[k].radius);
+  for (std::size_t k = 0; k < classes.size(); ++k)
+    radii.insert(radii.end(), counts[k], classes[k].radius);
   std::stable_sort(radii.begin(), radii.end(), std::greater<>());  // largest first
   const double rmax = radii.empty() ? 0.0 : radii.front();
   double existing_rmax = 0.0;

@@ -24,7 +24,7 @@ struct InsertionSettings {
   Vec3 region_hi = Vec3::Ones();  ///< m; particles lie wholly inside [lo, hi]
   double density = 0.0;           ///< kg/m³
   std::uint16_t material = 0;
-  Vec3 velocity = Vec3::Zero();   ///< m/s, initial velocity of every particle
+  Vec3 velocity = Vec3::Zero();  ///< m/s, initial velocity of every particle
   std::uint64_t seed = 1;
   std::size_t max_attempts = 2000;  ///< per particle, before giving up
 };

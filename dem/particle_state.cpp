@@ -26,11 +26,16 @@ void ParticleState::reserve(std::size_t n) {
 void ParticleState::check_consistent() const {
   const std::size_t n = size();
   const std::pair<const char*, std::size_t> sizes[] = {
-      {"velocity", velocity.size()},       {"angular_velocity", angular_velocity.size()},
-      {"force", force.size()},             {"torque", torque.size()},
-      {"radius", radius.size()},           {"inv_mass", inv_mass.size()},
-      {"inv_inertia", inv_inertia.size()}, {"orientation", orientation.size()},
-      {"mass", mass.size()},               {"material", material.size()},
+      {"velocity", velocity.size()},
+      {"angular_velocity", angular_velocity.size()},
+      {"force", force.size()},
+      {"torque", torque.size()},
+      {"radius", radius.size()},
+      {"inv_mass", inv_mass.size()},
+      {"inv_inertia", inv_inertia.size()},
+      {"orientation", orientation.size()},
+      {"mass", mass.size()},
+      {"material", material.size()},
       {"id", id.size()}};
   for (const auto& [field, count] : sizes)
     if (count != n)

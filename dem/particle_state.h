@@ -34,8 +34,8 @@ struct ParticleState {
   std::vector<double> inv_inertia;     ///< 1/(kg·m²), solid sphere 2/5 m r²; N; setup
 
   // --- cold data: written at setup, read by output and diagnostics ----------------
-  std::vector<Quat> orientation;   ///< unit quaternion body→world; N; integrate
-  std::vector<double> mass;        ///< kg; N; setup
+  std::vector<Quat> orientation;        ///< unit quaternion body→world; N; integrate
+  std::vector<double> mass;             ///< kg; N; setup
   std::vector<std::uint16_t> material;  ///< index into MaterialTable; N; setup
   std::vector<std::uint32_t> id;        ///< stable identity, unique; N; setup
 

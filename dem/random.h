@@ -18,7 +18,8 @@ class Random {
   std::uint64_t below(std::uint64_t n) {
     const std::uint64_t limit = UINT64_MAX - UINT64_MAX % n;
     std::uint64_t r;
-    do r = engine_(); while (r >= limit);
+    do r = engine_();
+    while (r >= limit);
     return r % n;
   }
 

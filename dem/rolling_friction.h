@@ -51,8 +51,8 @@ struct RollingEpsd {
     const Vec3& n = g.normal;
     const Vec3 w = g.omega_i - g.omega_j;
     const Vec3 wr = w - w.dot(n) * n;
-    const double kr = 2.25 * normal_stiffness * p.rolling_friction * p.rolling_friction *
-                      g.r_eff * g.r_eff;
+    const double kr =
+        2.25 * normal_stiffness * p.rolling_friction * p.rolling_friction * g.r_eff * g.r_eff;
     h.spring_torque = project_to_tangent_plane(h.spring_torque, n) - kr * g.dt * wr;
     const double limit = p.rolling_friction * g.r_eff * normal_limit_force;
     const double mk2 = h.spring_torque.squaredNorm();

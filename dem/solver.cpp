@@ -36,9 +36,15 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
   if (!(settings_.dt > 0.0)) throw std::invalid_argument("Solver: time step must be > 0");
   if (!(settings_.skin > 0.0)) throw std::invalid_argument("Solver: Verlet skin must be > 0");
   switch (settings_.rolling) {
-    case RollingModel::kNone: engine_.emplace<Engine<HertzMindlinNoRolling>>(); break;
-    case RollingModel::kStandard: engine_.emplace<Engine<HertzMindlinStandardRolling>>(); break;
-    case RollingModel::kEpsd: engine_.emplace<Engine<HertzMindlinEpsdRolling>>(); break;
+    case RollingModel::kNone:
+      engine_.emplace<Engine<HertzMindlinNoRolling>>();
+      break;
+    case RollingModel::kStandard:
+      engine_.emplace<Engine<HertzMindlinStandardRolling>>();
+      break;
+    case RollingModel::kEpsd:
+      engine_.emplace<Engine<HertzMindlinEpsdRolling>>();
+      break;
   }
   double rmin = 0.0, rmax = 0.0;
   if (state_.size() > 0) {
@@ -63,13 +69,18 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
   for (std::size_t a = 0; a < used.size(); ++a) {
     if (!used[a]) continue;
     for (std::size_t b = 0; b < used.size(); ++b)
-      if (used[b] && !materials_.has_pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)))
-        throw std::invalid_argument("no interaction set for materials '" + materials_.material(static_cast<std::uint16_t>(a)).name +
-                                    "' and '" + materials_.material(static_cast<std::uint16_t>(b)).name + "'");
+      if (used[b] &&
+          !materials_.has_pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)))
+        throw std::invalid_argument("no interaction set for materials '" +
+                                    materials_.material(static_cast<std::uint16_t>(a)).name +
+                                    "' and '" +
+                                    materials_.material(static_cast<std::uint16_t>(b)).name + "'");
     for (const Plane& w : settings_.walls)
       if (!materials_.has_pair(static_cast<std::uint16_t>(a), w.material))
-        throw std::invalid_argument("no interaction set for materials '" + materials_.material(static_cast<std::uint16_t>(a)).name +
-                                    "' and wall material '" + materials_.material(w.material).name + "'");
+        throw std::invalid_argument("no interaction set for materials '" +
+                                    materials_.material(static_cast<std::uint16_t>(a)).name +
+                                    "' and wall material '" + materials_.material(w.material).name +
+                                    "'");
   }
   // Energy bound: initial kinetic energy plus the work gravity can do across the domain
   // (×10 margin; walls that move may add more — their scenarios widen it).
@@ -79,12 +90,14 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
   for (double m : state_.mass) mass += m;
   energy_bound_ = 10.0 * (kinetic_energy() + mass * g * height) + 1e-12;
 
-  std::visit([this](auto& e) {
-    rebuild(e);
-    using Law = typename std::decay_t<decltype(e)>::LawType;
-    compute_forces<Law>({settings_.gravity, settings_.dt}, materials_, settings_.walls,
-                        settings_.domain, e.reg, state_);
-  }, engine_);
+  std::visit(
+      [this](auto& e) {
+        rebuild(e);
+        using Law = typename std::decay_t<decltype(e)>::LawType;
+        compute_forces<Law>({settings_.gravity, settings_.dt}, materials_, settings_.walls,
+                            settings_.domain, e.reg, state_);
+      },
+      engine_);
 }
 
 template <class E>
@@ -99,8 +112,8 @@ void Solver::step_with(E& e) {
   kick_drift(state_, dt);
   for (Plane& w : settings_.walls) w.point += dt * w.velocity;
   if (e.reg.needs_rebuild(state_, settings_.walls)) rebuild(e);
-  compute_forces<Law>({settings_.gravity, dt}, materials_, settings_.walls, settings_.domain,
-                      e.reg, state_);
+  compute_forces<Law>({settings_.gravity, dt}, materials_, settings_.walls, settings_.domain, e.reg,
+                      state_);
   kick(state_, dt);
   time_ += dt;
   ++steps_;
@@ -124,27 +137,31 @@ double Solver::kinetic_energy() const {
 }
 
 Vec3 Solver::wall_force(std::size_t w) const {
-  return std::visit([w](const auto& e) {
-    Vec3 f = Vec3::Zero();
-    for (std::size_t k = 0; k < e.reg.wall_index.size(); ++k)
-      if (e.reg.wall_index[k] == w) f -= e.reg.wall_force[k];
-    return f;
-  }, engine_);
+  return std::visit(
+      [w](const auto& e) {
+        Vec3 f = Vec3::Zero();
+        for (std::size_t k = 0; k < e.reg.wall_index.size(); ++k)
+          if (e.reg.wall_index[k] == w) f -= e.reg.wall_force[k];
+        return f;
+      },
+      engine_);
 }
 
 std::size_t Solver::contact_count() const {
   const ParticleState& s = state_;
   const Domain& d = settings_.domain;
-  return std::visit([&](const auto& e) {
-    std::size_t c = 0;
-    for (std::size_t i = 0; i < s.size(); ++i)
-      for (std::uint32_t k = e.reg.row_start[i]; k < e.reg.row_start[i + 1]; ++k) {
-        const std::uint32_t j = e.reg.partner[k];
-        const double rs = s.radius[i] + s.radius[j];
-        if (d.minimum_image(s.position[i] - s.position[j]).squaredNorm() < rs * rs) ++c;
-      }
-    return c;
-  }, engine_);
+  return std::visit(
+      [&](const auto& e) {
+        std::size_t c = 0;
+        for (std::size_t i = 0; i < s.size(); ++i)
+          for (std::uint32_t k = e.reg.row_start[i]; k < e.reg.row_start[i + 1]; ++k) {
+            const std::uint32_t j = e.reg.partner[k];
+            const double rs = s.radius[i] + s.radius[j];
+            if (d.minimum_image(s.position[i] - s.position[j]).squaredNorm() < rs * rs) ++c;
+          }
+        return c;
+      },
+      engine_);
 }
 
 std::size_t Solver::neighbor_pair_count() const {
@@ -158,22 +175,25 @@ std::uint64_t Solver::neighbor_builds() const {
 double Solver::max_relative_overlap() const {
   const ParticleState& s = state_;
   const Domain& d = settings_.domain;
-  return std::visit([&](const auto& e) {
-    double worst = 0.0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      for (std::uint32_t k = e.reg.row_start[i]; k < e.reg.row_start[i + 1]; ++k) {
-        const std::uint32_t j = e.reg.partner[k];
-        const double ov = s.radius[i] + s.radius[j] -
-                          d.minimum_image(s.position[i] - s.position[j]).norm();
-        worst = std::max(worst, ov / std::min(s.radius[i], s.radius[j]));
-      }
-      for (std::uint32_t k = e.reg.wall_start[i]; k < e.reg.wall_start[i + 1]; ++k) {
-        const double ov = s.radius[i] - settings_.walls[e.reg.wall_index[k]].distance(s.position[i]);
-        worst = std::max(worst, ov / s.radius[i]);
-      }
-    }
-    return worst;
-  }, engine_);
+  return std::visit(
+      [&](const auto& e) {
+        double worst = 0.0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          for (std::uint32_t k = e.reg.row_start[i]; k < e.reg.row_start[i + 1]; ++k) {
+            const std::uint32_t j = e.reg.partner[k];
+            const double ov =
+                s.radius[i] + s.radius[j] - d.minimum_image(s.position[i] - s.position[j]).norm();
+            worst = std::max(worst, ov / std::min(s.radius[i], s.radius[j]));
+          }
+          for (std::uint32_t k = e.reg.wall_start[i]; k < e.reg.wall_start[i + 1]; ++k) {
+            const double ov =
+                s.radius[i] - settings_.walls[e.reg.wall_index[k]].distance(s.position[i]);
+            worst = std::max(worst, ov / s.radius[i]);
+          }
+        }
+        return worst;
+      },
+      engine_);
 }
 
 void Solver::check_health() const {
@@ -191,8 +211,8 @@ void Solver::check_health() const {
   const double ov = max_relative_overlap();
   if (ov > 0.5) {
     std::ostringstream os;
-    os << "an overlap of " << ov * 100 << " % of the smaller radius at t = " << time_
-       << " s (step " << steps_ << "): contacts are far too soft for the impact speeds, or the "
+    os << "an overlap of " << ov * 100 << " % of the smaller radius at t = " << time_ << " s (step "
+       << steps_ << "): contacts are far too soft for the impact speeds, or the "
        << "time step is too large; remedy: raise the modulus, lower impact speeds or dt_s";
     throw InstabilityError(os.str());
   }

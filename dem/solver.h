@@ -49,7 +49,7 @@ class Solver {
   /// Advances one time step.
   void step();
 
-  [[nodiscard]] double time() const { return time_; }               ///< s
+  [[nodiscard]] double time() const { return time_; }  ///< s
   [[nodiscard]] std::uint64_t step_count() const { return steps_; }
   [[nodiscard]] const ParticleState& state() const { return state_; }
   [[nodiscard]] const SolverSettings& settings() const { return settings_; }
@@ -84,8 +84,9 @@ class Solver {
     using LawType = Law;
     ContactRegister<typename Law::History> reg;
   };
-  using EngineVariant = std::variant<Engine<HertzMindlinNoRolling>, Engine<HertzMindlinStandardRolling>,
-                                     Engine<HertzMindlinEpsdRolling>>;
+  using EngineVariant =
+      std::variant<Engine<HertzMindlinNoRolling>, Engine<HertzMindlinStandardRolling>,
+                   Engine<HertzMindlinEpsdRolling>>;
 
   template <class E>
   void step_with(E& e);

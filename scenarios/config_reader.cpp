@@ -38,8 +38,7 @@ ConfigError make_error(const std::string& file, const YAML::Mark& mark, const st
   std::string msg = location_prefix(file, mark, set_argument) + ": " +
                     (path.empty() ? std::string("(top level)") : path) + ": " + text;
   const bool has_line = set_argument == nullptr && mark_valid(mark);
-  return ConfigError(msg, file, has_line ? mark.line + 1 : 0, has_line ? mark.column + 1 : 0,
-                     path);
+  return ConfigError(msg, file, has_line ? mark.line + 1 : 0, has_line ? mark.column + 1 : 0, path);
 }
 
 std::string flow_text(const YAML::Node& node) {
@@ -85,8 +84,8 @@ std::string closest(std::string_view given, const std::vector<std::string>& cand
   for (const auto& c : candidates) {
     // Keys name their unit ("radius_mm"), so "radius" should find it even though
     // the edit distance is large.
-    const bool unit_only = c.size() > given.size() && c.starts_with(given) &&
-                           c[given.size()] == '_';
+    const bool unit_only =
+        c.size() > given.size() && c.starts_with(given) && c[given.size()] == '_';
     const std::size_t d = unit_only ? 1 : edit_distance(given, c);
     if (d < best_d) {
       best_d = d;
@@ -175,19 +174,20 @@ void check_duplicates(const YAML::Node& node, const std::string& file,
       const YAML::Node key = it->first;  // a copy: it-> yields a temporary proxy
       if (!key.IsScalar()) {
         path.push_back({"<key>", 0, false});
-        throw make_error(file, key.Mark(), format_path(path), nullptr,
-                         "complex map key: got " + describe_value(key) +
-                             "; expected a plain scalar key");
+        throw make_error(
+            file, key.Mark(), format_path(path), nullptr,
+            "complex map key: got " + describe_value(key) + "; expected a plain scalar key");
       }
       const std::string& k = key.Scalar();
-      const auto prev = std::find_if(seen.begin(), seen.end(),
-                                     [&](const auto& p) { return p.first == k; });
+      const auto prev =
+          std::find_if(seen.begin(), seen.end(), [&](const auto& p) { return p.first == k; });
       path.push_back({k, 0, false});
       if (prev != seen.end()) {
         throw make_error(file, key.Mark(), format_path(path), nullptr,
                          "duplicate key: got '" + k + "' again (value " +
                              describe_value(YAML::Node(it->second)) + "), first defined at line " +
-                             std::to_string(prev->second) + "; expected each key at most once per map");
+                             std::to_string(prev->second) +
+                             "; expected each key at most once per map");
       }
       seen.emplace_back(k, key.Mark().line + 1);
       check_duplicates(it->second, file, path);
@@ -282,8 +282,8 @@ std::string Range::describe() const {
   if (std::isinf(lo) && std::isinf(hi)) return "a finite number";
   const std::string a = std::isinf(lo) ? "-inf" : format_number(lo);
   const std::string b = std::isinf(hi) ? "inf" : format_number(hi);
-  return std::string("a number in ") + (lo_inclusive && !std::isinf(lo) ? "[" : "(") + a +
-         ", " + b + (hi_inclusive && !std::isinf(hi) ? "]" : ")");
+  return std::string("a number in ") + (lo_inclusive && !std::isinf(lo) ? "[" : "(") + a + ", " +
+         b + (hi_inclusive && !std::isinf(hi) ? "]" : ")");
 }
 
 std::string format_number(double x) {
@@ -359,15 +359,17 @@ void apply_overrides(YAML::Node& root, const std::vector<std::string>& sets, Ove
     std::vector<PathSegment> segs;
     if (eq == std::string::npos || !parse_path(std::string_view(arg).substr(0, eq), segs) ||
         segs.front().is_index) {
-      throw fail(arg.substr(0, eq), "malformed override: got '" + arg +
-                         "'; expected key.path=value, e.g. particles.size_classes[0].radius_mm=4");
+      throw fail(arg.substr(0, eq),
+                 "malformed override: got '" + arg +
+                     "'; expected key.path=value, e.g. particles.size_classes[0].radius_mm=4");
     }
     YAML::Node value;
     try {
       value = YAML::Load(arg.substr(eq + 1));
     } catch (const YAML::Exception& e) {
       throw fail(format_path(segs), "value is not valid YAML (" + e.msg + "): got '" +
-                                        arg.substr(eq + 1) + "'; expected a YAML scalar or flow list");
+                                        arg.substr(eq + 1) +
+                                        "'; expected a YAML scalar or flow list");
     }
     if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
 
@@ -414,8 +416,8 @@ void apply_overrides(YAML::Node& root, const std::vector<std::string>& sets, Ove
         const std::size_t n = cur.size();
         if (seg.index > n) {
           throw fail(here, "list index out of range: got " + std::to_string(seg.index) +
-                               "; expected an index in [0, " + std::to_string(n) +
-                               "] (" + std::to_string(n) + " appends)");
+                               "; expected an index in [0, " + std::to_string(n) + "] (" +
+                               std::to_string(n) + " appends)");
         }
         if (last) {
           if (seg.index == n) {
@@ -483,8 +485,8 @@ ConfigSource load_config_file(const std::string& path) {
 
 // --- ConfigValue -------------------------------------------------------------------------
 
-ConfigValue::ConfigValue(const ConfigReader* reader, YAML::Node node,
-                         std::vector<PathSegment> path, YAML::Mark mark)
+ConfigValue::ConfigValue(const ConfigReader* reader, YAML::Node node, std::vector<PathSegment> path,
+                         YAML::Mark mark)
     : reader_(reader),
       node_(std::move(node)),
       path_(std::move(path)),
@@ -632,8 +634,8 @@ std::optional<double> ConfigValue::number_or_keyword(std::string_view keyword,
 }
 
 void ConfigValue::numbers(const Range& range, std::span<double> out) const {
-  const std::string expected = "a list of " + std::to_string(out.size()) + " numbers, each " +
-                               range.describe();
+  const std::string expected =
+      "a list of " + std::to_string(out.size()) + " numbers, each " + range.describe();
   if (!node_.IsDefined() || node_.IsNull()) fail("missing value", expected);
   if (!node_.IsSequence()) fail("wrong type", expected);
   if (node_.size() != out.size()) fail("wrong length", expected);
@@ -710,25 +712,25 @@ void ConfigMap::check_keys() const {
     p.push_back({key_text, 0, false});
     const std::string key_path = format_path(p);
     if (!key.IsScalar()) {
-      throw self_.reader_->error(key_path, key.Mark(),
-                                 "complex map key: got " + describe_value(key) +
-                                     "; expected a plain scalar key");
+      throw self_.reader_->error(
+          key_path, key.Mark(),
+          "complex map key: got " + describe_value(key) + "; expected a plain scalar key");
     }
     if (std::find(seen.begin(), seen.end(), key_text) != seen.end()) {
-      throw self_.reader_->error(key_path, key.Mark(),
-                                 "duplicate key: got '" + key_text +
-                                     "' again; expected each key at most once per map");
+      throw self_.reader_->error(
+          key_path, key.Mark(),
+          "duplicate key: got '" + key_text + "' again; expected each key at most once per map");
     }
     seen.push_back(key_text);
     if (free_keys_) continue;
     if (std::find(allowed_.begin(), allowed_.end(), key_text) == allowed_.end()) {
       const std::string where =
           self_.path().empty() ? std::string("at the top level") : "in '" + self_.path() + "'";
-      throw self_.reader_->error(
-          key_path, key.Mark(),
-          "unknown key: got '" + key_text + "' (value " + describe_value(YAML::Node(it->second)) +
-              "); expected one of the keys allowed " + where + ": " + join(allowed_, ", ") +
-              suggestion(key_text, allowed_));
+      throw self_.reader_->error(key_path, key.Mark(),
+                                 "unknown key: got '" + key_text + "' (value " +
+                                     describe_value(YAML::Node(it->second)) +
+                                     "); expected one of the keys allowed " + where + ": " +
+                                     join(allowed_, ", ") + suggestion(key_text, allowed_));
     }
   }
 }
@@ -833,8 +835,8 @@ std::string ConfigMap::choice(std::string_view key, std::initializer_list<std::s
                               std::optional<std::string_view> fallback) const {
   if (auto v = find(key)) return v->choice(allowed);
   if (!fallback) {
-    fail_missing(key, "one of: " + join(std::vector<std::string>(allowed.begin(), allowed.end()),
-                                        ", "));
+    fail_missing(key,
+                 "one of: " + join(std::vector<std::string>(allowed.begin(), allowed.end()), ", "));
   }
   absent_child(key).record(scalar_node(std::string(*fallback)));
   return std::string(*fallback);
@@ -852,7 +854,8 @@ std::optional<double> ConfigMap::number_or_keyword(std::string_view key, std::st
                                                    const Range& range,
                                                    bool fallback_is_keyword) const {
   if (auto v = find(key)) return v->number_or_keyword(keyword, range);
-  if (!fallback_is_keyword) fail_missing(key, "'" + std::string(keyword) + "' or " + range.describe());
+  if (!fallback_is_keyword)
+    fail_missing(key, "'" + std::string(keyword) + "' or " + range.describe());
   absent_child(key).record(scalar_node(std::string(keyword)));
   return std::nullopt;
 }
@@ -864,8 +867,8 @@ void ConfigMap::read_numbers(std::string_view key, const Range& range, std::span
     return;
   }
   if (fallback == nullptr) {
-    fail_missing(key, "a list of " + std::to_string(out.size()) + " numbers, each " +
-                          range.describe());
+    fail_missing(key,
+                 "a list of " + std::to_string(out.size()) + " numbers, each " + range.describe());
   }
   YAML::Node rec = flow_list();
   for (std::size_t i = 0; i < out.size(); ++i) {
@@ -881,7 +884,8 @@ void ConfigMap::read_booleans(std::string_view key, std::span<bool> out,
     v->booleans(out);
     return;
   }
-  if (fallback == nullptr) fail_missing(key, "a list of " + std::to_string(out.size()) + " booleans");
+  if (fallback == nullptr)
+    fail_missing(key, "a list of " + std::to_string(out.size()) + " booleans");
   YAML::Node rec = flow_list();
   for (std::size_t i = 0; i < out.size(); ++i) {
     out[i] = fallback[i];
@@ -890,7 +894,8 @@ void ConfigMap::read_booleans(std::string_view key, std::span<bool> out,
   absent_child(key).record(rec);
 }
 
-ConfigMap ConfigMap::map(std::string_view key, std::initializer_list<std::string_view> allowed) const {
+ConfigMap ConfigMap::map(std::string_view key,
+                         std::initializer_list<std::string_view> allowed) const {
   if (auto v = find(key)) return v->map(allowed);
   return absent_child(key).map(allowed);
 }

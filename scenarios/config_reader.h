@@ -40,8 +40,8 @@ class ConfigError : public std::runtime_error {
               std::string key_path);
 
   [[nodiscard]] const std::string& file() const { return file_; }  ///< as given by the caller
-  [[nodiscard]] int line() const { return line_; }       ///< 1-based; 0 when not from a file line
-  [[nodiscard]] int column() const { return column_; }   ///< 1-based; 0 when unknown
+  [[nodiscard]] int line() const { return line_; }      ///< 1-based; 0 when not from a file line
+  [[nodiscard]] int column() const { return column_; }  ///< 1-based; 0 when unknown
   [[nodiscard]] const std::string& key_path() const { return key_path_; }  ///< "" if none
 
  private:
@@ -62,9 +62,11 @@ struct Range {
   static Range any() { return {}; }
   static Range closed(double a, double b) { return {a, b, true, true}; }        ///< [a, b]
   static Range open(double a, double b) { return {a, b, false, false}; }        ///< (a, b)
-  static Range open_closed(double a, double b) { return {a, b, false, true}; }   ///< (a, b]
+  static Range open_closed(double a, double b) { return {a, b, false, true}; }  ///< (a, b]
   static Range closed_open(double a, double b) { return {a, b, true, false}; }  ///< [a, b)
-  static Range above(double a) { return {a, std::numeric_limits<double>::infinity(), false, false}; }
+  static Range above(double a) {
+    return {a, std::numeric_limits<double>::infinity(), false, false};
+  }
   static Range at_least(double a) {
     return {a, std::numeric_limits<double>::infinity(), true, false};
   }
@@ -94,9 +96,9 @@ class OverrideLog {
 
 /// A parsed document and where it came from.
 struct ConfigSource {
-  std::string file;      ///< file name used in messages (the path as given)
-  YAML::Node root;       ///< parsed document; null for an empty file
-  OverrideLog overrides; ///< paths changed by apply_overrides
+  std::string file;       ///< file name used in messages (the path as given)
+  YAML::Node root;        ///< parsed document; null for an empty file
+  OverrideLog overrides;  ///< paths changed by apply_overrides
 };
 
 /// Reads and parses a YAML file. Missing/unreadable file, YAML syntax error, more than
@@ -171,13 +173,14 @@ class ConfigValue {
   /// A map with free-form keys (e.g. material names); see ConfigMap::entries().
   ConfigMap free_map() const;
   /// A list with at least `min_size` (and at most `max_size`) elements.
-  std::vector<ConfigValue> list(std::size_t min_size,
-                                std::size_t max_size = std::numeric_limits<std::size_t>::max()) const;
+  std::vector<ConfigValue> list(
+      std::size_t min_size, std::size_t max_size = std::numeric_limits<std::size_t>::max()) const;
 
   /// Records `value` as this path's resolved value (for values built by the caller).
   void record(const YAML::Node& value) const;
 
-  /// Throws a ConfigError at this value: "<origin>: <path>: <problem>: got <value>; expected <expected>".
+  /// Throws a ConfigError at this value: "<origin>: <path>: <problem>: got <value>; expected
+  /// <expected>".
   [[noreturn]] void fail(std::string_view problem, std::string_view expected) const;
 
  private:
@@ -228,8 +231,9 @@ class ConfigMap {
   std::optional<double> number_or_keyword(std::string_view key, std::string_view keyword,
                                           const Range& range, bool fallback_is_keyword) const;
   template <std::size_t N>
-  std::array<double, N> numbers(std::string_view key, const Range& range,
-                                std::optional<std::array<double, N>> fallback = std::nullopt) const {
+  std::array<double, N> numbers(
+      std::string_view key, const Range& range,
+      std::optional<std::array<double, N>> fallback = std::nullopt) const {
     std::array<double, N> a{};
     read_numbers(key, range, std::span<double>(a), fallback ? fallback->data() : nullptr);
     return a;

@@ -45,8 +45,8 @@ Bed make_lattice(std::size_t n_atoms, std::uint64_t seed, LatticeInfo* info) {
   }
 
   const double s = Workload::kSpacingFactor * 2.0 * radii[0];
-  const int n = std::max(
-      1, static_cast<int>(std::nearbyint(std::sqrt(static_cast<double>(n_atoms) / Workload::kTargetLayers))));
+  const int n = std::max(1, static_cast<int>(std::nearbyint(std::sqrt(static_cast<double>(n_atoms) /
+                                                                      Workload::kTargetLayers))));
   const double lx = n * s;
   const double dz = s / std::sqrt(2.0);
   const std::size_t per_layer = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
@@ -137,7 +137,8 @@ std::optional<Bed> read_bed_cache(const std::string& path, const CacheKey& key) 
   std::ifstream f(path, std::ios::binary);
   if (!f) return std::nullopt;
   char magic[sizeof kMagic];
-  if (!f.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0) return std::nullopt;
+  if (!f.read(magic, sizeof magic) || std::memcmp(magic, kMagic, sizeof kMagic) != 0)
+    return std::nullopt;
   CacheKey k;
   if (!get(f, k.n) || !get(f, k.seed) || !get(f, k.dt) || !get(f, k.v0) || !get(f, k.ttail) ||
       !get(f, k.rolling))

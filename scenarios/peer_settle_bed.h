@@ -19,33 +19,33 @@ using dem::Vec3;
 
 /// The workload's constants, SI units (RESULTS.md "Workload definition").
 struct Workload {
-  static constexpr std::array<double, 3> kRadii{5.0e-3, 3.0e-3, 2.0e-3};  ///< m
+  static constexpr std::array<double, 3> kRadii{5.0e-3, 3.0e-3, 2.0e-3};   ///< m
   static constexpr std::array<double, 3> kMassFraction{0.24, 0.39, 0.37};  ///< 1
-  static constexpr double kClayDensity = 1689.0;       ///< kg/m³
-  static constexpr double kClayShear = 1.0e7;          ///< G, Pa
-  static constexpr double kClayPoisson = 0.4;          ///< 1
-  static constexpr double kSteelDensity = 7850.0;      ///< kg/m³ (unused by a fixed wall)
-  static constexpr double kSteelShear = 7.9e10;        ///< G, Pa
-  static constexpr double kSteelPoisson = 0.3;         ///< 1
-  static constexpr double kFrictionPP = 0.742;         ///< particle–particle μ_s
-  static constexpr double kRollingPP = 0.104;          ///< particle–particle μ_r
-  static constexpr double kRestitutionPP = 0.355;      ///< particle–particle e
-  static constexpr double kFrictionPW = 0.438;         ///< particle–wall μ_s
-  static constexpr double kRollingPW = 0.069;          ///< particle–wall μ_r
-  static constexpr double kRestitutionPW = 0.238;      ///< particle–wall e
-  static constexpr double kGravity = 9.81;             ///< m/s², along −z
-  static constexpr double kDt = 1.7e-5;                ///< s
-  static constexpr double kSkin = 1.0e-3;              ///< m
-  static constexpr double kFallSpeed = 2.0;            ///< m/s, initial downward speed (v0)
-  static constexpr double kSettleTail = 0.2;           ///< s after the top layer lands (ttail)
-  static constexpr int kTargetLayers = 40;             ///< K of gen_lattice.py
-  static constexpr double kSpacingFactor = 1.05;       ///< s = 1.05 d_max
+  static constexpr double kClayDensity = 1689.0;                           ///< kg/m³
+  static constexpr double kClayShear = 1.0e7;                              ///< G, Pa
+  static constexpr double kClayPoisson = 0.4;                              ///< 1
+  static constexpr double kSteelDensity = 7850.0;  ///< kg/m³ (unused by a fixed wall)
+  static constexpr double kSteelShear = 7.9e10;    ///< G, Pa
+  static constexpr double kSteelPoisson = 0.3;     ///< 1
+  static constexpr double kFrictionPP = 0.742;     ///< particle–particle μ_s
+  static constexpr double kRollingPP = 0.104;      ///< particle–particle μ_r
+  static constexpr double kRestitutionPP = 0.355;  ///< particle–particle e
+  static constexpr double kFrictionPW = 0.438;     ///< particle–wall μ_s
+  static constexpr double kRollingPW = 0.069;      ///< particle–wall μ_r
+  static constexpr double kRestitutionPW = 0.238;  ///< particle–wall e
+  static constexpr double kGravity = 9.81;         ///< m/s², along −z
+  static constexpr double kDt = 1.7e-5;            ///< s
+  static constexpr double kSkin = 1.0e-3;          ///< m
+  static constexpr double kFallSpeed = 2.0;        ///< m/s, initial downward speed (v0)
+  static constexpr double kSettleTail = 0.2;       ///< s after the top layer lands (ttail)
+  static constexpr int kTargetLayers = 40;         ///< K of gen_lattice.py
+  static constexpr double kSpacingFactor = 1.05;   ///< s = 1.05 d_max
 };
 
 /// Particle positions and sizes in a box (periodic x, y; floor at z = lo.z).
 struct Bed {
-  Vec3 lo = Vec3::Zero();  ///< m
-  Vec3 hi = Vec3::Zero();  ///< m
+  Vec3 lo = Vec3::Zero();       ///< m
+  Vec3 hi = Vec3::Zero();       ///< m
   std::vector<Vec3> position;   ///< m
   std::vector<double> radius;   ///< m
   std::vector<double> density;  ///< kg/m³
@@ -55,11 +55,11 @@ struct Bed {
 
 /// What gen_lattice.py prints about its lattice.
 struct LatticeInfo {
-  int n = 0;               ///< sites per row (L = n s)
+  int n = 0;  ///< sites per row (L = n s)
   int layers = 0;
-  double spacing = 0.0;    ///< s, m
-  double length = 0.0;     ///< L, m
-  double z_top = 0.0;      ///< top-layer centre height, m
+  double spacing = 0.0;                 ///< s, m
+  double length = 0.0;                  ///< L, m
+  double z_top = 0.0;                   ///< top-layer centre height, m
   std::array<std::size_t, 3> counts{};  ///< particles of radius 5, 3, 2 mm
 };
 

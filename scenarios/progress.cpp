@@ -40,9 +40,9 @@ void Progress::update(double now_s, std::uint64_t step) {
   const double frac = total_ > 0 ? std::min(1.0, now_s / total_) : 1.0;
   const double remaining = frac > 0 ? el * (1.0 - frac) / frac : NAN;
   std::fprintf(stderr, "%s[%5.1f%%] t = %.4f / %.4f s  step %llu  elapsed %s  remaining %s%s",
-               tty_ ? "\r" : "", 100.0 * frac, now_s, total_,
-               static_cast<unsigned long long>(step), format_duration(el).c_str(),
-               format_duration(remaining).c_str(), tty_ ? "   " : "\n");
+               tty_ ? "\r" : "", 100.0 * frac, now_s, total_, static_cast<unsigned long long>(step),
+               format_duration(el).c_str(), format_duration(remaining).c_str(),
+               tty_ ? "   " : "\n");
   std::fflush(stderr);
   printed_ = true;
 }

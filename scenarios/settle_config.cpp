@@ -81,9 +81,12 @@ const InteractionSpec* MaterialSetSpec::interaction(std::string_view a, std::str
 
 std::string_view to_string(RollingModel model) {
   switch (model) {
-    case RollingModel::kNone: return "none";
-    case RollingModel::kStandard: return "standard";
-    case RollingModel::kEpsd: return "epsd";
+    case RollingModel::kNone:
+      return "none";
+    case RollingModel::kStandard:
+      return "standard";
+    case RollingModel::kEpsd:
+      return "epsd";
   }
   return "?";
 }
@@ -92,9 +95,9 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
   const ConfigMap root = value.map({"materials", "interactions"});
   MaterialSetSpec set;
 
-  const ConfigValue mats =
-      root.at("materials", "a map from material name to {density_kgm3, poisson, "
-                           "shear_modulus_pa or youngs_modulus_pa}");
+  const ConfigValue mats = root.at("materials",
+                                   "a map from material name to {density_kgm3, poisson, "
+                                   "shear_modulus_pa or youngs_modulus_pa}");
   const auto entries = mats.free_map().entries();
   if (entries.empty()) mats.fail("no materials", "at least one material");
   std::vector<std::string> names;
@@ -104,8 +107,9 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
     names.push_back(name);
   }
 
-  const ConfigValue inter = root.at("interactions", "a list of {pair, static_friction, "
-                                                    "rolling_friction, restitution}");
+  const ConfigValue inter = root.at("interactions",
+                                    "a list of {pair, static_friction, "
+                                    "rolling_friction, restitution}");
   const auto items = inter.list(1);
   // Which list entry defined each unordered pair, to name both sides of a repeat.
   std::vector<std::pair<std::pair<int, int>, std::size_t>> seen;
@@ -120,8 +124,8 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
     const int ia = set.index_of(spec.a);
     const int ib = set.index_of(spec.b);
     const std::pair<int, int> key{std::min(ia, ib), std::max(ia, ib)};
-    const auto prev = std::find_if(seen.begin(), seen.end(),
-                                   [&](const auto& s) { return s.first == key; });
+    const auto prev =
+        std::find_if(seen.begin(), seen.end(), [&](const auto& s) { return s.first == key; });
     if (prev != seen.end()) {
       pair_value.fail("repeated pair (already given at " + inter.path() + "[" +
                           std::to_string(prev->second) + "])",
@@ -143,15 +147,16 @@ MaterialSetSpec load_material_set(const std::string& path,
   return load_material_set_impl(path, overrides, nullptr);
 }
 
-SettleConfig load_settle_config(const std::string& path, const std::vector<std::string>& overrides) {
+SettleConfig load_settle_config(const std::string& path,
+                                const std::vector<std::string>& overrides) {
   ConfigSource src = load_config_file(path);
   apply_overrides(src, overrides);
   const ConfigReader reader(std::move(src));
   SettleConfig cfg;
   cfg.source_path = path;
 
-  const ConfigMap root = reader.root({"kind", "seed", "materials", "time", "gravity_mps2",
-                                      "domain", "particles", "contact", "neighbor", "output"});
+  const ConfigMap root = reader.root({"kind", "seed", "materials", "time", "gravity_mps2", "domain",
+                                      "particles", "contact", "neighbor", "output"});
   root.choice("kind", {"settle"});
   cfg.seed = root.uint64("seed", 1);
 
@@ -195,15 +200,17 @@ SettleConfig load_settle_config(const std::string& path, const std::vector<std::
   cfg.domain_max = domain.numbers<3>("max_m", Range::any());
   for (std::size_t i = 0; i < 3; ++i) {
     if (!(cfg.domain_max[i] > cfg.domain_min[i])) {
-      domain.at("max_m", "").list(3, 3)[i].fail(
-          std::string("max not above min on axis ") + kAxis[i],
-          "a value > min_m[" + std::to_string(i) + "] = " + format_number(cfg.domain_min[i]));
+      domain.at("max_m", "")
+          .list(3, 3)[i]
+          .fail(std::string("max not above min on axis ") + kAxis[i],
+                "a value > min_m[" + std::to_string(i) + "] = " + format_number(cfg.domain_min[i]));
     }
   }
   cfg.periodic = domain.booleans<3>("periodic", std::array<bool, 3>{false, false, false});
   if (cfg.periodic[2]) {
-    domain.at("periodic", "").list(3, 3)[2].fail(
-        "z cannot be periodic", "false (gravity acts along -z onto the floor wall)");
+    domain.at("periodic", "")
+        .list(3, 3)[2]
+        .fail("z cannot be periodic", "false (gravity acts along -z onto the floor wall)");
   }
   // z is never periodic, so the floor always is a wall and walls_material is always
   // required ("required if any face is non-periodic").
@@ -218,10 +225,11 @@ SettleConfig load_settle_config(const std::string& path, const std::vector<std::
   // The pairs this scene brings into contact must be in the material set.
   for (const std::string& other : {cfg.particle_material, cfg.walls_material}) {
     if (cfg.material_set.interaction(cfg.particle_material, other) == nullptr) {
-      particles.at("material", "").fail(
-          "the material set has no interaction [" + cfg.particle_material + ", " + other + "]",
-          "a material whose pairs with itself and with the walls' material are listed under "
-          "interactions");
+      particles.at("material", "")
+          .fail(
+              "the material set has no interaction [" + cfg.particle_material + ", " + other + "]",
+              "a material whose pairs with itself and with the walls' material are listed under "
+              "interactions");
     }
   }
   cfg.count = particles.integer("count", 1, 50'000'000);
@@ -237,9 +245,9 @@ SettleConfig load_settle_config(const std::string& path, const std::vector<std::
     cfg.size_classes.push_back(sc);
   }
   if (std::fabs(sum - 1.0) > kMassFractionTolerance) {
-    particles.at("size_classes", "").fail(
-        "mass fractions sum to " + format_number(sum),
-        "mass_fraction values summing to 1 within " + format_number(kMassFractionTolerance));
+    particles.at("size_classes", "")
+        .fail("mass fractions sum to " + format_number(sum),
+              "mass_fraction values summing to 1 within " + format_number(kMassFractionTolerance));
   }
   cfg.insert_min = particles.numbers<3>("insert_min_m", Range::any(), cfg.domain_min);
   cfg.insert_max = particles.numbers<3>("insert_max_m", Range::any(), cfg.domain_max);
@@ -261,10 +269,10 @@ SettleConfig load_settle_config(const std::string& path, const std::vector<std::
     if (!(cfg.insert_max[i] > cfg.insert_min[i])) {
       const bool max_given = particles.has("insert_max_m");
       element(max_given ? "insert_max_m" : "insert_min_m", i)
-          .fail("empty insert box" + axis,
-                "insert_max_m[" + std::to_string(i) + "] > insert_min_m[" + std::to_string(i) +
-                    "] (insert box " + triple_text(cfg.insert_min) + " to " +
-                    triple_text(cfg.insert_max) + ")");
+          .fail("empty insert box" + axis, "insert_max_m[" + std::to_string(i) +
+                                               "] > insert_min_m[" + std::to_string(i) +
+                                               "] (insert box " + triple_text(cfg.insert_min) +
+                                               " to " + triple_text(cfg.insert_max) + ")");
     }
   }
   cfg.initial_velocity =
@@ -272,7 +280,8 @@ SettleConfig load_settle_config(const std::string& path, const std::vector<std::
 
   // --- contact
   const ConfigMap contact = root.map("contact", {"rolling_model", "epsd_viscous_damping"});
-  const std::string model = contact.choice("rolling_model", {"none", "standard", "epsd"}, "standard");
+  const std::string model =
+      contact.choice("rolling_model", {"none", "standard", "epsd"}, "standard");
   cfg.rolling_model = model == "none"       ? RollingModel::kNone
                       : model == "standard" ? RollingModel::kStandard
                                             : RollingModel::kEpsd;
@@ -283,17 +292,18 @@ SettleConfig load_settle_config(const std::string& path, const std::vector<std::
   cfg.skin_fraction = neighbor.number("skin_fraction", Range::open_closed(0.0, 2.0), 0.3);
 
   // --- output
-  const ConfigMap output = root.map(
-      "output", {"snapshot_interval_s", "series_interval_s", "hdf5", "vtk", "csv"});
+  const ConfigMap output =
+      root.map("output", {"snapshot_interval_s", "series_interval_s", "hdf5", "vtk", "csv"});
   cfg.output.snapshot_interval = output.number("snapshot_interval_s", Range::above(0.0), 0.05);
   cfg.output.series_interval = output.number("series_interval_s", Range::above(0.0), 0.001);
   cfg.output.hdf5 = output.boolean("hdf5", true);
   cfg.output.vtk = output.boolean("vtk", true);
   cfg.output.csv = output.boolean("csv", true);
 
-  std::vector<std::string> header = {"furrowsim resolved settle scenario: every key used, "
-                                     "defaults filled in, materials embedded",
-                                     "source: " + path};
+  std::vector<std::string> header = {
+      "furrowsim resolved settle scenario: every key used, "
+      "defaults filled in, materials embedded",
+      "source: " + path};
   if (!cfg.materials_path.empty()) header.push_back("materials from: " + cfg.materials_path);
   for (const auto& arg : reader.source().overrides.arguments()) header.push_back("--set " + arg);
   cfg.resolved_yaml = reader.resolved_yaml(header);

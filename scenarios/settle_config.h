@@ -62,8 +62,8 @@ struct SizeClass {
 };
 
 struct OutputSpec {
-  double snapshot_interval = 0.05;   ///< s, between HDF5/VTK snapshots
-  double series_interval = 0.001;    ///< s, between time-series rows
+  double snapshot_interval = 0.05;  ///< s, between HDF5/VTK snapshots
+  double series_interval = 0.001;   ///< s, between time-series rows
   bool hdf5 = true;
   bool vtk = true;
   bool csv = true;
@@ -75,9 +75,9 @@ struct SettleConfig {
   std::string materials_path;  ///< material-set file as resolved (empty if given inline)
 
   // time
-  double duration = 0.0;            ///< s, simulated time
-  std::optional<double> dt;         ///< s; nullopt = auto (rayleigh_fraction of the Rayleigh step)
-  double rayleigh_fraction = 0.2;   ///< dimensionless, (0, 1]; used when dt is auto
+  double duration = 0.0;           ///< s, simulated time
+  std::optional<double> dt;        ///< s; nullopt = auto (rayleigh_fraction of the Rayleigh step)
+  double rayleigh_fraction = 0.2;  ///< dimensionless, (0, 1]; used when dt is auto
 
   std::array<double, 3> gravity{0.0, 0.0, -9.81};  ///< m/s²
 
@@ -90,11 +90,11 @@ struct SettleConfig {
 
   // particles
   std::string particle_material;
-  std::int64_t count = 0;           ///< number of particles, [1, 5e7]
-  double radius_scale = 1.0;        ///< coarse-graining factor on every radius, (0, 100]
+  std::int64_t count = 0;     ///< number of particles, [1, 5e7]
+  double radius_scale = 1.0;  ///< coarse-graining factor on every radius, (0, 100]
   std::vector<SizeClass> size_classes;
-  std::array<double, 3> insert_min{};  ///< m, within the domain
-  std::array<double, 3> insert_max{};  ///< m, within the domain, each > insert_min
+  std::array<double, 3> insert_min{};        ///< m, within the domain
+  std::array<double, 3> insert_max{};        ///< m, within the domain, each > insert_min
   std::array<double, 3> initial_velocity{};  ///< m/s
 
   // contact

@@ -7,8 +7,8 @@
 #include "scenarios/progress.h"
 #include "scenarios/run_recorder.h"
 
-#include <nlohmann/json.hpp>
 #include <omp.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -22,9 +22,12 @@ dem::Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 dem::RollingModel to_dem(RollingModel m) {
   switch (m) {
-    case RollingModel::kNone: return dem::RollingModel::kNone;
-    case RollingModel::kStandard: return dem::RollingModel::kStandard;
-    case RollingModel::kEpsd: return dem::RollingModel::kEpsd;
+    case RollingModel::kNone:
+      return dem::RollingModel::kNone;
+    case RollingModel::kStandard:
+      return dem::RollingModel::kStandard;
+    case RollingModel::kEpsd:
+      return dem::RollingModel::kEpsd;
   }
   return dem::RollingModel::kStandard;
 }
@@ -113,15 +116,16 @@ std::string SettleSummary::to_text() const {
   os << "settle: " << particles << " particles, dt " << dt << " s (" << dt / rayleigh_step * 100
      << " % of the Rayleigh step " << rayleigh_step << " s)\n"
      << "  steps " << steps << ", wall time " << format_duration(wall_seconds) << " ("
-     << wall_seconds << " s), " << particle_steps_per_second << " particle-steps/s on "
-     << threads << " thread(s), " << neighbor_builds << " neighbour builds\n"
-     << "  final kinetic energy " << kinetic_energy << " J, mean coordination "
-     << mean_coordination << ", bed height " << bed_height * 1000 << " mm, floor force / weight "
+     << wall_seconds << " s), " << particle_steps_per_second << " particle-steps/s on " << threads
+     << " thread(s), " << neighbor_builds << " neighbour builds\n"
+     << "  final kinetic energy " << kinetic_energy << " J, mean coordination " << mean_coordination
+     << ", bed height " << bed_height * 1000 << " mm, floor force / weight "
      << floor_force_over_weight << "\n";
   return os.str();
 }
 
-SettleSummary run_settle(const SettleConfig& cfg, const std::filesystem::path& out_dir, bool quiet) {
+SettleSummary run_settle(const SettleConfig& cfg, const std::filesystem::path& out_dir,
+                         bool quiet) {
   SettleScene scene = build_settle_scene(cfg);
   dem::Solver& solver = scene.solver;
 
@@ -137,7 +141,8 @@ SettleSummary run_settle(const SettleConfig& cfg, const std::filesystem::path& o
   rs.wall_names = scene.wall_names;
   RunRecorder recorder(rs);
 
-  const auto steps = static_cast<std::uint64_t>(std::ceil(cfg.duration / solver.settings().dt - 1e-9));
+  const auto steps =
+      static_cast<std::uint64_t>(std::ceil(cfg.duration / solver.settings().dt - 1e-9));
   Progress progress(cfg.duration, quiet);
   recorder.record(solver);
   for (std::uint64_t k = 0; k < steps; ++k) {
@@ -155,12 +160,14 @@ SettleSummary run_settle(const SettleConfig& cfg, const std::filesystem::path& o
   sum.rayleigh_step = scene.rayleigh_step;
   sum.steps = solver.step_count();
   sum.wall_seconds = wall;
-  sum.particle_steps_per_second = wall > 0 ? static_cast<double>(sum.particles * sum.steps) / wall : 0;
+  sum.particle_steps_per_second =
+      wall > 0 ? static_cast<double>(sum.particles * sum.steps) / wall : 0;
   sum.threads = omp_get_max_threads();
   sum.neighbor_builds = solver.neighbor_builds();
   sum.kinetic_energy = solver.kinetic_energy();
   sum.mean_coordination =
-      s.size() ? 2.0 * static_cast<double>(solver.contact_count()) / static_cast<double>(s.size()) : 0;
+      s.size() ? 2.0 * static_cast<double>(solver.contact_count()) / static_cast<double>(s.size())
+               : 0;
   // Floor: the wall whose normal is along −gravity.
   const dem::Vec3 g = solver.settings().gravity;
   double weight = 0.0;
@@ -173,7 +180,8 @@ SettleSummary run_settle(const SettleConfig& cfg, const std::filesystem::path& o
   std::vector<double> tops;
   tops.reserve(s.size());
   const double floor_z = cfg.domain_min[2];
-  for (std::size_t i = 0; i < s.size(); ++i) tops.push_back(s.position[i].z() + s.radius[i] - floor_z);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    tops.push_back(s.position[i].z() + s.radius[i] - floor_z);
   if (!tops.empty()) {
     const std::size_t k = static_cast<std::size_t>(0.99 * static_cast<double>(tops.size() - 1));
     std::nth_element(tops.begin(), tops.begin() + static_cast<std::ptrdiff_t>(k), tops.end());

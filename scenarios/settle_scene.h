@@ -24,16 +24,16 @@ SettleScene build_settle_scene(const SettleConfig& cfg);
 
 struct SettleSummary {
   std::size_t particles = 0;
-  double dt = 0.0;               ///< s
-  double rayleigh_step = 0.0;    ///< s
+  double dt = 0.0;             ///< s
+  double rayleigh_step = 0.0;  ///< s
   std::uint64_t steps = 0;
-  double wall_seconds = 0.0;     ///< s of wall time in the time loop
+  double wall_seconds = 0.0;  ///< s of wall time in the time loop
   double particle_steps_per_second = 0.0;
   std::uint64_t neighbor_builds = 0;
-  double kinetic_energy = 0.0;       ///< J, at the end
-  double mean_coordination = 0.0;    ///< 2 × contacts / particles, 1
+  double kinetic_energy = 0.0;           ///< J, at the end
+  double mean_coordination = 0.0;        ///< 2 × contacts / particles, 1
   double floor_force_over_weight = 0.0;  ///< vertical floor force / total weight, 1
-  double bed_height = 0.0;           ///< m, 99th percentile of particle tops above the floor
+  double bed_height = 0.0;               ///< m, 99th percentile of particle tops above the floor
   int threads = 1;
 
   [[nodiscard]] std::string to_json() const;

@@ -5,11 +5,11 @@
 // only drives the public Solver API.
 #pragma once
 
+#include <omp.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <omp.h>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -44,20 +44,23 @@ inline Material to_material(const Elastic& e) {
 
 /// 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ (Hertz).
 inline double effective_youngs(const Elastic& a, const Elastic& b) {
-  return 1.0 / ((1.0 - a.poisson * a.poisson) / a.youngs + (1.0 - b.poisson * b.poisson) / b.youngs);
+  return 1.0 /
+         ((1.0 - a.poisson * a.poisson) / a.youngs + (1.0 - b.poisson * b.poisson) / b.youngs);
 }
 /// 1/G* = (2−ν₁)/G₁ + (2−ν₂)/G₂ (Mindlin).
 inline double effective_shear(const Elastic& a, const Elastic& b) {
   return 1.0 / ((2.0 - a.poisson) / a.shear() + (2.0 - b.poisson) / b.shear());
 }
 
-inline double sphere_mass(double r, double rho) { return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+inline double sphere_mass(double r, double rho) {
+  return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+}
 
 /// Elastic Hertz impact at relative approach speed v (Johnson 1985, §11.4).
 struct HertzImpact {
   double max_overlap;  ///< δ_max = (15 m* v²/(16 E* √R*))^{2/5}, m
   double max_force;    ///< F_max = 4/3 E* √R* δ_max^{3/2}, N
-  double duration;     ///< t_c = 2 (δ_max/v) ∫₀¹ dx/√(1 − x^{5/2}), s (= 2.868 (m*²/(R* E*² v))^{1/5})
+  double duration;  ///< t_c = 2 (δ_max/v) ∫₀¹ dx/√(1 − x^{5/2}), s (= 2.868 (m*²/(R* E*² v))^{1/5})
 };
 
 inline HertzImpact hertz_impact(double e_star, double r_eff, double m_eff, double v) {
@@ -118,7 +121,8 @@ inline ImpactOutcome run_dem_impact(const ImpactSetup& in) {
   const ScopedThreads one_thread(1);
   MaterialTable table;
   const std::uint16_t ma = table.add(to_material(in.material_a));
-  const std::uint16_t mb = in.material_b.name == in.material_a.name ? ma : table.add(to_material(in.material_b));
+  const std::uint16_t mb =
+      in.material_b.name == in.material_a.name ? ma : table.add(to_material(in.material_b));
   table.set_interaction(ma, ma, in.interaction);
   table.set_interaction(ma, mb, in.interaction);
   table.set_interaction(mb, mb, in.interaction);
@@ -186,7 +190,8 @@ inline ImpactOutcome run_dem_impact(const ImpactSetup& in) {
     }
     prev_overlap = ov;
   }
-  if (!touched || out.duration == 0) throw std::runtime_error("run_dem_impact: the impact did not end");
+  if (!touched || out.duration == 0)
+    throw std::runtime_error("run_dem_impact: the impact did not end");
 
   const ParticleState& s = solver.state();
   auto read = [&s](ref::Body body, std::uint32_t id) {

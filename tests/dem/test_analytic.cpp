@@ -145,7 +145,8 @@ TEST_CASE("Incline: rolls without slip below tan θ = 3.5 μ, slides above", "[d
     }
     const double a = fitted_slope(t, v), alpha = fitted_slope(t, w);
     const double arm = c.r - 0.5 * (c.r - solver.state().position[0].z());
-    const double slip = solver.state().velocity[0].x() - arm * solver.state().angular_velocity[0].y();
+    const double slip =
+        solver.state().velocity[0].x() - arm * solver.state().angular_velocity[0].y();
     INFO("θ = " << deg << "°: a = " << a << " m/s², α = " << alpha << " rad/s², final slip " << slip
                 << " m/s at v = " << v.back());
     if (verbose()) std::printf("incline %4.0f° a %.6f alpha %.4f slip %.3e\n", deg, a, alpha, slip);
@@ -221,10 +222,10 @@ TEST_CASE("Sliding on walls of any orientation", "[dem][analytic]") {
 // oscillation left by the damped start).
 namespace {
 struct StopResult {
-  double distance = 0;         ///< x where v_x first reaches 0, m (interpolated)
-  double drift_after = 0;      ///< max |x − distance| over the following 0.2 s, m
-  double speed_after = 0;      ///< max |v_x| over the last 0.1 s of that, m/s
-  double torque_ratio_max = 0; ///< max |M_r| / (μ_r R F_n⁺) while in contact
+  double distance = 0;          ///< x where v_x first reaches 0, m (interpolated)
+  double drift_after = 0;       ///< max |x − distance| over the following 0.2 s, m
+  double speed_after = 0;       ///< max |v_x| over the last 0.1 s of that, m/s
+  double torque_ratio_max = 0;  ///< max |M_r| / (μ_r R F_n⁺) while in contact
   double standard_torque_err = 0;  ///< max | |M_r| − μ_r F_n⁺ arm | / (μ_r m g R) (standard model)
 };
 
@@ -254,8 +255,9 @@ StopResult roll_to_stop(RollingModel model, double rolling_damping, double mu_r,
       out.torque_ratio_max = std::max(out.torque_ratio_max, mr.norm() / (mu_r * c.r * fn));
       if (model == RollingModel::kStandard && s.angular_velocity[0].norm() > 0) {
         const double arm = c.r - 0.5 * (c.r - s.position[0].z());
-        out.standard_torque_err = std::max(
-            out.standard_torque_err, std::abs(mr.norm() - mu_r * fn * arm) / (mu_r * mass * kG * c.r));
+        out.standard_torque_err =
+            std::max(out.standard_torque_err,
+                     std::abs(mr.norm() - mu_r * fn * arm) / (mu_r * mass * kG * c.r));
       }
     }
     if (!stopped && v <= 0) {
@@ -282,13 +284,13 @@ TEST_CASE("Standard rolling friction stops a rolling sphere in the energy-balanc
   const double arm = r - 0.5 * static_overlap(kSoil, r, mass * kG);
   const double d = v0 * v0 * (1 + 0.4 * r * r / (arm * arm)) / (2 * mu_r * kG);
   const StopResult res = roll_to_stop(RollingModel::kStandard, 0.0, mu_r, v0);
-  INFO("stopped at " << res.distance << " m, predicted " << d << " m (rigid 0.7 v²/(μ_r g) = "
-                     << 0.7 * v0 * v0 / (mu_r * kG) << "), drift after " << res.drift_after
-                     << " m, speed after " << res.speed_after << " m/s, torque error "
-                     << res.standard_torque_err);
+  INFO("stopped at " << res.distance << " m, predicted " << d
+                     << " m (rigid 0.7 v²/(μ_r g) = " << 0.7 * v0 * v0 / (mu_r * kG)
+                     << "), drift after " << res.drift_after << " m, speed after "
+                     << res.speed_after << " m/s, torque error " << res.standard_torque_err);
   if (verbose())
-    std::printf("standard: d %.6f pred %.6f drift %.3e speed %.3e torque err %.3e\n", res.distance, d,
-                res.drift_after, res.speed_after, res.standard_torque_err);
+    std::printf("standard: d %.6f pred %.6f drift %.3e speed %.3e torque err %.3e\n", res.distance,
+                d, res.drift_after, res.speed_after, res.standard_torque_err);
   CHECK(rel_diff(res.distance, d) < 0.02);
   // Stopped: the known ω-dither of the model (τ dt/I per step, speed ~ 2.5 μ_r g dt) stays
   // far below v₀ and moves the sphere by less than 0.1 % of d.
@@ -335,12 +337,12 @@ TEST_CASE("EPSD rolling friction stops a rolling sphere; torque bounded by μ_r 
 // kinetic-energy floor of ~5e-8 M g R̄ in the 300-sphere bed.)
 namespace {
 struct BedForces {
-  double weight = 0;         ///< N
-  double floor = 0;          ///< vertical load on the floor, N
-  Vec3 total = Vec3::Zero(); ///< sum of all wall forces (on the walls), N
-  double side_vertical = 0;  ///< Σ |vertical force| on the side walls, N
-  double side_support = 0;   ///< Σ downward force on the side walls (wall friction), N
-  double time = 0;           ///< s, when settled
+  double weight = 0;          ///< N
+  double floor = 0;           ///< vertical load on the floor, N
+  Vec3 total = Vec3::Zero();  ///< sum of all wall forces (on the walls), N
+  double side_vertical = 0;   ///< Σ |vertical force| on the side walls, N
+  double side_support = 0;    ///< Σ downward force on the side walls (wall friction), N
+  double time = 0;            ///< s, when settled
   bool settled = false;
 };
 
@@ -418,8 +420,9 @@ TEST_CASE("A settled bed: the floor carries the weight", "[dem][analytic][bed]")
     INFO("settled at t = " << b.time << " s; weight " << b.weight << " N, floor " << b.floor
                            << " N, all walls " << b.total.transpose() << " N");
     if (verbose())
-      std::printf("bed: t %.3f weight %.6f floor %.6f total z %.6f side vertical %.3e horiz %.3e\n", b.time,
-                  b.weight, b.floor, -b.total.z(), b.side_vertical, b.total.head<2>().norm());
+      std::printf("bed: t %.3f weight %.6f floor %.6f total z %.6f side vertical %.3e horiz %.3e\n",
+                  b.time, b.weight, b.floor, -b.total.z(), b.side_vertical,
+                  b.total.head<2>().norm());
     REQUIRE(b.settled);
     CHECK(rel_diff(b.floor, b.weight) < 0.01);
     CHECK(rel_diff(-b.total.z(), b.weight) < 0.01);
@@ -431,8 +434,9 @@ TEST_CASE("A settled bed: the floor carries the weight", "[dem][analytic][bed]")
     INFO("settled at t = " << b.time << " s; weight " << b.weight << " N, floor " << b.floor
                            << " N, side walls (up) " << b.side_support << " N");
     if (verbose())
-      std::printf("bed (frictional walls): t %.3f weight %.6f floor %.6f side support %.6f total z %.6f\n",
-                  b.time, b.weight, b.floor, b.side_support, -b.total.z());
+      std::printf(
+          "bed (frictional walls): t %.3f weight %.6f floor %.6f side support %.6f total z %.6f\n",
+          b.time, b.weight, b.floor, b.side_support, -b.total.z());
     REQUIRE(b.settled);
     CHECK(rel_diff(-b.total.z(), b.weight) < 0.01);
     CHECK(rel_diff(b.floor + b.side_support, b.weight) < 0.01);
@@ -450,8 +454,9 @@ TEST_CASE("A deep bed with frictional walls: all walls together carry the weight
                          << " N, side walls (up) " << b.side_support << " N, all walls "
                          << b.total.transpose() << " N");
   if (verbose())
-    std::printf("deep bed: t %.3f weight %.6f floor %.6f side support %.6f total z %.6f horiz %.3e\n",
-                b.time, b.weight, b.floor, b.side_support, -b.total.z(), b.total.head<2>().norm());
+    std::printf(
+        "deep bed: t %.3f weight %.6f floor %.6f side support %.6f total z %.6f horiz %.3e\n",
+        b.time, b.weight, b.floor, b.side_support, -b.total.z(), b.total.head<2>().norm());
   REQUIRE(b.settled);
   CHECK(rel_diff(-b.total.z(), b.weight) < 0.01);
   CHECK(rel_diff(b.floor + b.side_support, b.weight) < 0.01);
@@ -469,7 +474,9 @@ TEST_CASE("A deep bed with frictional walls: all walls together carry the weight
 TEST_CASE("Elastic frictionless impacts conserve energy", "[dem][analytic][energy]") {
   const PairInteraction in{0.0, 0.0, 1.0};
   const double r = 0.01, v = 0.5;
-  auto ke = [](const ref::Body& b) { return 0.5 * b.mass * (b.vx * b.vx + b.vy * b.vy) + 0.5 * b.inertia * b.w * b.w; };
+  auto ke = [](const ref::Body& b) {
+    return 0.5 * b.mass * (b.vx * b.vx + b.vy * b.vy) + 0.5 * b.inertia * b.w * b.w;
+  };
   SECTION("sphere on a wall, normal and oblique") {
     for (double deg : {0.0, 30.0, 60.0}) {
       const double th = deg * kPi / 180.0;
@@ -477,7 +484,8 @@ TEST_CASE("Elastic frictionless impacts conserve energy", "[dem][analytic][energ
       a.vx = v * std::sin(th);
       a.vy = -v * std::cos(th);
       a.w = 3.0;
-      const double dt = hertz_impact(effective_youngs(kSoil, kSoil), r, a.mass, v * std::cos(th)).duration / 200;
+      const double dt =
+          hertz_impact(effective_youngs(kSoil, kSoil), r, a.mass, v * std::cos(th)).duration / 200;
       const ImpactOutcome out = run_dem_impact({a, std::nullopt, kSoil, kSoil, in, dt});
       INFO("incidence " << deg << "°: KE " << ke(a) << " → " << ke(out.a));
       CHECK(std::abs(ke(out.a) / ke(a) - 1) < 1e-6);
@@ -491,7 +499,8 @@ TEST_CASE("Elastic frictionless impacts conserve energy", "[dem][analytic][energ
     a.vy = 0.2;
     b.vx = -0.3 * v;
     const double m_eff = a.mass * b.mass / (a.mass + b.mass);
-    const double dt = hertz_impact(effective_youngs(kSoil, kSoil), 0.6 * r, m_eff, 1.3 * v).duration / 400;
+    const double dt =
+        hertz_impact(effective_youngs(kSoil, kSoil), 0.6 * r, m_eff, 1.3 * v).duration / 400;
     const ImpactOutcome out = run_dem_impact({a, b, kSoil, kSoil, in, dt});
     const double before = ke(a) + ke(b), after = ke(out.a) + ke(out.b);
     INFO("KE " << before << " → " << after);
@@ -506,7 +515,8 @@ TEST_CASE("Elastic frictionless impacts conserve energy", "[dem][analytic][energ
 // ½ m v² + m g z exactly (constant force); each elastic contact may change it only by its
 // integration error (∝ dt^3.5 for these normal impacts, see above). Over 10 bounces from
 // 1 cm at t_c/400 the total energy stays within 1e-6.
-TEST_CASE("A frictionless elastic sphere keeps its energy over repeated bounces", "[dem][analytic][energy]") {
+TEST_CASE("A frictionless elastic sphere keeps its energy over repeated bounces",
+          "[dem][analytic][energy]") {
   const ScopedThreads one_thread(1);
   FloorCase c;
   c.interaction = {0.0, 0.0, 1.0};
@@ -577,9 +587,10 @@ TEST_CASE("Results are bit-identical with 1 and 2 threads", "[dem][determinism]"
     };
     const Solver one = run(1);
     const Solver two = run(2);
-    INFO("rolling model " << static_cast<int>(model) << ", neighbour builds " << one.neighbor_builds());
+    INFO("rolling model " << static_cast<int>(model) << ", neighbour builds "
+                          << one.neighbor_builds());
     CHECK(one.neighbor_builds() > 2);  // the comparison spans re-sorts
-    CHECK(one.contact_count() > 50);  // a colliding bed, not free flight
+    CHECK(one.contact_count() > 50);   // a colliding bed, not free flight
     const ParticleState& a = one.state();
     const ParticleState& b = two.state();
     REQUIRE(a.size() == b.size());
@@ -639,21 +650,25 @@ TEST_CASE("Rayleigh time step and the stability guard", "[dem][timestep]") {
 // Mixing rules of the pair table, recomputed here: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂,
 // 1/G* = (2−ν₁)/G₁ + (2−ν₂)/G₂, β = ln e/√(ln²e + π²).
 TEST_CASE("Pair table mixing rules", "[dem][materials]") {
-  const std::vector<Elastic> mats{{"clay", 1e9, 0.4, 1689}, {"steel", 210e9, 0.29, 7850}, {"rubber", 5e6, 0.49, 1100}};
+  const std::vector<Elastic> mats{
+      {"clay", 1e9, 0.4, 1689}, {"steel", 210e9, 0.29, 7850}, {"rubber", 5e6, 0.49, 1100}};
   MaterialTable table;
   for (const auto& e : mats) table.add(to_material(e));
   const double es[3][3] = {{0.3, 0.5, 0.7}, {0.5, 0.9, 0.2}, {0.7, 0.2, 1.0}};
   for (std::uint16_t a = 0; a < 3; ++a)
-    for (std::uint16_t b = a; b < 3; ++b) table.set_interaction(a, b, {0.1 * (a + b + 1), 0.01 * (a + 1), es[a][b]});
+    for (std::uint16_t b = a; b < 3; ++b)
+      table.set_interaction(a, b, {0.1 * (a + b + 1), 0.01 * (a + 1), es[a][b]});
   table.finalize(0.25);
   for (std::uint16_t a = 0; a < 3; ++a) {
     for (std::uint16_t b = 0; b < 3; ++b) {
       const Elastic &ma = mats[a], &mb = mats[b];
       const double ga = ma.youngs / (2 * (1 + ma.poisson)), gb = mb.youngs / (2 * (1 + mb.poisson));
-      const double e_star = 1.0 / ((1 - ma.poisson * ma.poisson) / ma.youngs + (1 - mb.poisson * mb.poisson) / mb.youngs);
+      const double e_star = 1.0 / ((1 - ma.poisson * ma.poisson) / ma.youngs +
+                                   (1 - mb.poisson * mb.poisson) / mb.youngs);
       const double g_star = 1.0 / ((2 - ma.poisson) / ga + (2 - mb.poisson) / gb);
       const double e = es[std::min(a, b)][std::max(a, b)];
-      const double beta = e < 1 ? std::log(e) / std::sqrt(std::log(e) * std::log(e) + kPi * kPi) : 0.0;
+      const double beta =
+          e < 1 ? std::log(e) / std::sqrt(std::log(e) * std::log(e) + kPi * kPi) : 0.0;
       const PairParams& p = table.pair(a, b);
       INFO("pair " << ma.name << "-" << mb.name);
       CHECK(p.e_star == Approx(e_star).epsilon(1e-13));
@@ -700,7 +715,7 @@ TEST_CASE("A pair across a periodic face feels the interior pair's forces", "[de
     s.angular_velocity[1] = Vec3(5, 0, -10);
     return Solver(set, table, s);
   };
-  Solver across = make(0.4e-3, len - 1.5e-3);   // A just inside lo, B just inside hi
+  Solver across = make(0.4e-3, len - 1.5e-3);  // A just inside lo, B just inside hi
   Solver inside = make(len / 2 + 0.95e-3, len / 2 - 0.95e-3);
   const double f0 = inside.state().force[0].norm();  // the initial contact force, the scale
   REQUIRE(f0 > 0);
@@ -728,7 +743,8 @@ TEST_CASE("A pair across a periodic face feels the interior pair's forces", "[de
     CHECK((p.velocity[i] - q.velocity[j]).norm() < 1e-9 * 0.3);
     CHECK((p.angular_velocity[i] - q.angular_velocity[j]).norm() < 1e-9 * 20);
   }
-  const Vec3 dp = set.domain.minimum_image(p.position[index_of_id(p, 0)] - p.position[index_of_id(p, 1)]);
+  const Vec3 dp =
+      set.domain.minimum_image(p.position[index_of_id(p, 0)] - p.position[index_of_id(p, 1)]);
   const Vec3 dq = q.position[index_of_id(q, 0)] - q.position[index_of_id(q, 1)];
   CHECK((dp - dq).norm() < 1e-9 * r);
   // B has crossed the face and been wrapped (0.35 m/s × 2000 dt ≫ 1.5 mm).
@@ -804,12 +820,15 @@ TEST_CASE("Contact history survives neighbour-list rebuilds", "[dem][history]") 
     return d;
   };
   const double diff = worst_diff(small, large), lossy_diff = worst_diff(lossy, large);
-  INFO("builds: small skin " << small.builds << ", large skin " << large.builds << "; worst relative "
-                             << "difference " << diff << " (history dropped: " << lossy_diff << ")");
+  INFO("builds: small skin " << small.builds << ", large skin " << large.builds
+                             << "; worst relative "
+                             << "difference " << diff << " (history dropped: " << lossy_diff
+                             << ")");
   if (verbose())
     std::printf("history: builds %llu/%llu diff %.3e lossy %.3e travel %.4f\n",
-                static_cast<unsigned long long>(small.builds), static_cast<unsigned long long>(large.builds),
-                diff, lossy_diff, small.x.back().x() - r);
+                static_cast<unsigned long long>(small.builds),
+                static_cast<unsigned long long>(large.builds), diff, lossy_diff,
+                small.x.back().x() - r);
   CHECK(large.builds == 1);
   CHECK(small.builds > 100);
   CHECK(small.x.back().x() - r > 2 * r);  // it has moved over at least one sphere

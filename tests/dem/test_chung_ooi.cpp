@@ -37,7 +37,7 @@ using namespace furrow::dem::test;
 namespace ref = furrow::test::ref;
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kStepsPerContact = 200;  // dt = t_c / 200
+constexpr double kStepsPerContact = 200;      // dt = t_c / 200
 constexpr double kReferenceRefinement = 100;  // reference step = dt / 100
 
 // Materials (E Pa, ν, ρ kg/m³) as Chung & Ooi tabulate them.
@@ -126,7 +126,8 @@ double compressive_impulse_factor(double e) {
 
 // ------------------------------------------------------------------------------------------
 // Test 1: normal impact of two identical spheres, ±10 m/s, e = 1, μ = 0.35.
-TEST_CASE("Chung & Ooi 1: two identical spheres, normal elastic impact vs Hertz", "[dem][chung_ooi]") {
+TEST_CASE("Chung & Ooi 1: two identical spheres, normal elastic impact vs Hertz",
+          "[dem][chung_ooi]") {
   const double r = 0.010, v = 10.0;  // each sphere; relative approach speed 2v
   const PairInteraction in{0.35, 0.0, 1.0};
   for (const Elastic& m : {kGlass, kLimestone}) {
@@ -134,7 +135,8 @@ TEST_CASE("Chung & Ooi 1: two identical spheres, normal elastic impact vs Hertz"
     const double e_star = effective_youngs(m, m), r_eff = r / 2, m_eff = mass / 2, vrel = 2 * v;
     const HertzImpact h = hertz_impact(e_star, r_eff, m_eff, vrel);
     // The exact Hertz constant reproduces the paper's 2.868 (m*²/(R* E*² v))^{1/5}.
-    CHECK(rel_diff(h.duration, 2.868 * std::pow(m_eff * m_eff / (r_eff * e_star * e_star * vrel), 0.2)) < 2e-4);
+    CHECK(rel_diff(h.duration,
+                   2.868 * std::pow(m_eff * m_eff / (r_eff * e_star * e_star * vrel), 0.2)) < 2e-4);
 
     ref::Body a = ref::solid_sphere(r, m.density, -r, 0);
     ref::Body b = ref::solid_sphere(r, m.density, r, 0);
@@ -166,7 +168,8 @@ TEST_CASE("Chung & Ooi 2: sphere on a plane, normal elastic impact vs Hertz", "[
   for (const Elastic& m : {kAlAlloyTest2, kMgAlloy}) {
     const ref::Body a = sphere_on_wall(r, m, 0, v, 0);
     const HertzImpact h = hertz_impact(effective_youngs(m, m), r, a.mass, v);
-    const ImpactOutcome out = run_dem_impact({a, std::nullopt, m, m, in, h.duration / kStepsPerContact});
+    const ImpactOutcome out =
+        run_dem_impact({a, std::nullopt, m, m, in, h.duration / kStepsPerContact});
     INFO(m.name << ": δ_max " << out.max_overlap << " vs " << h.max_overlap << ", F_max "
                 << out.max_normal_force << " vs " << h.max_force << ", t_c " << out.duration
                 << " vs " << h.duration);
@@ -212,14 +215,16 @@ TEST_CASE("Chung & Ooi 3: rebound restitution equals the input e", "[dem][chung_
     for (const Elastic& m : {kAlumina, kCastIron}) {
       const double e_dem = rebound_restitution(m, e, 2000);
       INFO(m.name << ", e = " << e << ": solver (dt = t_c/2000) rebounds with " << e_dem);
-      if (verbose()) std::printf("C&O3 %-10s e %.2f solver %.6f ode %.6f\n", m.name.c_str(), e, e_dem, e_ode);
+      if (verbose())
+        std::printf("C&O3 %-10s e %.2f solver %.6f ode %.6f\n", m.name.c_str(), e, e_dem, e_ode);
       CHECK(rel_diff(e_dem, e) < 0.005);
       CHECK(rel_diff(e_dem, e_ode) < 0.005);
     }
   }
 }
 
-TEST_CASE("Chung & Ooi 3: restitution at dt = t_c/200 converges at first order", "[dem][chung_ooi]") {
+TEST_CASE("Chung & Ooi 3: restitution at dt = t_c/200 converges at first order",
+          "[dem][chung_ooi]") {
   for (double e : restitution_sweep()) {
     const double e1 = rebound_restitution(kAlumina, e, kStepsPerContact);
     const double e2 = rebound_restitution(kAlumina, e, 2 * kStepsPerContact);
@@ -277,7 +282,9 @@ TEST_CASE("Chung & Ooi 4: oblique impact, constant speed, varying angle", "[dem]
       const double w_cf = 2.5 * jt * (r - 0.5 * sl.mean_overlap) / (r * r);  // 5μ(1+e)v cos θ/(2R)
       const double reb_cf = deg(std::atan((vt - jt - r * w_cf) / (e * vn)));
       INFO("closed forms: e_t " << et_cf << ", |ω'| " << w_cf << ", rebound " << reb_cf << "°");
-      if (verbose()) std::printf("C&O4 %2d° k-1 %.2e <delta>/2R %.2e\n", angle, sl.k - 1, 0.5 * sl.mean_overlap / r);
+      if (verbose())
+        std::printf("C&O4 %2d° k-1 %.2e <delta>/2R %.2e\n", angle, sl.k - 1,
+                    0.5 * sl.mean_overlap / r);
       CHECK(rel_diff(et_dem, et_cf) < 0.01);
       CHECK(rel_diff(-d.w, w_cf) < 0.01);  // the spin is clockwise (−z) for motion along +x
       CHECK(rel_diff(reb_dem, reb_cf) < 0.01);
@@ -317,12 +324,14 @@ TEST_CASE("Gross sliding: tangential impulse is μ ∫max(F_n,0)dt", "[dem][chun
   for (double e : {0.1, 0.3, 0.5, 0.9, 1.0}) {
     const PairInteraction in{mu, 0.0, e};
     const ref::Body a = sphere_on_wall(r, kAlAlloy, vt, vn, 0);
-    const ImpactOutcome d = run_dem_impact(
-        {a, std::nullopt, kAlAlloy, kAlAlloy, in, contact_time(kAlAlloy, kAlAlloy, r, a.mass, vn) / kStepsPerContact});
+    const ImpactOutcome d =
+        run_dem_impact({a, std::nullopt, kAlAlloy, kAlAlloy, in,
+                        contact_time(kAlAlloy, kAlAlloy, r, a.mass, vn) / kStepsPerContact});
     const double jn = d.a.vy + vn, jt = vt - d.a.vx;  // per unit mass
     const double k = compressive_impulse_factor(e);
     INFO("e = " << e << ": J_t/(μ J_n) = " << jt / (mu * jn) << ", k(e) = " << k);
-    if (verbose()) std::printf("impulse ratio e %.1f  Jt/(mu Jn) %.6f  k %.6f\n", e, jt / (mu * jn), k);
+    if (verbose())
+      std::printf("impulse ratio e %.1f  Jt/(mu Jn) %.6f  k %.6f\n", e, jt / (mu * jn), k);
     CHECK(rel_diff(jt / (mu * jn), k) < 0.005);
   }
 }
@@ -334,7 +343,8 @@ TEST_CASE("Chung & Ooi 5: oblique impact, constant normal speed, varying tangent
   const double r = 10e-6, vn = 5.0, mu = 0.3, e = 1.0;
   const PairInteraction in{mu, 0.0, e};
   for (const Elastic& m : {kSteel, kPolyethylene}) {
-    for (double vt : {0.1, 0.5, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 15.0, 20.0, 30.0, 50.0, 70.0}) {
+    for (double vt :
+         {0.1, 0.5, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 15.0, 20.0, 30.0, 50.0, 70.0}) {
       const ref::Body a = sphere_on_wall(r, m, vt, vn, 0);
       const WallImpact w = wall_impact(m, m, in, a, vn);
       const auto& d = w.dem.a;
@@ -382,8 +392,8 @@ TEST_CASE("Chung & Ooi 6: normal impact of a spinning sphere on a plane", "[dem]
       const double scale = r * w0;  // incident contact-point speed
       INFO(m.name << ", ω₀ = " << w0 << " rad/s");
       if (verbose())
-        std::printf("C&O6 %-8s w0 %6.3f vt' %.6f/%.6f  w' %.5f/%.5f stick %.3f\n", m.name.c_str(), w0,
-                    d.vx, q.vx, d.w, q.w, w.ref.stick_fraction);
+        std::printf("C&O6 %-8s w0 %6.3f vt' %.6f/%.6f  w' %.5f/%.5f stick %.3f\n", m.name.c_str(),
+                    w0, d.vx, q.vx, d.w, q.w, w.ref.stick_fraction);
       check_near("v_t'", d.vx, q.vx, scale, 0.01);
       check_near("R ω'", r * d.w, r * q.w, scale, 0.01);
       check_near("v_n'", d.vy, q.vy, vn, 0.01);
@@ -419,12 +429,14 @@ TEST_CASE("Chung & Ooi 7: two identical spinning spheres, normal impact", "[dem]
       a.w = w0;
       b.w = w0;
       const ImpactOutcome d = run_dem_impact({a, b, m, m, in, dt});
-      const ref::ImpactResult q = ref::integrate_impact(a, b, law_of(m, m, in), dt / kReferenceRefinement);
+      const ref::ImpactResult q =
+          ref::integrate_impact(a, b, law_of(m, m, in), dt / kReferenceRefinement);
       const double scale = r * w0;
       INFO(m.name << ", ω₀ = " << w0 << " rad/s");
       if (verbose())
         std::printf("C&O7 %-8s w0 %6.3f vA' %.6f/%.6f wA' %.5f/%.5f wB' %.5f/%.5f stick %.3f\n",
-                    m.name.c_str(), w0, d.a.vy, q.a.vy, d.a.w, q.a.w, d.b.w, q.b.w, q.stick_fraction);
+                    m.name.c_str(), w0, d.a.vy, q.a.vy, d.a.w, q.a.w, d.b.w, q.b.w,
+                    q.stick_fraction);
       check_near("A v_t'", d.a.vy, q.a.vy, scale, 0.01);
       check_near("B v_t'", d.b.vy, q.b.vy, scale, 0.01);
       check_near("A R ω'", r * d.a.w, r * q.a.w, scale, 0.01);
@@ -474,12 +486,13 @@ TEST_CASE("Chung & Ooi 8: oblique impact of two spheres of different size", "[de
       a.vx = vn;
       a.vy = vt;
       const ImpactOutcome d = run_dem_impact({a, b, m, m, in, dt});
-      const ref::ImpactResult q = ref::integrate_impact(a, b, law_of(m, m, in), dt / kReferenceRefinement);
+      const ref::ImpactResult q =
+          ref::integrate_impact(a, b, law_of(m, m, in), dt / kReferenceRefinement);
       INFO(m.name << ", incident angle " << angle << "°");
       if (verbose())
         std::printf("C&O8 %-8s %2d° vA %.6f,%.6f/%.6f,%.6f wA %.5f/%.5f wB %.5f/%.5f stick %.3f\n",
-                    m.name.c_str(), angle, d.a.vx, d.a.vy, q.a.vx, q.a.vy, d.a.w, q.a.w, d.b.w, q.b.w,
-                    q.stick_fraction);
+                    m.name.c_str(), angle, d.a.vx, d.a.vy, q.a.vx, q.a.vy, d.a.w, q.a.w, d.b.w,
+                    q.b.w, q.stick_fraction);
       check_near("A v_n'", d.a.vx, q.a.vx, vn, 0.01);
       check_near("B v_n'", d.b.vx, q.b.vx, vn, 0.01);
       check_near("A v_t'", d.a.vy, q.a.vy, vt, 0.01);

@@ -23,7 +23,6 @@ namespace furrow::io::test {
 
 using furrow::test::TempDir;
 
-
 // Filled field by field (not via add_sphere) so the io tests do not depend on the core's
 // particle_state.cpp. `salt` shifts every value so two snapshots differ.
 inline dem::ParticleState make_state(std::size_t n, double salt = 0.0) {

@@ -6,11 +6,11 @@
 #include "scenarios/config_reader.h"
 #include "support/temp_dir.h"
 
+#include <unistd.h>
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 namespace furrow::scenarios::test {
 

@@ -26,14 +26,14 @@ namespace {
 
 // Line numbers below refer to this text (1-based).
 const std::string kDemo =
-    "time:\n"                        // 1
-    "  duration_s: 0.5\n"            // 2
-    "  fraction: 0.25\n"             // 3
-    "count: 100\n"                   // 4
-    "gravity: [0, 0, -9.81]\n"       // 5
-    "mode: fast\n"                   // 6
-    "classes:\n"                     // 7
-    "  - {radius_mm: 5, weight: 1}\n"  // 8
+    "time:\n"                           // 1
+    "  duration_s: 0.5\n"               // 2
+    "  fraction: 0.25\n"                // 3
+    "count: 100\n"                      // 4
+    "gravity: [0, 0, -9.81]\n"          // 5
+    "mode: fast\n"                      // 6
+    "classes:\n"                        // 7
+    "  - {radius_mm: 5, weight: 1}\n"   // 8
     "  - {radius_mm: 3, weight: 2}\n";  // 9
 
 struct Demo {
@@ -98,8 +98,7 @@ TEST_CASE("valid document reads with its values and defaults", "[config]") {
   CHECK(d.radii_mm == std::vector<double>{5, 3});
 }
 
-TEST_CASE("resolved YAML holds every value read, defaults included, and reads back",
-          "[config]") {
+TEST_CASE("resolved YAML holds every value read, defaults included, and reads back", "[config]") {
   TempDir dir;
   const Demo d = load_demo(dir, kDemo);
   // Defaults not written in the file:
@@ -126,8 +125,7 @@ TEST_CASE("resolved YAML holds every value read, defaults included, and reads ba
   CHECK_THAT(with_flag.resolved, Contains("flag: false"));
 }
 
-TEST_CASE("unknown key: file, line, column, path, value, allowed keys, suggestion",
-          "[config]") {
+TEST_CASE("unknown key: file, line, column, path, value, allowed keys, suggestion", "[config]") {
   TempDir dir;
   const auto e = config_error_of(
       [&] { load_demo(dir, replace(kDemo, "  duration_s: 0.5", "  duraton_s: 0.5")); });
@@ -142,7 +140,8 @@ TEST_CASE("unknown key: file, line, column, path, value, allowed keys, suggestio
   CHECK_THAT(e.what(), Contains("did you mean 'duration_s'?"));
 
   // A key that lacks its unit suffix is pointed to the suffixed one.
-  const auto e2 = config_error_of([&] { load_demo(dir, replace(kDemo, "radius_mm: 3", "radius: 3")); });
+  const auto e2 =
+      config_error_of([&] { load_demo(dir, replace(kDemo, "radius_mm: 3", "radius: 3")); });
   CHECK(e2.key_path() == "classes[1].radius");
   CHECK(e2.line() == 9);
   CHECK_THAT(e2.what(), Contains("did you mean 'radius_mm'?"));
@@ -175,8 +174,9 @@ TEST_CASE("duplicate keys are detected", "[config]") {
     CHECK_THAT(e.what(), Contains("first defined at line 4"));
   }
   SECTION("duplicate inside a flow map in a list") {
-    const auto e = config_error_of(
-        [&] { load_demo(dir, replace(kDemo, "{radius_mm: 3, weight: 2}", "{radius_mm: 3, radius_mm: 4}")); });
+    const auto e = config_error_of([&] {
+      load_demo(dir, replace(kDemo, "{radius_mm: 3, weight: 2}", "{radius_mm: 3, radius_mm: 4}"));
+    });
     CHECK(e.key_path() == "classes[1].radius_mm");
     CHECK(e.line() == 9);
     CHECK_THAT(e.what(), Contains("'4'"));
@@ -191,7 +191,8 @@ TEST_CASE("duplicate keys are detected", "[config]") {
 TEST_CASE("wrong types name the value and the expected type", "[config]") {
   TempDir dir;
   SECTION("string where a number is expected") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: fast")); });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: fast")); });
     CHECK(e.key_path() == "time.duration_s");
     CHECK_THAT(e.what(), Contains("demo.yaml:2:15"));
     CHECK_THAT(e.what(), Contains("not a number"));
@@ -199,11 +200,13 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
     CHECK_THAT(e.what(), Contains("a number in (0, 10000]"));
   }
   SECTION("quoted number is a string") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: \"0.5\"")); });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: \"0.5\"")); });
     CHECK_THAT(e.what(), Contains("'0.5' (a quoted string)"));
   }
   SECTION("scalar where a list is expected") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "9.81")); });
+    const auto e =
+        config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "9.81")); });
     CHECK(e.key_path() == "gravity");
     CHECK(e.line() == 5);
     CHECK_THAT(e.what(), Contains("wrong type"));
@@ -211,34 +214,37 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
     CHECK_THAT(e.what(), Contains("a list of 3 numbers"));
   }
   SECTION("2-element list where 3 are required") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "[0, -9.81]")); });
+    const auto e =
+        config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "[0, -9.81]")); });
     CHECK(e.key_path() == "gravity");
     CHECK_THAT(e.what(), Contains("wrong length"));
     CHECK_THAT(e.what(), Contains("a list of 2 elements [0, -9.81]"));
     CHECK_THAT(e.what(), Contains("a list of 3 numbers"));
   }
   SECTION("list element of the wrong type") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "[0, x, -9.81]")); });
+    const auto e =
+        config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "[0, x, -9.81]")); });
     CHECK(e.key_path() == "gravity[1]");
     CHECK_THAT(e.what(), Contains("demo.yaml:5:14"));
     CHECK_THAT(e.what(), Contains("'x'"));
   }
   SECTION("list where a map is expected") {
-    const auto e = config_error_of([&] {
-      load_demo(dir, "time: [1, 2]\ncount: 1\nclasses: [{radius_mm: 1, weight: 1}]\n");
-    });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, "time: [1, 2]\ncount: 1\nclasses: [{radius_mm: 1, weight: 1}]\n"); });
     CHECK(e.key_path() == "time");
     CHECK_THAT(e.what(), Contains("a list of 2 elements [1, 2]"));
     CHECK_THAT(e.what(), Contains("a map with keys: duration_s, dt_s, fraction"));
   }
   SECTION("map where a scalar is expected") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: {n: 1}")); });
+    const auto e =
+        config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: {n: 1}")); });
     CHECK(e.key_path() == "count");
     CHECK_THAT(e.what(), Contains("a map {n: 1}"));
     CHECK_THAT(e.what(), Contains("an integer in [1, 1000]"));
   }
   SECTION("non-integer where an integer is expected; exact 1e2 is fine") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: 1.5")); });
+    const auto e =
+        config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: 1.5")); });
     CHECK_THAT(e.what(), Contains("not an integer"));
     CHECK_THAT(e.what(), Contains("'1.5'"));
     CHECK(load_demo(dir, replace(kDemo, "count: 100", "count: 1e2")).count == 100);
@@ -250,14 +256,16 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
     CHECK_THAT(e.what(), Contains("true or false"));
   }
   SECTION("enum value not in the list") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "mode: fast", "mode: fats")); });
+    const auto e =
+        config_error_of([&] { load_demo(dir, replace(kDemo, "mode: fast", "mode: fats")); });
     CHECK(e.key_path() == "mode");
     CHECK_THAT(e.what(), Contains("'fats'"));
     CHECK_THAT(e.what(), Contains("one of: slow, fast"));
     CHECK_THAT(e.what(), Contains("did you mean 'fast'?"));
   }
   SECTION("keyword-or-number") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "  fraction", "  dt_s: quick\n  fraction")); });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, replace(kDemo, "  fraction", "  dt_s: quick\n  fraction")); });
     CHECK(e.key_path() == "time.dt_s");
     CHECK_THAT(e.what(), Contains("'quick'"));
     CHECK_THAT(e.what(), Contains("'auto' or a number in (0, inf)"));
@@ -277,7 +285,8 @@ TEST_CASE("non-finite numbers are rejected", "[config]") {
     CHECK_THAT(e.what(), Contains("'" + bad + "'"));
     CHECK_THAT(e.what(), Contains("a finite number"));
   }
-  const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: .inf")); });
+  const auto e = config_error_of(
+      [&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: .inf")); });
   CHECK_THAT(e.what(), Contains("not a finite number"));
   CHECK_THAT(e.what(), Contains("(0, 10000]"));
 }
@@ -285,7 +294,8 @@ TEST_CASE("non-finite numbers are rejected", "[config]") {
 TEST_CASE("range bounds: inclusive and exclusive ends are enforced and stated", "[config]") {
   TempDir dir;
   SECTION("(0, 1e4]: 0 is out, 1e4 is in, just above is out") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: 0")); });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: 0")); });
     CHECK(e.key_path() == "time.duration_s");
     CHECK_THAT(e.what(), Contains("out of range"));
     CHECK_THAT(e.what(), Contains("got '0'"));
@@ -297,13 +307,15 @@ TEST_CASE("range bounds: inclusive and exclusive ends are enforced and stated", 
   SECTION("[0, 1]: both ends are in") {
     CHECK(load_demo(dir, replace(kDemo, "fraction: 0.25", "fraction: 0")).fraction == 0);
     CHECK(load_demo(dir, replace(kDemo, "fraction: 0.25", "fraction: 1")).fraction == 1);
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "fraction: 0.25", "fraction: -0.1")); });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, replace(kDemo, "fraction: 0.25", "fraction: -0.1")); });
     CHECK_THAT(e.what(), Contains("demo.yaml:3:13"));
     CHECK_THAT(e.what(), Contains("'-0.1'"));
     CHECK_THAT(e.what(), Contains("a number in [0, 1]"));
   }
   SECTION("integer range") {
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: 1001")); });
+    const auto e =
+        config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: 1001")); });
     CHECK_THAT(e.what(), Contains("demo.yaml:4:8"));
     CHECK_THAT(e.what(), Contains("'1001'"));
     CHECK_THAT(e.what(), Contains("an integer in [1, 1000]"));
@@ -324,7 +336,8 @@ TEST_CASE("range bounds: inclusive and exclusive ends are enforced and stated", 
 
 TEST_CASE("missing required keys name the path, the map and what is expected", "[config]") {
   TempDir dir;
-  const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "  duration_s: 0.5\n", "")); });
+  const auto e =
+      config_error_of([&] { load_demo(dir, replace(kDemo, "  duration_s: 0.5\n", "")); });
   CHECK(e.key_path() == "time.duration_s");
   CHECK(e.line() == 2);  // the 'time' map starts at its first remaining key
   CHECK_THAT(e.what(), Contains("missing required key 'duration_s' in 'time'"));
@@ -332,7 +345,8 @@ TEST_CASE("missing required keys name the path, the map and what is expected", "
   CHECK_THAT(e.what(), Contains("a number in (0, 10000]"));
 
   // An absent section is an empty map: its required keys are reported.
-  const auto e2 = config_error_of([&] { load_demo(dir, "count: 5\nclasses: [{radius_mm: 1, weight: 1}]\n"); });
+  const auto e2 =
+      config_error_of([&] { load_demo(dir, "count: 5\nclasses: [{radius_mm: 1, weight: 1}]\n"); });
   CHECK(e2.key_path() == "time.duration_s");
   CHECK_THAT(e2.what(), Contains("demo.yaml:1:1"));
 
@@ -377,10 +391,10 @@ TEST_CASE("unreadable files and YAML syntax errors name the file and line", "[co
 
 TEST_CASE("apply_overrides sets keys by dotted path and list index", "[config]") {
   TempDir dir;
-  const Demo d = load_demo(dir, kDemo,
-                           {"time.duration_s=2", "gravity=[0, 0, -1.62]", "classes[1].radius_mm=4",
-                            "classes[2]={radius_mm: 1, weight: 1}", "flag=false", "mode=slow",
-                            "time.dt_s=1e-4"});
+  const Demo d = load_demo(
+      dir, kDemo,
+      {"time.duration_s=2", "gravity=[0, 0, -1.62]", "classes[1].radius_mm=4",
+       "classes[2]={radius_mm: 1, weight: 1}", "flag=false", "mode=slow", "time.dt_s=1e-4"});
   CHECK(d.duration_s == 2);
   CHECK(d.gravity == std::array<double, 3>{0, 0, -1.62});
   CHECK(d.radii_mm == std::vector<double>{5, 4, 1});  // [2] appended
@@ -425,7 +439,8 @@ TEST_CASE("bad overrides are errors naming the --set argument", "[config]") {
     CHECK_THAT(e.what(), Contains("--set '" + bad + "'"));
     CHECK_THAT(e.what(), Contains("key.path=value"));
   }
-  CHECK_THAT(error_for("l[5]=1").what(), Contains("index out of range: got 5; expected an index in [0, 2]"));
+  CHECK_THAT(error_for("l[5]=1").what(),
+             Contains("index out of range: got 5; expected an index in [0, 2]"));
   CHECK_THAT(error_for("a.b=1").what(), Contains("cannot set a key inside 'a': got '1'"));
   CHECK_THAT(error_for("a=[1,").what(), Contains("not valid YAML"));
   CHECK(error_for("a=[1,").line() == 0);

@@ -23,29 +23,34 @@ namespace {
 
 // Line numbers in the tests refer to these texts (1-based).
 const std::string kScenario =
-    "kind: settle\n"                                         // 1
-    "materials: mats.yaml\n"                                 // 2
-    "time:\n"                                                // 3
-    "  duration_s: 0.5\n"                                    // 4
-    "domain:\n"                                              // 5
-    "  min_m: [0, 0, 0]\n"                                   // 6
-    "  max_m: [0.1, 0.1, 0.3]\n"                             // 7
-    "  walls_material: steel\n"                              // 8
-    "particles:\n"                                           // 9
-    "  material: clay\n"                                     // 10
-    "  count: 1000\n"                                        // 11
-    "  size_classes:\n"                                      // 12
-    "    - {radius_mm: 2, mass_fraction: 0.25}\n"            // 13
-    "    - {radius_mm: 1, mass_fraction: 0.75}\n";           // 14
+    "kind: settle\n"                                // 1
+    "materials: mats.yaml\n"                        // 2
+    "time:\n"                                       // 3
+    "  duration_s: 0.5\n"                           // 4
+    "domain:\n"                                     // 5
+    "  min_m: [0, 0, 0]\n"                          // 6
+    "  max_m: [0.1, 0.1, 0.3]\n"                    // 7
+    "  walls_material: steel\n"                     // 8
+    "particles:\n"                                  // 9
+    "  material: clay\n"                            // 10
+    "  count: 1000\n"                               // 11
+    "  size_classes:\n"                             // 12
+    "    - {radius_mm: 2, mass_fraction: 0.25}\n"   // 13
+    "    - {radius_mm: 1, mass_fraction: 0.75}\n";  // 14
 
-const std::string kMaterials =
-    "materials:\n"                                                                            // 1
-    "  clay: {density_kgm3: 1500, poisson: 0.3, youngs_modulus_pa: 2.6e7}\n"                  // 2
-    "  steel: {density_kgm3: 7800, poisson: 0.3, shear_modulus_pa: 8.0e10}\n"                 // 3
-    "interactions:\n"                                                                         // 4
-    "  - {pair: [clay, clay], static_friction: 0.5, rolling_friction: 0.1, restitution: 0.4}\n"  // 5
-    "  - {pair: [steel, clay], static_friction: 0.4, rolling_friction: 0.05, restitution: 0.3}\n"  // 6
-    "  - {pair: [steel, steel], static_friction: 0.3, rolling_friction: 0, restitution: 0.5}\n";  // 7
+const std::
+    string
+        kMaterials =
+            "materials:\n"                                                             // 1
+            "  clay: {density_kgm3: 1500, poisson: 0.3, youngs_modulus_pa: 2.6e7}\n"   // 2
+            "  steel: {density_kgm3: 7800, poisson: 0.3, shear_modulus_pa: 8.0e10}\n"  // 3
+            "interactions:\n"                                                          // 4
+            "  - {pair: [clay, clay], static_friction: 0.5, rolling_friction: 0.1, restitution: "
+            "0.4}\n"  // 5
+            "  - {pair: [steel, clay], static_friction: 0.4, rolling_friction: 0.05, restitution: "
+            "0.3}\n"  // 6
+            "  - {pair: [steel, steel], static_friction: 0.3, rolling_friction: 0, restitution: "
+            "0.5}\n";  // 7
 
 std::string replace(std::string text, const std::string& from, const std::string& to) {
   const auto pos = text.find(from);
@@ -154,10 +159,10 @@ TEST_CASE("settle defaults are applied and appear in the resolved YAML", "[confi
   for (const std::string line :
        {"seed: 1", "dt_s: auto", "rayleigh_fraction: 0.2", "gravity_mps2: [0, 0, -9.81]",
         "periodic: [false, false, false]", "open_top: true", "radius_scale: 1",
-        "insert_min_m: [0, 0, 0]", "insert_max_m: [0.1, 0.1, 0.3]", "initial_velocity_mps: [0, 0, 0]",
-        "rolling_model: standard", "epsd_viscous_damping: 0.3", "skin_fraction: 0.3",
-        "snapshot_interval_s: 0.05", "series_interval_s: 0.001", "hdf5: true", "vtk: true",
-        "csv: true"}) {
+        "insert_min_m: [0, 0, 0]", "insert_max_m: [0.1, 0.1, 0.3]",
+        "initial_velocity_mps: [0, 0, 0]", "rolling_model: standard", "epsd_viscous_damping: 0.3",
+        "skin_fraction: 0.3", "snapshot_interval_s: 0.05", "series_interval_s: 0.001", "hdf5: true",
+        "vtk: true", "csv: true"}) {
     CHECK_THAT(c.resolved_yaml, Contains(line));
   }
   // The material set is embedded, so the resolved text stands alone.
@@ -187,12 +192,13 @@ TEST_CASE("the resolved YAML loads back to the same configuration", "[config]") 
   CHECK(without_comments(b.resolved_yaml) == without_comments(a.resolved_yaml));
 }
 
-TEST_CASE("overrides apply to the settle scenario and unknown override keys are rejected", "[config]") {
+TEST_CASE("overrides apply to the settle scenario and unknown override keys are rejected",
+          "[config]") {
   TempDir dir;
-  const SettleConfig c = load(dir, kScenario,
-                              {"particles.count=5e3", "gravity_mps2=[0, 0, -1.62]",
-                               "particles.size_classes[0].radius_mm=4", "domain.open_top=false",
-                               "particles.radius_scale=2"});
+  const SettleConfig c = load(
+      dir, kScenario,
+      {"particles.count=5e3", "gravity_mps2=[0, 0, -1.62]", "particles.size_classes[0].radius_mm=4",
+       "domain.open_top=false", "particles.radius_scale=2"});
   CHECK(c.count == 5000);
   CHECK(c.gravity == std::array<double, 3>{0, 0, -1.62});
   CHECK(c.size_classes[0].radius == Approx(0.004));
@@ -236,18 +242,22 @@ TEST_CASE("size-class mass fractions must sum to 1", "[config]") {
   CHECK_THAT(e3.what(), Contains("at least 1"));
 }
 
-TEST_CASE("material sets: pairs at most once and those the scene needs, moduli and ranges checked", "[config]") {
+TEST_CASE("material sets: pairs at most once and those the scene needs, moduli and ranges checked",
+          "[config]") {
   TempDir dir;
   auto error_for_materials = [&](const std::string& mats) {
     return config_error_of([&] { load(dir, kScenario, {}, mats); });
   };
   SECTION("a pair that never meets may be left out") {
-    const auto cfg = load(dir, kScenario, {}, replace(kMaterials, kMaterials.substr(kMaterials.rfind("  - ")), ""));
+    const auto cfg = load(dir, kScenario, {},
+                          replace(kMaterials, kMaterials.substr(kMaterials.rfind("  - ")), ""));
     CHECK(cfg.material_set.interactions.size() == 2);
   }
   SECTION("a pair the scene needs (particles on the walls) is required") {
-    const auto e = error_for_materials(
-        replace(kMaterials, "  - {pair: [steel, clay], static_friction: 0.4, rolling_friction: 0.05, restitution: 0.3}\n", ""));
+    const auto e = error_for_materials(replace(kMaterials,
+                                               "  - {pair: [steel, clay], static_friction: 0.4, "
+                                               "rolling_friction: 0.05, restitution: 0.3}\n",
+                                               ""));
     CHECK(e.key_path() == "particles.material");
     CHECK_THAT(e.what(), Contains("no interaction [clay, steel]"));
   }
@@ -265,7 +275,8 @@ TEST_CASE("material sets: pairs at most once and those the scene needs, moduli a
     CHECK_THAT(e.what(), Contains("one of: clay, steel"));
   }
   SECTION("both moduli") {
-    const auto e = error_for_materials(replace(kMaterials, "youngs_modulus_pa: 2.6e7", "youngs_modulus_pa: 2.6e7, shear_modulus_pa: 1e7"));
+    const auto e = error_for_materials(replace(kMaterials, "youngs_modulus_pa: 2.6e7",
+                                               "youngs_modulus_pa: 2.6e7, shear_modulus_pa: 1e7"));
     CHECK(e.key_path() == "materials.clay.youngs_modulus_pa");
     CHECK(e.line() == 2);
     CHECK_THAT(e.what(), Contains("exactly one of shear_modulus_pa / youngs_modulus_pa"));
@@ -276,7 +287,8 @@ TEST_CASE("material sets: pairs at most once and those the scene needs, moduli a
     CHECK_THAT(e.what(), Contains("no elastic modulus"));
   }
   SECTION("Poisson's ratio 0.5 is excluded") {
-    const auto e = error_for_materials(replace(kMaterials, "poisson: 0.3, shear", "poisson: 0.5, shear"));
+    const auto e =
+        error_for_materials(replace(kMaterials, "poisson: 0.3, shear", "poisson: 0.5, shear"));
     CHECK(e.key_path() == "materials.steel.poisson");
     CHECK(e.line() == 3);
     CHECK_THAT(e.what(), Contains("'0.5'"));
@@ -286,7 +298,8 @@ TEST_CASE("material sets: pairs at most once and those the scene needs, moduli a
     const auto e = error_for_materials(replace(kMaterials, "restitution: 0.4", "restitution: 0"));
     CHECK(e.key_path() == "interactions[0].restitution");
     CHECK_THAT(e.what(), Contains("(0, 1]"));
-    const auto e2 = error_for_materials(replace(kMaterials, "static_friction: 0.5", "static_friction: 11"));
+    const auto e2 =
+        error_for_materials(replace(kMaterials, "static_friction: 0.5", "static_friction: 11"));
     CHECK_THAT(e2.what(), Contains("[0, 10]"));
   }
   SECTION("unknown key in a material") {
@@ -299,20 +312,23 @@ TEST_CASE("material sets: pairs at most once and those the scene needs, moduli a
 TEST_CASE("settle scenario errors point at the file line and key", "[config]") {
   TempDir dir;
   SECTION("kind") {
-    const auto e = config_error_of([&] { load(dir, replace(kScenario, "kind: settle", "kind: settl")); });
+    const auto e =
+        config_error_of([&] { load(dir, replace(kScenario, "kind: settle", "kind: settl")); });
     CHECK(e.key_path() == "kind");
     CHECK_THAT(e.what(), Contains("scenario.yaml:1:7"));
     CHECK_THAT(e.what(), Contains("one of: settle"));
   }
   SECTION("material-set file not found") {
-    const auto e = config_error_of([&] { load(dir, replace(kScenario, "mats.yaml", "nope.yaml")); });
+    const auto e =
+        config_error_of([&] { load(dir, replace(kScenario, "mats.yaml", "nope.yaml")); });
     CHECK(e.key_path() == "materials");
     CHECK_THAT(e.what(), Contains("scenario.yaml:2:12"));
     CHECK_THAT(e.what(), Contains("not found"));
     CHECK_THAT(e.what(), Contains("nope.yaml"));
   }
   SECTION("unknown particle material lists the set's names") {
-    const auto e = config_error_of([&] { load(dir, replace(kScenario, "material: clay", "material: cley")); });
+    const auto e =
+        config_error_of([&] { load(dir, replace(kScenario, "material: clay", "material: cley")); });
     CHECK(e.key_path() == "particles.material");
     CHECK(e.line() == 10);
     CHECK_THAT(e.what(), Contains("'cley'"));
@@ -320,20 +336,23 @@ TEST_CASE("settle scenario errors point at the file line and key", "[config]") {
     CHECK_THAT(e.what(), Contains("did you mean 'clay'?"));
   }
   SECTION("walls material is required") {
-    const auto e = config_error_of([&] { load(dir, replace(kScenario, "  walls_material: steel\n", "")); });
+    const auto e =
+        config_error_of([&] { load(dir, replace(kScenario, "  walls_material: steel\n", "")); });
     CHECK(e.key_path() == "domain.walls_material");
     CHECK_THAT(e.what(), Contains("missing required key 'walls_material' in 'domain'"));
   }
   SECTION("z periodic is not allowed") {
     const auto e = config_error_of([&] {
-      load(dir, replace(kScenario, "  walls_material", "  periodic: [true, false, true]\n  walls_material"));
+      load(dir, replace(kScenario, "  walls_material",
+                        "  periodic: [true, false, true]\n  walls_material"));
     });
     CHECK(e.key_path() == "domain.periodic[2]");
     CHECK_THAT(e.what(), Contains("scenario.yaml:8:"));
     CHECK_THAT(e.what(), Contains("z cannot be periodic"));
   }
   SECTION("domain max must exceed min") {
-    const auto e = config_error_of([&] { load(dir, replace(kScenario, "[0.1, 0.1, 0.3]", "[0.1, -0.1, 0.3]")); });
+    const auto e = config_error_of(
+        [&] { load(dir, replace(kScenario, "[0.1, 0.1, 0.3]", "[0.1, -0.1, 0.3]")); });
     CHECK(e.key_path() == "domain.max_m[1]");
     CHECK_THAT(e.what(), Contains("scenario.yaml:7:16"));
     CHECK_THAT(e.what(), Contains("'-0.1'"));
@@ -341,7 +360,8 @@ TEST_CASE("settle scenario errors point at the file line and key", "[config]") {
   }
   SECTION("insert box must lie within the domain") {
     const auto e = config_error_of([&] {
-      load(dir, replace(kScenario, "  count: 1000", "  count: 1000\n  insert_max_m: [0.1, 0.1, 0.5]"));
+      load(dir,
+           replace(kScenario, "  count: 1000", "  count: 1000\n  insert_max_m: [0.1, 0.1, 0.5]"));
     });
     CHECK(e.key_path() == "particles.insert_max_m[2]");
     CHECK(e.line() == 12);
@@ -349,7 +369,8 @@ TEST_CASE("settle scenario errors point at the file line and key", "[config]") {
     CHECK_THAT(e.what(), Contains("within the domain [0, 0.3]"));
   }
   SECTION("count, radius_scale, skin_fraction, dt ranges") {
-    const auto e = config_error_of([&] { load(dir, replace(kScenario, "count: 1000", "count: 0")); });
+    const auto e =
+        config_error_of([&] { load(dir, replace(kScenario, "count: 1000", "count: 0")); });
     CHECK_THAT(e.what(), Contains("scenario.yaml:11:10"));
     CHECK_THAT(e.what(), Contains("an integer in [1, 50000000]"));
     const auto e2 = config_error_of([&] { load(dir, kScenario, {"particles.radius_scale=0"}); });
@@ -379,8 +400,8 @@ TEST_CASE("a material set may be given inline", "[config]") {
   CHECK(c.material_set.interaction("clay", "steel") != nullptr);
   // Errors inside name the scenario file and the nested path.
   const auto e = config_error_of([&] {
-    load(dir, replace(replace(kScenario, "materials: mats.yaml\n", inline_set), "poisson: 0.3, youngs",
-                      "poisson: 1.3, youngs"));
+    load(dir, replace(replace(kScenario, "materials: mats.yaml\n", inline_set),
+                      "poisson: 0.3, youngs", "poisson: 1.3, youngs"));
   });
   CHECK(e.key_path() == "materials.materials.clay.poisson");
   CHECK_THAT(e.what(), Contains("scenario.yaml:4:"));

@@ -1,7 +1,7 @@
 // The settle scene end to end: builder errors name their key, and a short run writes
 // readable outputs carrying the resolved configuration, the code version and the seed.
-#include <catch2/catch.hpp>
 #include <hdf5.h>
+#include <catch2/catch.hpp>
 
 #include "furrow_version.h"
 #include "scenarios/config_test_util.h"
@@ -65,12 +65,11 @@ TEST_CASE("the same seed builds the same bed, another seed another one", "[scena
   CHECK(sa1.solver.state().position != sb.solver.state().position);
 }
 
-TEST_CASE("a short settle run writes HDF5, VTK, CSV, JSON and the resolved config",
-          "[scenario]") {
+TEST_CASE("a short settle run writes HDF5, VTK, CSV, JSON and the resolved config", "[scenario]") {
   test::TempDir dir;
   const auto cfg = load_settle_config(
-      kScenario, {"particles.count=400", "time.duration_s=0.004", "output.snapshot_interval_s=0.002",
-                  "output.series_interval_s=0.001"});
+      kScenario, {"particles.count=400", "time.duration_s=0.004",
+                  "output.snapshot_interval_s=0.002", "output.series_interval_s=0.001"});
   const std::filesystem::path out = dir.file("run");
   const SettleSummary sum = run_settle(cfg, out, true);
   CHECK(sum.particles == 400);

@@ -254,15 +254,17 @@ inline ImpactResult integrate_impact(const Body& a, const std::optional<Body>& b
 /// which is the normal law above in the units δ = L x, t = T τ with T² = m*/(4/3 E* √(R* L))
 /// and L chosen so the impact speed is 1: everything below depends on β alone. RK4, step h.
 struct DimensionlessImpact {
-  double restitution = 0;       ///< −x'(end)
-  double impulse = 0;           ///< ∫ F dt (= 1 + e), F = −x''
+  double restitution = 0;          ///< −x'(end)
+  double impulse = 0;              ///< ∫ F dt (= 1 + e), F = −x''
   double compressive_impulse = 0;  ///< ∫ max(F, 0) dt: what a Coulomb cap μ max(F_n, 0) sees
   double compressive_moment = 0;   ///< ∫ x max(F, 0) dt: for the mean lever-arm shortening
 };
 
 inline DimensionlessImpact dimensionless_impact(double e, double h = 1e-4) {
   const double c = std::sqrt(5.0) * std::abs(beta_of(e));
-  auto acc = [c](double x, double v) { return x > 0 ? -std::pow(x, 1.5) - c * std::pow(x, 0.25) * v : 0.0; };
+  auto acc = [c](double x, double v) {
+    return x > 0 ? -std::pow(x, 1.5) - c * std::pow(x, 0.25) * v : 0.0;
+  };
   DimensionlessImpact r;
   double x = 0, v = 1;
   for (long step = 0; step < 1'000'000'000L; ++step) {
@@ -279,7 +281,8 @@ inline DimensionlessImpact dimensionless_impact(double e, double h = 1e-4) {
         h / 6.0 * (std::max(f0, 0.0) + 4.0 * std::max(fm, 0.0) + std::max(f1, 0.0));
     const double xm = std::max(x + 0.25 * h * (k1x + 0.5 * (k2x + k3x)), 0.0);  // ≈ x(τ + h/2)
     r.compressive_moment += h / 6.0 *
-        (x * std::max(f0, 0.0) + 4.0 * xm * std::max(fm, 0.0) + std::max(xn, 0.0) * std::max(f1, 0.0));
+                            (x * std::max(f0, 0.0) + 4.0 * xm * std::max(fm, 0.0) +
+                             std::max(xn, 0.0) * std::max(f1, 0.0));
     if (step > 0 && xn <= 0) {
       r.restitution = -vn;
       return r;
