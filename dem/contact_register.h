@@ -22,6 +22,8 @@
 #include "dem/domain.h"
 #include "dem/particle_state.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <vector>
@@ -177,25 +179,39 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
     }
   };
 
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    for_each_partner(i, [&](std::uint32_t) { ++c; });
-    count[i + 1] = c;
+  // One neighbour search (it dominates a rebuild): each thread appends the rows of a
+  // contiguous block of particles to its own buffer, then the blocks are laid end to end.
+  // Rows are per particle, so the result does not depend on the number of threads.
+  std::vector<std::vector<std::uint32_t>> blocks(static_cast<std::size_t>(omp_get_max_threads()));
+  std::vector<std::size_t> block_begin(blocks.size() + 1, n);
+#pragma omp parallel
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    const std::size_t a = n * t / nt, b = n * (t + 1) / nt;
+    block_begin[t] = a;
+    std::vector<std::uint32_t>& buf = blocks[t];
+    for (std::size_t i = a; i < b; ++i) {
+      const std::size_t before = buf.size();
+      for_each_partner(i, [&](std::uint32_t j) { buf.push_back(j); });
+      count[i + 1] = static_cast<std::uint32_t>(buf.size() - before);
+    }
   }
   row_start.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) row_start[i + 1] = row_start[i] + count[i + 1];
   const std::size_t np = row_start[n];
   partner.assign(np, 0);
+  for (std::size_t t = 0; t < blocks.size(); ++t)
+    if (!blocks[t].empty())
+      std::copy(blocks[t].begin(), blocks[t].end(), partner.begin() + row_start[block_begin[t]]);
   history.assign(np, History{});
   pair_force.assign(np, Vec3::Zero());
   pair_torque_j.assign(np, Vec3::Zero());
 
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = row_start[i];
-    const std::uint32_t row_begin = k;
-    for_each_partner(i, [&](std::uint32_t j) { partner[k++] = j; });
+    const std::uint32_t row_begin = row_start[i];
+    const std::uint32_t k = row_start[i + 1];
     // Partners in memory order: a fixed summation order for a given particle order, and
     // the force loop walks memory forwards (particles are sorted by cell).
     std::sort(partner.begin() + row_begin, partner.begin() + k);
