@@ -5,8 +5,16 @@
 #include "dem/material.h"
 
 #include <cmath>
+#include <cstdint>
 
 namespace furrow::dem {
+
+/// Which rolling model a run uses (chosen once, at solver construction).
+enum class RollingModel : std::uint8_t {
+  kNone,      ///< no rolling resistance
+  kStandard,  ///< EDEM standard, constant directional torque (type A): RollingStandard
+  kEpsd,      ///< elastic–plastic spring–dashpot (type C): RollingEpsd
+};
 
 /// No rolling resistance.
 struct RollingNone {

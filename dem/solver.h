@@ -23,8 +23,6 @@
 
 namespace furrow::dem {
 
-enum class RollingModel : std::uint8_t { kNone, kStandard, kEpsd };
-
 struct SolverSettings {
   Domain domain;
   std::vector<Plane> walls;

@@ -6,6 +6,7 @@
 // in SI units whatever the input used.
 #pragma once
 
+#include "dem/rolling_friction.h"
 #include "scenarios/config_reader.h"
 
 #include <array>
@@ -45,11 +46,7 @@ struct MaterialSetSpec {
   [[nodiscard]] const InteractionSpec* interaction(std::string_view a, std::string_view b) const;
 };
 
-enum class RollingModel {
-  kNone,      ///< no rolling resistance
-  kStandard,  ///< constant directional torque (type A)
-  kEpsd,      ///< elastic-plastic spring-dashpot (type C), damping epsd_viscous_damping
-};
+using dem::RollingModel;  // none | standard | epsd, as the scenario file spells them
 
 /// "none" | "standard" | "epsd".
 std::string_view to_string(RollingModel model);

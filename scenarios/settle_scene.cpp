@@ -20,18 +20,6 @@ namespace {
 
 dem::Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
-dem::RollingModel to_dem(RollingModel m) {
-  switch (m) {
-    case RollingModel::kNone:
-      return dem::RollingModel::kNone;
-    case RollingModel::kStandard:
-      return dem::RollingModel::kStandard;
-    case RollingModel::kEpsd:
-      return dem::RollingModel::kEpsd;
-  }
-  return dem::RollingModel::kStandard;
-}
-
 [[noreturn]] void fail(const SettleConfig& cfg, const std::string& key, const std::string& what) {
   throw ConfigError(cfg.source_path + ": " + key + ": " + what, cfg.source_path, 0, 0, key);
 }
@@ -86,7 +74,7 @@ SettleScene build_settle_scene(const SettleConfig& cfg) {
   }
   const double rmin = *std::min_element(state.radius.begin(), state.radius.end());
   st.skin = cfg.skin_fraction * rmin;
-  st.rolling = to_dem(cfg.rolling_model);
+  st.rolling = cfg.rolling_model;
   return SettleScene{dem::Solver(std::move(st), std::move(materials), std::move(state)), rayleigh,
                      std::move(names)};
 }
