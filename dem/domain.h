@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace furrow::dem {
@@ -64,7 +65,9 @@ struct Plane {
 };
 
 /// The walls closing every non-periodic face of the domain (the top one omitted when
-/// open_top), all of one material.
-std::vector<Plane> box_walls(const Domain& d, std::uint16_t material, bool open_top);
+/// open_top), all of one material. If names is given, it receives one name per wall, in
+/// the same order: "xmin", "xmax", "ymin", … (for output columns).
+std::vector<Plane> box_walls(const Domain& d, std::uint16_t material, bool open_top,
+                             std::vector<std::string>* names = nullptr);
 
 }  // namespace furrow::dem

@@ -147,19 +147,30 @@ Vec3 Solver::wall_force(std::size_t w) const {
       engine_);
 }
 
-std::size_t Solver::contact_count() const {
+Solver::ContactStats Solver::contact_stats() const {
   const ParticleState& s = state_;
   const Domain& d = settings_.domain;
   return std::visit(
       [&](const auto& e) {
-        std::size_t c = 0;
-        for (std::size_t i = 0; i < s.size(); ++i)
+        ContactStats st;
+        for (std::size_t i = 0; i < s.size(); ++i) {
           for (std::uint32_t k = e.reg.row_start[i]; k < e.reg.row_start[i + 1]; ++k) {
             const std::uint32_t j = e.reg.partner[k];
             const double rs = s.radius[i] + s.radius[j];
-            if (d.minimum_image(s.position[i] - s.position[j]).squaredNorm() < rs * rs) ++c;
+            const double dist2 = d.minimum_image(s.position[i] - s.position[j]).squaredNorm();
+            if (dist2 >= rs * rs) continue;
+            ++st.contacts;
+            st.max_relative_overlap =
+                std::max(st.max_relative_overlap,
+                         (rs - std::sqrt(dist2)) / std::min(s.radius[i], s.radius[j]));
           }
-        return c;
+          for (std::uint32_t k = e.reg.wall_start[i]; k < e.reg.wall_start[i + 1]; ++k) {
+            const double ov =
+                s.radius[i] - settings_.walls[e.reg.wall_index[k]].distance(s.position[i]);
+            st.max_relative_overlap = std::max(st.max_relative_overlap, ov / s.radius[i]);
+          }
+        }
+        return st;
       },
       engine_);
 }
@@ -172,31 +183,7 @@ std::uint64_t Solver::neighbor_builds() const {
   return std::visit([](const auto& e) { return e.reg.builds; }, engine_);
 }
 
-double Solver::max_relative_overlap() const {
-  const ParticleState& s = state_;
-  const Domain& d = settings_.domain;
-  return std::visit(
-      [&](const auto& e) {
-        double worst = 0.0;
-        for (std::size_t i = 0; i < s.size(); ++i) {
-          for (std::uint32_t k = e.reg.row_start[i]; k < e.reg.row_start[i + 1]; ++k) {
-            const std::uint32_t j = e.reg.partner[k];
-            const double ov =
-                s.radius[i] + s.radius[j] - d.minimum_image(s.position[i] - s.position[j]).norm();
-            worst = std::max(worst, ov / std::min(s.radius[i], s.radius[j]));
-          }
-          for (std::uint32_t k = e.reg.wall_start[i]; k < e.reg.wall_start[i + 1]; ++k) {
-            const double ov =
-                s.radius[i] - settings_.walls[e.reg.wall_index[k]].distance(s.position[i]);
-            worst = std::max(worst, ov / s.radius[i]);
-          }
-        }
-        return worst;
-      },
-      engine_);
-}
-
-void Solver::check_health() const {
+Solver::Health Solver::check_health() const {
   const ParticleState& s = state_;
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (!s.position[i].allFinite() || !s.velocity[i].allFinite() ||
@@ -208,7 +195,8 @@ void Solver::check_health() const {
       throw InstabilityError(os.str());
     }
   }
-  const double ov = max_relative_overlap();
+  const ContactStats cs = contact_stats();
+  const double ov = cs.max_relative_overlap;
   if (ov > 0.5) {
     std::ostringstream os;
     os << "an overlap of " << ov * 100 << " % of the smaller radius at t = " << time_ << " s (step "
@@ -224,6 +212,7 @@ void Solver::check_health() const {
        << "(time step above the stable one?); remedy: reduce dt_s";
     throw InstabilityError(os.str());
   }
+  return {ke, cs};
 }
 
 std::size_t Solver::memory_bytes() const {

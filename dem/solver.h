@@ -60,18 +60,26 @@ class Solver {
   [[nodiscard]] double kinetic_energy() const;
   /// Force exerted by the particles on wall w in the last force stage, N, world frame.
   [[nodiscard]] Vec3 wall_force(std::size_t w) const;
-  /// Particle–particle pairs with overlap > 0 in the last force stage.
-  [[nodiscard]] std::size_t contact_count() const;
+  /// Contacts in the current state, from one walk over the lists.
+  struct ContactStats {
+    std::size_t contacts = 0;           ///< particle–particle pairs with overlap > 0
+    double max_relative_overlap = 0.0;  ///< largest overlap / smaller radius, walls included, 1
+  };
+  [[nodiscard]] ContactStats contact_stats() const;
+  [[nodiscard]] std::size_t contact_count() const { return contact_stats().contacts; }
+  [[nodiscard]] double max_relative_overlap() const { return contact_stats().max_relative_overlap; }
   /// Candidate pairs in the neighbour list (contacts plus pairs within the skin).
   [[nodiscard]] std::size_t neighbor_pair_count() const;
   [[nodiscard]] std::uint64_t neighbor_builds() const;
-  /// Largest overlap relative to the smaller radius over all contacts, 1.
-  [[nodiscard]] double max_relative_overlap() const;
-
   /// Throws InstabilityError if any position or velocity is not finite, an overlap exceeds
   /// half the smaller radius, or the kinetic energy exceeds what gravity and the initial
   /// motion can supply (energy blow-up).
-  void check_health() const;
+  /// What check_health() measured, for callers that also record it.
+  struct Health {
+    double kinetic_energy = 0.0;  ///< J
+    ContactStats contacts;
+  };
+  Health check_health() const;
 
   /// Bytes held by the state and the contact register (for the benchmarks).
   [[nodiscard]] std::size_t memory_bytes() const;

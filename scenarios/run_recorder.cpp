@@ -39,9 +39,9 @@ void RunRecorder::write_snapshot(const dem::Solver& solver) {
   if (vtp_) vtp_->write(solver.time(), solver.state());
 }
 
-void RunRecorder::write_row(const dem::Solver& solver) {
-  std::vector<double> v = {solver.kinetic_energy(), static_cast<double>(solver.contact_count()),
-                           solver.max_relative_overlap()};
+void RunRecorder::write_row(const dem::Solver& solver, const dem::Solver::Health& h) {
+  std::vector<double> v = {h.kinetic_energy, static_cast<double>(h.contacts.contacts),
+                           h.contacts.max_relative_overlap};
   for (std::size_t w = 0; w < settings_.wall_names.size(); ++w) {
     const dem::Vec3 f = solver.wall_force(w);
     v.insert(v.end(), {f.x(), f.y(), f.z()});
@@ -54,14 +54,15 @@ void RunRecorder::record(const dem::Solver& solver) {
   const double t = solver.time();
   const double eps = 1e-12;
   if (t + eps >= next_row_) {
+    dem::Solver::Health health;
     try {
-      solver.check_health();
+      health = solver.check_health();
     } catch (...) {
       if (hdf5_) hdf5_->flush();
       if (csv_) csv_->flush();
       throw;
     }
-    write_row(solver);
+    write_row(solver, health);
     next_row_ += settings_.series_interval;
     if (next_row_ < t) next_row_ = t + settings_.series_interval;
   }

@@ -44,7 +44,7 @@ class RunRecorder {
 
  private:
   void write_snapshot(const dem::Solver& solver);
-  void write_row(const dem::Solver& solver);
+  void write_row(const dem::Solver& solver, const dem::Solver::Health& health);
 
   RecorderSettings settings_;
   std::optional<io::Hdf5Output> hdf5_;

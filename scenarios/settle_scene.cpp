@@ -58,13 +58,7 @@ SettleScene build_settle_scene(const SettleConfig& cfg) {
   st.domain = domain;
   std::vector<std::string> names;
   if (!cfg.walls_material.empty()) {
-    st.walls = dem::box_walls(domain, materials.index_of(cfg.walls_material), cfg.open_top);
-    const char* axis[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      if (domain.periodic[k]) continue;
-      names.push_back(std::string(axis[k]) + "min");
-      if (!(k == 2 && cfg.open_top)) names.push_back(std::string(axis[k]) + "max");
-    }
+    st.walls = dem::box_walls(domain, materials.index_of(cfg.walls_material), cfg.open_top, &names);
   }
   st.gravity = vec(cfg.gravity);
   try {

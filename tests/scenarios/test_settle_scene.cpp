@@ -99,3 +99,18 @@ TEST_CASE("a short settle run writes HDF5, VTK, CSV, JSON and the resolved confi
   const std::string js = read_text(out / "summary.json");
   CHECK(js.find("\"particles\": 400") != std::string::npos);
 }
+
+TEST_CASE("wall names follow the walls: each names the face its normal points away from",
+          "[scenario]") {
+  const auto cfg = load_settle_config(kScenario, {"particles.count=50"});
+  const auto scene = build_settle_scene(cfg);
+  const auto& walls = scene.solver.settings().walls;
+  REQUIRE(scene.wall_names.size() == walls.size());
+  REQUIRE(walls.size() == 5);  // open top: no zmax
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    const std::string& name = scene.wall_names[w];
+    const int axis = name[0] - 'x';
+    const double sign = name.substr(1) == "min" ? 1.0 : -1.0;  // normals point inwards
+    CHECK(walls[w].normal[axis] == sign);
+  }
+}
