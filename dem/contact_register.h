@@ -33,6 +33,9 @@ namespace furrow::dem {
 struct RegisterSettings {
   double skin = 0.0;        ///< Verlet skin, m
   double min_radius = 0.0;  ///< smallest particle radius, m (cell size)
+  /// How far beyond touch a contact persists, m: an adhesive law's largest tear-off gap
+  /// (jkr.h), 0 otherwise. Pairs are listed out to r_i + r_j + reach + skin.
+  double reach = 0.0;
 };
 
 template <class History>
@@ -115,7 +118,7 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
   for (std::size_t i = 0; i < n; ++i) s.position[i] = d.wrap(s.position[i]);
 
   // Cells no smaller than the smallest pair's reach, bounded in number.
-  const double cell = 2.0 * rs.min_radius + rs.skin;
+  const double cell = 2.0 * rs.min_radius + rs.reach + rs.skin;
   grid_.setup(d, cell, std::max<std::size_t>(64, 8 * n));
 
   std::vector<std::uint32_t>& order = order_;
@@ -143,13 +146,13 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
   const Vec3 cs = grid_.cell_size();
   std::vector<std::uint32_t> count(n + 1, 0);
 
-  // Visits the partners particle i owns (see above) within r_i + r_j + skin, calling f(j).
-  // They are no larger than i, so the stencil reaches 2 r_i + skin.
+  // Visits the partners particle i owns (see above) within r_i + r_j + reach + skin, calling
+  // f(j). They are no larger than i, so the stencil reaches 2 r_i + reach + skin.
   auto for_each_partner = [&](std::size_t i, auto&& f) {
     const Vec3 xi = s.position[i];
     const double ri = s.radius[i];
     const std::uint32_t idi = s.id[i];
-    const double reach = 2.0 * ri + rs.skin;
+    const double reach = 2.0 * ri + rs.reach + rs.skin;
     const auto c = grid_.coords(xi);
     int lo[3], hi[3];
     for (int k = 0; k < 3; ++k) {
@@ -175,7 +178,7 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
           for (std::uint32_t j = cell_start_[cell_index]; j < cell_start_[cell_index + 1]; ++j) {
             const double rj = s.radius[j];
             if (rj > ri || (rj == ri && s.id[j] <= idi)) continue;
-            const double cut = ri + rj + rs.skin;
+            const double cut = ri + rj + rs.reach + rs.skin;
             if (d.minimum_image(xi - s.position[j]).squaredNorm() < cut * cut) f(j);
           }
         }
@@ -250,7 +253,7 @@ void ContactRegister<History>::rebuild(ParticleState& s, const Domain& d,
   wall_history.clear();
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t w = 0; w < walls.size(); ++w) {
-      if (walls[w].distance(s.position[i]) < s.radius[i] + rs.skin) {
+      if (walls[w].distance(s.position[i]) < s.radius[i] + rs.reach + rs.skin) {
         wall_index.push_back(static_cast<std::uint16_t>(w));
         History h{};
         if (had_lists) {

@@ -22,6 +22,10 @@ namespace furrow::dem {
 struct ForceSettings {
   Vec3 gravity = Vec3(0, 0, -9.81);  ///< m/s², world frame (a slope tilts it)
   double dt = 0.0;                   ///< s
+  /// How far beyond touch a contact can persist, m: the adhesive law's largest tear-off gap
+  /// over the run's material pairs and radii (0 for non-adhesive laws). Pairs, walls and
+  /// meshes within it are handed to the law, which decides whether they touch.
+  double reach = 0.0;
 };
 
 template <class Law>
@@ -32,6 +36,7 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
   const bool with_meshes = !mesh_reg.empty();
   const std::size_t n = s.size();
   constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double reach = Law::kAdhesive ? fs.reach : 0.0;
 
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -50,7 +55,8 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
       const Vec3 dx = domain.minimum_image(xi - s.position[j]);
       const double rsum = ri + s.radius[j];
       const double dist2 = dx.squaredNorm();
-      if (dist2 >= rsum * rsum) {
+      const double cut = rsum + reach;
+      if (dist2 >= cut * cut) {
         reg.history[k] = {};
         reg.pair_force[k].setZero();
         reg.pair_torque_j[k].setZero();
@@ -72,6 +78,7 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
       g.inertia_j = 1.0 / s.inv_inertia[j];
       g.dt = fs.dt;
       const ContactResult r = Law::compute(materials.pair(mat_i, s.material[j]), g, reg.history[k]);
+      // A pair that does not touch returns zeros (and its law reset its history).
       f += r.force;
       t += r.torque_i;
       reg.pair_force[k] = r.force;
@@ -81,7 +88,7 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
     for (std::uint32_t k = reg.wall_start[i]; k < reg.wall_start[i + 1]; ++k) {
       const Plane& w = walls[reg.wall_index[k]];
       const double dist = w.distance(xi);
-      if (dist >= ri) {
+      if (dist >= ri + reach) {
         reg.wall_history[k] = {};
         reg.wall_force[k].setZero();
         continue;
@@ -105,7 +112,8 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
       t += r.torque_i;
       reg.wall_force[k] = r.force;
     }
-    if (with_meshes) particle_mesh_contacts<Law>(i, s, materials, meshes, fs.dt, mesh_reg, f, t);
+    if (with_meshes)
+      particle_mesh_contacts<Law>(i, s, materials, meshes, fs.dt, reach, mesh_reg, f, t);
     s.force[i] = f;
     s.torque[i] = t;
   }

@@ -28,26 +28,34 @@
 #include "dem/contact_geometry.h"
 #include "dem/material.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace furrow::dem {
 
 inline constexpr double kTwoSqrtFiveSixths = 1.8257418583505538;  // 2√(5/6)
 
-/// Hertz normal force with EDEM damping. No history.
+/// Hertz normal force with EDEM damping. No history; called only with δ > 0.
 struct HertzNormal {
+  static constexpr bool kAdhesive = false;
+  struct History {};
   struct Output {
     double force;           ///< total normal force on i along n, N (> 0 repulsive)
     double stiffness;       ///< S_n, N/m
     double contact_radius;  ///< a = √(R* δ), m
+    double limit_force;     ///< max(F_n, 0), N: what friction and rolling resistance scale with
+    bool touching;          ///< always true (the caller passes only overlapping pairs)
   };
-  static Output compute(const PairParams& p, const ContactGeometry& g) {
+  /// Reach beyond touch, m: none.
+  static double reach(const PairParams&, double) { return 0.0; }
+  static Output compute(const PairParams& p, const ContactGeometry& g, History&) {
     const double a = std::sqrt(g.r_eff * g.overlap);
     const double sn = 2.0 * p.e_star * a;
     const double elastic = 4.0 / 3.0 * p.e_star * a * g.overlap;  // 4/3 E* √R* δ^{3/2}
     const double vn = g.v_rel.dot(g.normal);
     const double damping = kTwoSqrtFiveSixths * p.beta * std::sqrt(sn * g.m_eff) * vn;
-    return {elastic + damping, sn, a};
+    const double force = elastic + damping;
+    return {force, sn, a, std::max(force, 0.0), true};
   }
 };
 

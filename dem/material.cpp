@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 namespace furrow::dem {
@@ -29,10 +30,20 @@ std::uint16_t MaterialTable::add(const Material& m) {
 void MaterialTable::set_interaction(std::uint16_t a, std::uint16_t b, const PairInteraction& p) {
   const std::size_t n = materials_.size();
   if (a >= n || b >= n) throw std::out_of_range("set_interaction: material index out of range");
-  if (!(p.restitution > 0.0 && p.restitution <= 1.0) || !(p.static_friction >= 0.0) ||
-      !(p.rolling_friction >= 0.0))
-    throw std::invalid_argument("interaction " + materials_[a].name + "-" + materials_[b].name +
-                                ": restitution must be in (0, 1], frictions >= 0");
+  auto bad = [&](const char* key, double v, const char* allowed) {
+    std::ostringstream os;
+    os << "interaction " << materials_[a].name << "-" << materials_[b].name << ": " << key << " = "
+       << v << " is not allowed; it must be " << allowed;
+    throw std::invalid_argument(os.str());
+  };
+  if (!(p.restitution > 0.0 && p.restitution <= 1.0))
+    bad("restitution", p.restitution, "in (0, 1]");
+  if (!(p.static_friction >= 0.0) || !std::isfinite(p.static_friction))
+    bad("static_friction", p.static_friction, ">= 0");
+  if (!(p.rolling_friction >= 0.0) || !std::isfinite(p.rolling_friction))
+    bad("rolling_friction", p.rolling_friction, ">= 0");
+  if (!(p.surface_energy >= 0.0) || !std::isfinite(p.surface_energy))
+    bad("surface_energy (J/m^2)", p.surface_energy, ">= 0 and finite");
   interactions_[a * n + b] = interactions_[b * n + a] = p;
   set_[a * n + b] = set_[b * n + a] = true;
 }
@@ -56,6 +67,7 @@ void MaterialTable::finalize(double rolling_damping) {
       p.rolling_friction = in.rolling_friction;
       p.restitution = in.restitution;
       p.rolling_damping = rolling_damping;
+      p.surface_energy = in.surface_energy;
     }
   }
 }

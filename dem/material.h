@@ -21,6 +21,7 @@ struct PairInteraction {
   double static_friction = 0.0;   ///< μ_s, 1
   double rolling_friction = 0.0;  ///< μ_r, 1 (EDEM's coefficient, a length ratio)
   double restitution = 1.0;       ///< e, 1, in (0, 1]
+  double surface_energy = 0.0;    ///< JKR γ, J/m², ≥ 0 (EDEM's convention, jkr.h)
 };
 
 /// Everything the contact laws need for one ordered material pair, precomputed once per run.
@@ -33,6 +34,7 @@ struct PairParams {
   double rolling_friction = 0.0;  ///< μ_r, 1
   double restitution = 1.0;       ///< e, 1 (as input)
   double rolling_damping = 0.0;   ///< η_r of the type-C rolling model, 1
+  double surface_energy = 0.0;    ///< JKR γ, J/m² (jkr.h; used only by the JKR composition)
 };
 
 /// β = ln e / √(ln²e + π²), 0 for e = 1 (EDEM). With the Hertz damping of hertz_mindlin.h

@@ -13,10 +13,12 @@ namespace furrow::dem {
 
 /// Evaluates particle i's mesh contacts, adds their forces and torques to f and t (N, N·m)
 /// and leaves them in i's contact block. Writes only i's block: safe in a parallel loop.
+/// reach: how far beyond touch an adhesive law keeps a contact, m (0 otherwise); patches
+/// within it are handed to the law, and kept only if it reports them touching.
 template <class Law>
 void particle_mesh_contacts(std::size_t i, const ParticleState& s, const MaterialTable& materials,
-                            const MeshScene& m, double dt, MeshRegister<typename Law::History>& reg,
-                            Vec3& f, Vec3& t) {
+                            const MeshScene& m, double dt, double reach,
+                            MeshRegister<typename Law::History>& reg, Vec3& f, Vec3& t) {
   using History = typename Law::History;
   const std::uint32_t bi = reg.block_of[i];
   if (bi == MeshRegister<History>::kNoBlock) return;
@@ -39,6 +41,7 @@ void particle_mesh_contacts(std::size_t i, const ParticleState& s, const Materia
   const Vec3 xi = s.position[i];
   const double ri = s.radius[i];
   const double r2 = ri * ri;
+  const double cut2 = (ri + reach) * (ri + reach);
   const auto& wv = m.world_vertices();
 
   struct Candidate {
@@ -58,7 +61,7 @@ void particle_mesh_contacts(std::size_t i, const ParticleState& s, const Materia
   std::array<bool, kMaxMeshContacts> used{};
   for (std::size_t k = 0; k < cand.size(); ++k) {
     const Candidate& c = cand[k];
-    if (c.dist2 >= r2) continue;
+    if (c.dist2 >= cut2) continue;
     const std::uint16_t body = m.triangle_body(c.tri);
     const MeshBodySettings& bs = m.body(body);
     const double dist = std::sqrt(c.dist2);
@@ -136,6 +139,10 @@ void particle_mesh_contacts(std::size_t i, const ParticleState& s, const Materia
     g.inertia_j = std::numeric_limits<double>::infinity();
     g.dt = dt;
     const ContactResult r = Law::compute(materials.pair(s.material[i], bs.material), g, mc.history);
+    if (!r.touching) {  // an adhesive contact approaching or torn off: not a contact
+      --block.count;
+      continue;
+    }
     mc.force = r.force;
     mc.torque = r.torque_i;
     mc.overlap = g.overlap;

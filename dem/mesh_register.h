@@ -72,11 +72,13 @@ class MeshRegister {
   /// True if particles and meshes together may have closed a skin since the last build.
   [[nodiscard]] bool needs_rebuild(const ParticleState& s, const MeshScene& m) const;
 
-  /// Rebuilds the candidates for the current positions. `order` is the permutation the
-  /// particle register just applied (new index k was order[k]), or nullptr if the particles
-  /// were not re-sorted; contact blocks follow their particles through it.
+  /// Rebuilds the candidates for the current positions: triangles within r + reach + skin
+  /// (reach: how far beyond touch a contact persists, m — an adhesive law's tear-off gap, else
+  /// 0; skin: the slack before the next rebuild, m). `order` is the permutation the particle
+  /// register just applied (new index k was order[k]), or nullptr if the particles were not
+  /// re-sorted; contact blocks follow their particles through it.
   void rebuild(const ParticleState& s, const MeshScene& m, const Domain& d, double skin,
-               const std::vector<std::uint32_t>* order);
+               double reach, const std::vector<std::uint32_t>* order);
 
   /// Marks the last build as done together with a particle rebuild (see needs_rebuild).
   void set_built_with_particles(bool b) { with_particles_ = b; }
@@ -129,14 +131,15 @@ bool MeshRegister<History>::needs_rebuild(const ParticleState& s, const MeshScen
 
 template <class History>
 void MeshRegister<History>::rebuild(const ParticleState& s, const MeshScene& m, const Domain& d,
-                                    double skin, const std::vector<std::uint32_t>* order) {
+                                    double skin, double contact_reach,
+                                    const std::vector<std::uint32_t>* order) {
   const std::size_t n = s.size();
   const std::size_t nt = m.triangle_count();
   skin_ = skin;
   triangle_count_ = nt;
   double rmax = 0.0;
   for (double r : s.radius) rmax = std::max(rmax, r);
-  const double reach = rmax + skin;
+  const double reach = rmax + contact_reach + skin;
   const auto& wv = m.world_vertices();
 
   // Triangles into cells. A cell is kept for a triangle when the triangle comes within
@@ -190,7 +193,7 @@ void MeshRegister<History>::rebuild(const ParticleState& s, const MeshScene& m, 
     buf.clear();
     for (std::size_t i = a; i < b; ++i) {
       const Vec3& xi = s.position[i];
-      const double cut = s.radius[i] + skin;
+      const double cut = s.radius[i] + contact_reach + skin;
       const auto c = grid_.coords(xi);
       const std::uint32_t ci = grid_.index(c[0], c[1], c[2]);
       const std::size_t before = buf.size();

@@ -38,15 +38,25 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
       meshes_(settings_.meshes) {
   if (!(settings_.dt > 0.0)) throw std::invalid_argument("Solver: time step must be > 0");
   if (!(settings_.skin > 0.0)) throw std::invalid_argument("Solver: Verlet skin must be > 0");
+  const bool jkr = settings_.normal == NormalModel::kJkr;
   switch (settings_.rolling) {
     case RollingModel::kNone:
-      engine_.emplace<Engine<HertzMindlinNoRolling>>();
+      if (jkr)
+        engine_.emplace<Engine<JkrNoRolling>>();
+      else
+        engine_.emplace<Engine<HertzMindlinNoRolling>>();
       break;
     case RollingModel::kStandard:
-      engine_.emplace<Engine<HertzMindlinStandardRolling>>();
+      if (jkr)
+        engine_.emplace<Engine<JkrStandardRolling>>();
+      else
+        engine_.emplace<Engine<HertzMindlinStandardRolling>>();
       break;
     case RollingModel::kEpsd:
-      engine_.emplace<Engine<HertzMindlinEpsdRolling>>();
+      if (jkr)
+        engine_.emplace<Engine<JkrEpsdRolling>>();
+      else
+        engine_.emplace<Engine<HertzMindlinEpsdRolling>>();
       break;
   }
   double rmin = 0.0, rmax = 0.0;
@@ -55,14 +65,25 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
     rmin = *lo;
     rmax = *hi;
   }
-  register_settings_ = {settings_.skin, rmin};
+  // The largest tear-off gap over the pairs present; R* = r_max bounds walls and meshes
+  // (1/R_j = 0) and, generously, particle pairs (R* ≤ r_max/2). δ_c grows as R*^{1/3}.
+  if (jkr) {
+    for (std::size_t a = 0; a < materials_.size(); ++a)
+      for (std::size_t b = 0; b < materials_.size(); ++b)
+        if (materials_.has_pair(static_cast<std::uint16_t>(a), static_cast<std::uint16_t>(b)))
+          reach_ = std::max(reach_, JkrNormal::reach(materials_.pair(static_cast<std::uint16_t>(a),
+                                                                     static_cast<std::uint16_t>(b)),
+                                                     rmax));
+  }
+  register_settings_ = {settings_.skin, rmin, reach_};
   const Vec3 len = settings_.domain.length();
+  const double pair_reach = 2.0 * rmax + reach_ + settings_.skin;
   for (int k = 0; k < 3; ++k) {
-    if (settings_.domain.periodic[k] && len[k] < 2.0 * (2.0 * rmax + settings_.skin)) {
+    if (settings_.domain.periodic[k] && len[k] < 2.0 * pair_reach) {
       std::ostringstream os;
       os << "periodic length along axis " << k << " (" << len[k]
-         << " m) must be at least twice the largest contact reach 2*(2*r_max + skin) = "
-         << 2.0 * (2.0 * rmax + settings_.skin) << " m";
+         << " m) must be at least twice the largest contact reach 2*(2*r_max + tear-off gap + "
+         << "skin) = " << 2.0 * pair_reach << " m";
       throw std::invalid_argument(os.str());
     }
   }
@@ -112,7 +133,8 @@ template <class E>
 void Solver::rebuild(E& e) {
   e.reg.rebuild(state_, settings_.domain, settings_.walls, register_settings_);
   if (meshes_.triangle_count() > 0) {
-    e.mesh_reg.rebuild(state_, meshes_, settings_.domain, settings_.skin, &e.reg.last_order());
+    e.mesh_reg.rebuild(state_, meshes_, settings_.domain, settings_.skin, reach_,
+                       &e.reg.last_order());
     e.mesh_reg.set_built_with_particles(true);
   }
 }
@@ -120,8 +142,8 @@ void Solver::rebuild(E& e) {
 template <class E>
 void Solver::forces(E& e) {
   using Law = typename E::LawType;
-  compute_forces<Law>({settings_.gravity, settings_.dt}, materials_, settings_.walls, meshes_,
-                      settings_.domain, e.reg, e.mesh_reg, state_);
+  compute_forces<Law>({settings_.gravity, settings_.dt, reach_}, materials_, settings_.walls,
+                      meshes_, settings_.domain, e.reg, e.mesh_reg, state_);
   wrenches_ = mesh_wrenches(state_, meshes_, e.mesh_reg);
 }
 
@@ -134,7 +156,7 @@ void Solver::step_with(E& e) {
   if (e.reg.needs_rebuild(state_, settings_.walls))
     rebuild(e);
   else if (e.mesh_reg.needs_rebuild(state_, meshes_)) {
-    e.mesh_reg.rebuild(state_, meshes_, settings_.domain, settings_.skin, nullptr);
+    e.mesh_reg.rebuild(state_, meshes_, settings_.domain, settings_.skin, reach_, nullptr);
     e.mesh_reg.set_built_with_particles(false);
   }
   forces(e);

@@ -33,7 +33,8 @@ struct SolverSettings {
   double dt = 0.0;                   ///< s, > 0 (see time_step.h)
   double skin = 0.0;                 ///< Verlet skin, m, > 0
   RollingModel rolling = RollingModel::kStandard;
-  std::vector<MeshBodySettings> meshes;  ///< rigid triangulated bodies (mesh_body.h)
+  NormalModel normal = NormalModel::kHertz;  ///< kJkr: cohesion with each pair's γ (jkr.h)
+  std::vector<MeshBodySettings> meshes;      ///< rigid triangulated bodies (mesh_body.h)
 };
 
 /// Thrown when the state goes non-physical; what() says which particle, when, and why.
@@ -56,6 +57,9 @@ class Solver {
   [[nodiscard]] const ParticleState& state() const { return state_; }
   [[nodiscard]] const SolverSettings& settings() const { return settings_; }
   [[nodiscard]] const MaterialTable& materials() const { return materials_; }
+  /// How far beyond touch a contact can persist in this run, m: the largest JKR tear-off gap
+  /// |δ_c| over the material pairs present, at R* = the largest radius (0 without JKR).
+  [[nodiscard]] double contact_reach() const { return reach_; }
 
   /// Moves a wall (its point and velocity); takes effect from the next step. m, m/s.
   void set_wall_motion(std::size_t wall, const Vec3& point, const Vec3& velocity);
@@ -118,7 +122,8 @@ class Solver {
   };
   using EngineVariant =
       std::variant<Engine<HertzMindlinNoRolling>, Engine<HertzMindlinStandardRolling>,
-                   Engine<HertzMindlinEpsdRolling>>;
+                   Engine<HertzMindlinEpsdRolling>, Engine<JkrNoRolling>,
+                   Engine<JkrStandardRolling>, Engine<JkrEpsdRolling>>;
 
   template <class E>
   void step_with(E& e);
@@ -134,6 +139,7 @@ class Solver {
   MeshScene meshes_;
   std::vector<Wrench> wrenches_;
   RegisterSettings register_settings_;
+  double reach_ = 0.0;  // m, largest distance beyond touch a contact persists (JKR tear-off)
   double time_ = 0.0;
   std::uint64_t steps_ = 0;
   double energy_bound_ = 0.0;            // J, see check_health()

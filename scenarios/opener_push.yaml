@@ -48,6 +48,7 @@ particles:
 
 contact:
   rolling_model: standard
+  cohesion: none   # cohesionless, like the peers' baseline; the material set's gamma is unused
 
 output:
   snapshot_interval_s: 0.02

@@ -33,6 +33,7 @@ particles:
 
 contact:
   rolling_model: standard
+  cohesion: none   # cohesionless, like the peers' baseline; the material set's gamma is unused
   epsd_viscous_damping: 0.3
 
 neighbor:

@@ -109,13 +109,13 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
 
   const ConfigValue inter = root.at("interactions",
                                     "a list of {pair, static_friction, "
-                                    "rolling_friction, restitution}");
+                                    "rolling_friction, restitution, surface_energy_jm2}");
   const auto items = inter.list(1);
   // Which list entry defined each unordered pair, to name both sides of a repeat.
   std::vector<std::pair<std::pair<int, int>, std::size_t>> seen;
   for (std::size_t k = 0; k < items.size(); ++k) {
-    const ConfigMap m =
-        items[k].map({"pair", "static_friction", "rolling_friction", "restitution"});
+    const ConfigMap m = items[k].map(
+        {"pair", "static_friction", "rolling_friction", "restitution", "surface_energy_jm2"});
     const ConfigValue pair_value = m.at("pair", "a list of 2 material names");
     const auto pair_items = pair_value.list(2, 2);
     InteractionSpec spec;
@@ -135,6 +135,7 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
     spec.static_friction = m.number("static_friction", Range::closed(0.0, 10.0));
     spec.rolling_friction = m.number("rolling_friction", Range::closed(0.0, 10.0));
     spec.restitution = m.number("restitution", Range::open_closed(0.0, 1.0));
+    spec.surface_energy = m.number("surface_energy_jm2", Range::closed(0.0, 1000.0), 0.0);
     set.interactions.push_back(spec);
   }
   // Pairs that never meet (steel on steel when both are walls) may be left out: each
@@ -287,13 +288,22 @@ SettleConfig load_settle_config(const std::string& path,
       particles.numbers<3>("initial_velocity_mps", Range::any(), std::array<double, 3>{0, 0, 0});
 
   // --- contact
-  const ConfigMap contact = root.map("contact", {"rolling_model", "epsd_viscous_damping"});
+  const ConfigMap contact =
+      root.map("contact", {"rolling_model", "epsd_viscous_damping", "cohesion"});
   const std::string model =
       contact.choice("rolling_model", {"none", "standard", "epsd"}, "standard");
   cfg.rolling_model = model == "none"       ? RollingModel::kNone
                       : model == "standard" ? RollingModel::kStandard
                                             : RollingModel::kEpsd;
   cfg.epsd_viscous_damping = contact.number("epsd_viscous_damping", Range::closed(0.0, 1.0), 0.3);
+  {
+    bool any_gamma = false;
+    for (const InteractionSpec& in : cfg.material_set.interactions)
+      any_gamma = any_gamma || in.surface_energy > 0.0;
+    const std::string cohesion =
+        contact.choice("cohesion", {"none", "jkr"}, any_gamma ? "jkr" : "none");
+    cfg.normal_model = cohesion == "jkr" ? dem::NormalModel::kJkr : dem::NormalModel::kHertz;
+  }
 
   // --- neighbour search
   const ConfigMap neighbor = root.map("neighbor", {"skin_fraction"});

@@ -6,6 +6,7 @@
 // in SI units whatever the input used.
 #pragma once
 
+#include "dem/contact_law.h"
 #include "dem/rolling_friction.h"
 #include "scenarios/config_reader.h"
 #include "scenarios/mesh_spec.h"
@@ -35,6 +36,7 @@ struct InteractionSpec {
   double static_friction = 0.0;   ///< sliding friction coefficient, dimensionless, [0, 10]
   double rolling_friction = 0.0;  ///< rolling friction coefficient, dimensionless, [0, 10]
   double restitution = 0.0;       ///< normal coefficient of restitution, (0, 1]
+  double surface_energy = 0.0;    ///< JKR surface energy γ, J/m², [0, 1000] (EDEM's convention)
 };
 
 struct MaterialSetSpec {
@@ -100,6 +102,9 @@ struct SettleConfig {
 
   // contact
   RollingModel rolling_model = RollingModel::kStandard;
+  /// Normal part: Hertz, or JKR with each pair's surface energy. contact.cohesion: none | jkr;
+  /// absent, JKR when any interaction of the material set has a surface energy > 0.
+  dem::NormalModel normal_model = dem::NormalModel::kHertz;
   double epsd_viscous_damping = 0.3;  ///< eta_r of the type-C model, dimensionless, [0, 1]
 
   // neighbour search

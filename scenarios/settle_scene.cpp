@@ -71,6 +71,7 @@ SettleScene build_settle_scene(const SettleConfig& cfg) {
   const double rmin = *std::min_element(state.radius.begin(), state.radius.end());
   st.skin = cfg.skin_fraction * rmin;
   st.rolling = cfg.rolling_model;
+  st.normal = cfg.normal_model;
   return SettleScene{dem::Solver(std::move(st), std::move(materials), std::move(state)), rayleigh,
                      std::move(names), std::move(warnings)};
 }

@@ -9,9 +9,13 @@
 #   65Mn steel: density 7850 kg/m3, Poisson's ratio 0.3, modulus 7.9e10 Pa; the study
 #     calls it the "elastic modulus", we treat it as Young's modulus.
 #   clay-clay contact: the study's Table 7 (calibrated static friction 0.742,
-#     rolling friction 0.104, restitution 0.355).
+#     rolling friction 0.104, restitution 0.355, JKR surface energy 6.520 J/m2).
 #   clay-65Mn contact: the study's Table 10 (static friction 0.438,
-#     rolling friction 0.069, restitution 0.238).
+#     rolling friction 0.069, restitution 0.238, JKR surface energy 2.798 J/m2).
+#   Surface energies are EDEM's (the study calibrated them in EDEM 2022.3): jkr.h and
+#   docs/dem-physics.md#jkr give the convention. A scenario using this set gets JKR cohesion
+#   (contact.cohesion defaults to jkr when any surface energy is > 0); say
+#   contact.cohesion: none to switch it off.
 materials:
   clay:
     density_kgm3: 1689
@@ -27,7 +31,9 @@ interactions:
     static_friction: 0.742
     rolling_friction: 0.104
     restitution: 0.355
+    surface_energy_jm2: 6.520    # Table 7
   - pair: [clay, steel_65Mn]     # Table 10
     static_friction: 0.438
     rolling_friction: 0.069
     restitution: 0.238
+    surface_energy_jm2: 2.798    # Table 10

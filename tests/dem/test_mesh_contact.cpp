@@ -598,10 +598,10 @@ TEST_CASE("above a vertex, rounding never drops or doubles the contact", "[dem][
     d.lo = Vec3::Constant(-0.01);
     d.hi = Vec3::Constant(0.01);
     MeshRegister<Law::History> reg;
-    reg.rebuild(s, scene, d, 0.2 * r, nullptr);
+    reg.rebuild(s, scene, d, 0.2 * r, 0.0, nullptr);
     for (std::size_t i = 0; i < s.size(); ++i) {
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-      particle_mesh_contacts<Law>(i, s, table, scene, 1e-6, reg, f, t);
+      particle_mesh_contacts<Law>(i, s, table, scene, 1e-6, 0.0, reg, f, t);
       const auto& block = reg.blocks[reg.block_of[i]];
       ++placements;
       if (block.count != 1) ++wrong;

@@ -1,0 +1,138 @@
+// JKR adhesion as a normal-force part (EDEM "Hertz–Mindlin with JKR", version 2).
+//
+// With a the contact radius, γ the surface energy (J/m²), E* and R* as for Hertz:
+//   F(a) = 4E*a³/(3R*) − 4√(πγE*a³),   δ(a) = a²/R* − √(4πγa/E*).
+// This is EDEM's (and LAMMPS' `jkr`) form; γ is the surface energy of EDEM's input, the work
+// of adhesion being 2γ. Some codes (Lethe) write √(2πγa/E*), i.e. their γ is our 2γ: halve
+// such a value before using it here. Characteristic points of this law (tests/dem/test_jkr.cpp
+// checks each against the simulated curve):
+//   first touch   δ = 0:    F = −(8/3)πγR*   (a₀ = (4πγR*²/E*)^{1/3})
+//   force minimum           F = −3πγR*       at δ = −a²/(3R*), a = (9πγR*²/(4E*))^{1/3}
+//                           (the load-controlled pull-off force)
+//   tear-off      δ_c = −(27π²γ²R*/(16E*²))^{1/3}: F = −(5/3)πγR*, a_c = (πγR*²/(4E*))^{1/3}
+//                           (displacement control: where dδ/da = 0 and the contact snaps off)
+// The study (its eq. 14) and EDEM's help quote −(3/2)πγR* as the pull-off force; no point of
+// this F(a) has that value (the minimum is twice it). We keep EDEM's F(a) and δ(a), which is
+// what EDEM integrates, so a γ calibrated in EDEM reproduces EDEM's forces; the −(3/2)πγR*
+// figure is a documentation error, not a different law (docs/dem-physics.md#jkr).
+//
+// Version-2 hysteresis (History::touching): no force while approaching (δ ≤ 0, not touching);
+// at first touch (δ > 0) the force jumps onto the curve, F(0) = −(8/3)πγR*; it follows the
+// curve on loading and unloading and into negative overlap until δ < δ_c, where the pair lets
+// go and is free until it touches again. EDEM does not document its tear-off rule; δ_c is the
+// classical displacement-controlled one (LAMMPS uses a smaller gap, where F = −3πγR*; we
+// follow the physics of a rigid-displacement pull).
+//
+// Damping and the limits: the Hertz damping of hertz_mindlin.h with the JKR tangent
+// stiffness S_n = 2E*a (also for δ < 0, where √(R*δ) does not exist; LAMMPS does the same).
+// Coulomb friction and rolling resistance are limited by the repulsive part of the normal
+// force, F_H = 4E*a³/(3R*) plus the damping, clamped at 0 — EDEM's description. The
+// alternative, Thornton's |F + 2·3πγR*|, lets friction grow with the adhesion itself; we keep
+// EDEM's so that friction coefficients calibrated in EDEM (the study's) mean the same here.
+// With γ = 0 every term reduces exactly to Hertz–Mindlin.
+#pragma once
+
+#include "dem/contact_geometry.h"
+#include "dem/hertz_mindlin.h"
+#include "dem/material.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace furrow::dem {
+
+/// The JKR contact radius a (m) on the stable branch for an overlap δ (m, may be negative),
+/// with R* (m), E* (Pa), γ (J/m²). Defined for δ ≥ δ_c (jkr_tear_off_overlap); below it the
+/// tear-off radius a_c is returned. Never NaN for finite inputs with R*, E* > 0, γ ≥ 0.
+///
+/// In units a₀ = (4πγR*²/E*)^{1/3} and a₀²/R*, with y² = a/a₀ and d = δR*/a₀², the relation
+/// δ(a) becomes the depressed quartic y⁴ − y − d = 0, whose largest real root is wanted. It is
+/// solved in closed form (Ferrari; its resolvent cubic m³ + dm − 1/8 = 0 has one real root
+/// exactly when d > d_c = −(27/256)^{1/3}, i.e. δ > δ_c) and polished by Newton steps on the
+/// quartic (convex, so the step from the right never overshoots); for d > 10⁴ the asymptotic
+/// root y = d^{1/4} + d^{−1/2}/4 replaces the closed form, whose cubic root then loses digits.
+inline double jkr_contact_radius(double delta, double r_eff, double e_star, double gamma) {
+  if (!(gamma > 0.0)) return delta > 0.0 ? std::sqrt(r_eff * delta) : 0.0;
+  const double a0 = std::cbrt(4.0 * std::numbers::pi * gamma * r_eff * r_eff / e_star);
+  if (!(a0 > 0.0)) return delta > 0.0 ? std::sqrt(r_eff * delta) : 0.0;  // γ underflows
+  const double d = delta * r_eff / (a0 * a0);
+  constexpr double kDc = -0.47247039570001;  // −(27/256)^{1/3}
+  constexpr double kYc = 0.62996052494744;   // 4^{−1/3}: y at tear-off, where 4y³ = 1
+  if (d <= kDc) return a0 * kYc * kYc;
+  double y;
+  if (d > 1e4) {
+    const double s = std::sqrt(std::sqrt(d));
+    y = s + 0.25 / (s * s);
+  } else {
+    // Cubic m³ + d m − 1/8 = 0 (Cardano, the real root): m = t − d/(3t).
+    const double disc = 1.0 / 256.0 + d * d * d / 27.0;  // > 0 for d > d_c
+    const double t = std::cbrt(1.0 / 16.0 + std::sqrt(std::max(disc, 0.0)));
+    const double m = t - d / (3.0 * t);
+    const double s2m = std::sqrt(2.0 * std::max(m, 1e-300));
+    y = 0.5 * (s2m + std::sqrt(std::max(2.0 / s2m - 2.0 * m, 0.0)));
+  }
+  // Newton on h(y) = y⁴ − y − d. Near tear-off h has a double root and the closed form is
+  // the better of the two, so a step is taken only while it shrinks the residual.
+  for (int it = 0; it < 3; ++it) {
+    const double y3 = y * y * y;
+    const double h = y3 * y - y - d;
+    const double dh = 4.0 * y3 - 1.0;
+    if (!(dh > 1e-12)) break;
+    const double yn = std::max(y - h / dh, kYc);
+    const double hn = yn * yn * yn * yn - yn - d;
+    if (!(std::abs(hn) < std::abs(h))) break;
+    y = yn;
+  }
+  return a0 * y * y;
+}
+
+/// Overlap at which a JKR contact tears off, m (< 0): δ_c = −(27π²γ²R*/(16E*²))^{1/3}.
+inline double jkr_tear_off_overlap(double r_eff, double e_star, double gamma) {
+  constexpr double kPi2 = std::numbers::pi * std::numbers::pi;
+  return -std::cbrt(27.0 * kPi2 * gamma * gamma * r_eff / (16.0 * e_star * e_star));
+}
+
+/// The undamped JKR force for contact radius a, N (> 0 repulsive).
+inline double jkr_elastic_force(double a, double r_eff, double e_star, double gamma) {
+  return 4.0 * e_star * a * a * a / (3.0 * r_eff) -
+         4.0 * std::sqrt(std::numbers::pi * gamma * e_star * a * a * a);
+}
+
+/// JKR normal force with EDEM's damping. History: whether the pair is touching (V2).
+struct JkrNormal {
+  static constexpr bool kAdhesive = true;
+  struct History {
+    bool touching = false;  ///< on the JKR curve since first touch, until tear-off
+  };
+  struct Output {
+    double force;           ///< total normal force on i along n, N (> 0 repulsive)
+    double stiffness;       ///< S_n = 2E*a, N/m
+    double contact_radius;  ///< a, m
+    double limit_force;     ///< repulsive part 4E*a³/(3R*) + damping, ≥ 0, N (friction, rolling)
+    bool touching;          ///< false: no contact, every output is 0
+  };
+  /// How far beyond touch (|δ_c|, m) a pair of R* = r_eff can still be in contact.
+  static double reach(const PairParams& p, double r_eff) {
+    return p.surface_energy > 0.0 ? -jkr_tear_off_overlap(r_eff, p.e_star, p.surface_energy) : 0.0;
+  }
+  static Output compute(const PairParams& p, const ContactGeometry& g, History& h) {
+    if (!h.touching) {
+      if (!(g.overlap > 0.0)) return {0.0, 0.0, 0.0, 0.0, false};  // approach: no attraction
+      h.touching = true;
+    } else if (g.overlap < 0.0 &&
+               g.overlap < jkr_tear_off_overlap(g.r_eff, p.e_star, p.surface_energy)) {
+      h.touching = false;  // torn off: free until the next touch
+      return {0.0, 0.0, 0.0, 0.0, false};
+    }
+    const double a = jkr_contact_radius(g.overlap, g.r_eff, p.e_star, p.surface_energy);
+    const double sn = 2.0 * p.e_star * a;
+    const double hertz = 4.0 * p.e_star * a * a * a / (3.0 * g.r_eff);
+    const double adhesion =
+        4.0 * std::sqrt(std::numbers::pi * p.surface_energy * p.e_star * a * a * a);
+    const double vn = g.v_rel.dot(g.normal);
+    const double damping = kTwoSqrtFiveSixths * p.beta * std::sqrt(sn * g.m_eff) * vn;
+    return {hertz - adhesion + damping, sn, a, std::max(hertz + damping, 0.0), true};
+  }
+};
+
+}  // namespace furrow::dem
