@@ -9,6 +9,7 @@
 // Every particle's sum thus has a fixed order, whatever the number of threads.
 #pragma once
 
+#include "dem/bond_set.h"
 #include "dem/contact_law.h"
 #include "dem/contact_register.h"
 #include "dem/domain.h"
@@ -28,11 +29,14 @@ struct ForceSettings {
   double reach = 0.0;
 };
 
-template <class Law>
+/// SkipBonded: pairs sharing an intact bond of `bonds` get no base contact (the solver's
+/// base_contact_while_bonded = false); `bonds` is unused otherwise and may be null.
+template <class Law, bool SkipBonded = false>
 void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
                     const std::vector<Plane>& walls, const MeshScene& meshes, const Domain& domain,
                     ContactRegister<typename Law::History>& reg,
-                    MeshRegister<typename Law::History>& mesh_reg, ParticleState& s) {
+                    MeshRegister<typename Law::History>& mesh_reg, ParticleState& s,
+                    const BondSet* bonds = nullptr) {
   const bool with_meshes = !mesh_reg.empty();
   const std::size_t n = s.size();
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -56,7 +60,9 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
       const double rsum = ri + s.radius[j];
       const double dist2 = dx.squaredNorm();
       const double cut = rsum + reach;
-      if (dist2 >= cut * cut) {
+      bool skip = dist2 >= cut * cut;
+      if constexpr (SkipBonded) skip = skip || bonds->bonded(static_cast<std::uint32_t>(i), j);
+      if (skip) {
         reg.history[k] = {};
         reg.pair_force[k].setZero();
         reg.pair_torque_j[k].setZero();

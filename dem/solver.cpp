@@ -121,17 +121,35 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
   total_mass_ = mass;
   energy_bound_ = 10.0 * (kinetic_energy() + mass * g * height) + 1e-12;
 
-  std::visit(
-      [this](auto& e) {
-        rebuild(e);
-        forces(e);
-      },
-      engine_);
+  if (settings_.bonds) {
+    if (settings_.bonds->material_count != materials_.size())
+      throw std::invalid_argument(
+          "bond settings cover " + std::to_string(settings_.bonds->material_count) +
+          " materials, the material table has " + std::to_string(materials_.size()));
+    if (!std::isfinite(settings_.bond_formation_time))
+      throw std::invalid_argument("bond formation time must be finite");
+    bonds_.emplace(*settings_.bonds);  // validates
+  }
+
+  std::visit([this](auto& e) { rebuild(e); }, engine_);
+  // Bonds formed now start unstressed: the initial force pass has nothing to add for them.
+  if (bonds_ && settings_.bond_formation_time <= 0.0) {
+    bonds_->create(state_, settings_.domain, time_);
+    bonds_formed_ = true;
+  }
+  std::visit([this](auto& e) { forces(e, false); }, engine_);
+}
+
+std::size_t Solver::form_bonds() {
+  if (!bonds_) throw std::logic_error("form_bonds: this run has no bond settings");
+  bonds_formed_ = true;
+  return bonds_->create(state_, settings_.domain, time_);
 }
 
 template <class E>
 void Solver::rebuild(E& e) {
   e.reg.rebuild(state_, settings_.domain, settings_.walls, register_settings_);
+  if (bonds_) bonds_->reorder(e.reg.last_order());
   if (meshes_.triangle_count() > 0) {
     e.mesh_reg.rebuild(state_, meshes_, settings_.domain, settings_.skin, reach_,
                        &e.reg.last_order());
@@ -140,16 +158,32 @@ void Solver::rebuild(E& e) {
 }
 
 template <class E>
-void Solver::forces(E& e) {
+void Solver::forces(E& e, bool advance_bonds) {
   using Law = typename E::LawType;
-  compute_forces<Law>({settings_.gravity, settings_.dt, reach_}, materials_, settings_.walls,
-                      meshes_, settings_.domain, e.reg, e.mesh_reg, state_);
+  const ForceSettings fs{settings_.gravity, settings_.dt, reach_};
+  if (bonds_ && !settings_.base_contact_while_bonded)
+    compute_forces<Law, true>(fs, materials_, settings_.walls, meshes_, settings_.domain, e.reg,
+                              e.mesh_reg, state_, &*bonds_);
+  else
+    compute_forces<Law, false>(fs, materials_, settings_.walls, meshes_, settings_.domain, e.reg,
+                               e.mesh_reg, state_, nullptr);
+  // Bonds act in parallel with the contacts (bond_law.h), at the end-of-step positions and
+  // the half-step velocities, as the contact laws see them.
+  if (bonds_ && bonds_->size() > 0) {
+    if (advance_bonds)
+      bonds_->compute(state_, settings_.domain, settings_.dt, time_ + settings_.dt);
+    bonds_->add_forces(state_);
+  }
   wrenches_ = mesh_wrenches(state_, meshes_, e.mesh_reg);
 }
 
 template <class E>
 void Solver::step_with(E& e) {
   const double dt = settings_.dt;
+  if (bonds_ && !bonds_formed_ && time_ >= settings_.bond_formation_time - 0.5 * dt) {
+    bonds_->create(state_, settings_.domain, time_);
+    bonds_formed_ = true;
+  }
   kick_drift(state_, dt);
   for (Plane& w : settings_.walls) w.point += dt * w.velocity;
   meshes_.advance(time_, dt);
@@ -159,7 +193,7 @@ void Solver::step_with(E& e) {
     e.mesh_reg.rebuild(state_, meshes_, settings_.domain, settings_.skin, reach_, nullptr);
     e.mesh_reg.set_built_with_particles(false);
   }
-  forces(e);
+  forces(e, true);
   kick(state_, dt);
   time_ += dt;
   ++steps_;

@@ -10,6 +10,7 @@
 //   integrate  kick: second half-kick
 #pragma once
 
+#include "dem/bond_set.h"
 #include "dem/contact_law.h"
 #include "dem/contact_register.h"
 #include "dem/domain.h"
@@ -19,6 +20,7 @@
 #include "dem/particle_state.h"
 
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -35,6 +37,17 @@ struct SolverSettings {
   RollingModel rolling = RollingModel::kStandard;
   NormalModel normal = NormalModel::kHertz;  ///< kJkr: cohesion with each pair's γ (jkr.h)
   std::vector<MeshBodySettings> meshes;      ///< rigid triangulated bodies (mesh_body.h)
+  /// Bonds between particles (bond_set.h, EDEM Bonding V2); none without a value.
+  std::optional<BondSettings> bonds;
+  /// When the bonds form, s: at the start of the first step at or after this time; ≤ 0 forms
+  /// them at construction. Solver::form_bonds() forms bonds at any time (a scenario event)
+  /// and supersedes the schedule.
+  double bond_formation_time = 0.0;
+  /// While a pair is bonded, whether the base contact law (Hertz–Mindlin, JKR) acts as well.
+  /// true: EDEM's and the study's combination (bond forces add to the base contact). false:
+  /// bonded pairs feel the bond alone, as LIGGGHTS' disableNormalWhenBonded and LAMMPS'
+  /// bpm bonds by default; after breakage the base contact acts in either case.
+  bool base_contact_while_bonded = true;
 };
 
 /// Thrown when the state goes non-physical; what() says which particle, when, and why.
@@ -60,6 +73,16 @@ class Solver {
   /// How far beyond touch a contact can persist in this run, m: the largest JKR tear-off gap
   /// |δ_c| over the material pairs present, at R* = the largest radius (0 without JKR).
   [[nodiscard]] double contact_reach() const { return reach_; }
+
+  // --- bonds ---
+  /// The bonds, or nullptr when the run has none (settings().bonds empty).
+  [[nodiscard]] const BondSet* bonds() const { return bonds_ ? &*bonds_ : nullptr; }
+  /// Forms bonds now between the particles within the bonds' contact radius (pairs already
+  /// bonded, or bonded once and broken, are skipped). Returns the number formed. Throws
+  /// std::logic_error if the run has no bond settings.
+  std::size_t form_bonds();
+  /// Whether the scheduled bond formation (bond_formation_time) has happened.
+  [[nodiscard]] bool bonds_formed() const { return bonds_formed_; }
 
   /// Moves a wall (its point and velocity); takes effect from the next step. m, m/s.
   void set_wall_motion(std::size_t wall, const Vec3& point, const Vec3& velocity);
@@ -130,7 +153,7 @@ class Solver {
   template <class E>
   void rebuild(E& e);
   template <class E>
-  void forces(E& e);
+  void forces(E& e, bool advance_bonds);
 
   SolverSettings settings_;
   MaterialTable materials_;
@@ -138,6 +161,8 @@ class Solver {
   EngineVariant engine_;
   MeshScene meshes_;
   std::vector<Wrench> wrenches_;
+  std::optional<BondSet> bonds_;
+  bool bonds_formed_ = false;
   RegisterSettings register_settings_;
   double reach_ = 0.0;  // m, largest distance beyond touch a contact persists (JKR tear-off)
   double time_ = 0.0;

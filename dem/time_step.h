@@ -1,6 +1,7 @@
 // Stable time step of the particle set (EDEM's Rayleigh criterion).
 #pragma once
 
+#include "dem/bond_set.h"
 #include "dem/material.h"
 #include "dem/particle_state.h"
 
@@ -22,5 +23,18 @@ double rayleigh_time_step(const ParticleState& s, const MaterialTable& materials
 /// The step to use: `requested` if given (> 0), checked against kMaxRayleighFraction × T_R
 /// (std::invalid_argument stating both numbers if above); else fraction × T_R.
 double choose_time_step(double requested, double fraction, double rayleigh);
+
+/// The bonds' counterpart of the Rayleigh step, s (+∞ with no enabled pair): the critical
+/// explicit step 2/ω of the smallest particle of a bonded material held by six bonds to
+/// fixed neighbours, ω² = 6 k/m for the stiffest of its modes — S_n A/m (stretch),
+/// 3.5 S_t A/m (shear: the spring at the contact turns the sphere as well, 1 + m r²/I = 3.5),
+/// S_n I_b/I_p (bending) and S_t J/I_p (twist), with R_b = λ r, I_p = 0.4 m r². It is used with
+/// the same fractions as T_R (auto 20 %, refused above 40 %): 0.4 T_b stays well inside the
+/// stability of a bonded lattice, and far below EDEM's "δt ≪ 2π√(m*/(S_n A))". Bonds add to the
+/// Hertz contact, whose own limit T_R still applies.
+double bond_time_step(const ParticleState& s, const BondSettings& bonds);
+
+/// choose_time_step against both limits, each named in the error: min(T_R, T_b) decides.
+double choose_time_step(double requested, double fraction, double rayleigh, double bond);
 
 }  // namespace furrow::dem

@@ -243,7 +243,7 @@ void write_lammps_data(const std::string& path, const Bed& bed, const std::strin
   if (!f) throw std::runtime_error("error writing '" + path + "'");
 }
 
-dem::MaterialTable workload_materials() {
+dem::MaterialTable workload_materials(double surface_energy_pp, double surface_energy_pw) {
   dem::MaterialTable t;
   dem::Material clay;
   clay.name = "clay";
@@ -259,8 +259,12 @@ dem::MaterialTable workload_materials() {
   steel.youngs_modulus = 2.0 * steel.shear_modulus * (1.0 + steel.poisson);  // 2.054e11 Pa
   const auto c = t.add(clay);
   const auto s = t.add(steel);
-  t.set_interaction(c, c, {Workload::kFrictionPP, Workload::kRollingPP, Workload::kRestitutionPP});
-  t.set_interaction(c, s, {Workload::kFrictionPW, Workload::kRollingPW, Workload::kRestitutionPW});
+  t.set_interaction(
+      c, c,
+      {Workload::kFrictionPP, Workload::kRollingPP, Workload::kRestitutionPP, surface_energy_pp});
+  t.set_interaction(
+      c, s,
+      {Workload::kFrictionPW, Workload::kRollingPW, Workload::kRestitutionPW, surface_energy_pw});
   t.finalize(0.0);  // η_r: type-C rolling only, unused by the standard model
   return t;
 }

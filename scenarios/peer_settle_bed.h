@@ -94,8 +94,11 @@ Bed read_lammps_data(const std::string& path);
 /// Writes the bed in the same format (what shared/peers/clean_data.py produces).
 void write_lammps_data(const std::string& path, const Bed& bed, const std::string& title);
 
-/// Clay (index 0) and steel (index 1) with the workload's interactions, finalised.
-dem::MaterialTable workload_materials();
+/// Clay (index 0) and steel (index 1) with the workload's interactions, finalised. The peers'
+/// workload is cohesionless; the cohesion benchmarks add JKR surface energies (J/m²) to the
+/// clay–clay and clay–steel pairs.
+dem::MaterialTable workload_materials(double surface_energy_pp = 0.0,
+                                      double surface_energy_pw = 0.0);
 
 /// A state at rest (zero velocities) for the bed, all of material `material`.
 dem::ParticleState make_state(const Bed& bed, std::uint16_t material);

@@ -26,6 +26,15 @@ RunRecorder::RunRecorder(RecorderSettings settings) : settings_(std::move(settin
     for (const char* c : {"fx", "fy", "fz"}) cols.emplace_back("mesh_" + m.name + "_" + c, "N");
     for (const char* c : {"tx", "ty", "tz"}) cols.emplace_back("mesh_" + m.name + "_" + c, "N*m");
   }
+  if (settings_.bonds) {
+    cols.emplace_back("bonds_intact", "1");
+    cols.emplace_back("bonds_broken", "1");
+    breaks_.emplace(settings_.directory / "bond_breaks.csv");
+    *breaks_ << "# furrowsim " << kVersion << " (" << kGitVersion
+             << "): bond breakages; position = bond centre, world frame\n"
+             << "time_s,x_m,y_m,z_m,id_i,id_j,mode,normal_stress_pa,shear_stress_pa\n";
+    breaks_->flush();
+  }
   if (settings_.hdf5) {
     hdf5_.emplace(settings_.directory / "run.h5", settings_.resolved_yaml, version, settings_.seed);
     for (auto& [name, unit] : cols) hdf5_->add_series(name, unit);
@@ -69,8 +78,30 @@ void RunRecorder::write_row(const dem::Solver& solver, const dem::Solver::Health
     v.insert(v.end(),
              {w.force.x(), w.force.y(), w.force.z(), w.torque.x(), w.torque.y(), w.torque.z()});
   }
+  if (settings_.bonds) {
+    const dem::BondSet* b = solver.bonds();
+    v.push_back(b ? static_cast<double>(b->intact_count()) : 0.0);
+    v.push_back(b ? static_cast<double>(b->broken_count()) : 0.0);
+    write_breaks(solver);
+  }
   if (hdf5_) hdf5_->append_row(solver.time(), v);
   if (csv_) csv_->append_row(solver.time(), v);
+}
+
+void RunRecorder::write_breaks(const dem::Solver& solver) {
+  const dem::BondSet* b = solver.bonds();
+  if (!breaks_ || b == nullptr) return;
+  const auto& br = b->breaks();
+  if (breaks_written_ == br.size()) return;
+  breaks_->precision(10);
+  for (; breaks_written_ < br.size(); ++breaks_written_) {
+    const dem::BondBreak& e = br[breaks_written_];
+    *breaks_ << e.time << ',' << e.position.x() << ',' << e.position.y() << ',' << e.position.z()
+             << ',' << e.id_i << ',' << e.id_j << ','
+             << (e.mode == dem::BondBreakMode::kTensionBending ? "tension_bending" : "shear_twist")
+             << ',' << e.normal_stress << ',' << e.shear_stress << '\n';
+  }
+  breaks_->flush();
 }
 
 void RunRecorder::record(const dem::Solver& solver) {
@@ -83,6 +114,7 @@ void RunRecorder::record(const dem::Solver& solver) {
     } catch (...) {
       if (hdf5_) hdf5_->flush();
       if (csv_) csv_->flush();
+      write_breaks(solver);
       throw;
     }
     write_row(solver, health);
@@ -107,6 +139,7 @@ void RunRecorder::finish(const dem::Solver& solver, const std::string& summary_j
     hdf5_->close();
   }
   if (csv_) csv_->flush();
+  write_breaks(solver);
 }
 
 }  // namespace furrow::scenarios

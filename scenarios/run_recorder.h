@@ -13,6 +13,7 @@
 #include "io/vtk_output.h"
 
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -35,6 +36,10 @@ struct RecorderSettings {
     bool triangle_forces = false;  ///< per-triangle force and pressure in its .vtp files
   };
   std::vector<Mesh> meshes;  ///< one per solver mesh body, in order
+  /// Series columns bonds_intact, bonds_broken, and bond_breaks.csv (one row per breakage:
+  /// time, bond centre, the two particles' stable ids, the mode and the stresses), appended
+  /// at every series row so a crash loses none already written.
+  bool bonds = false;
 };
 
 class RunRecorder {
@@ -61,6 +66,9 @@ class RunRecorder {
   double next_snapshot_ = 0.0;
   double next_row_ = 0.0;
   double last_snapshot_time_ = -1.0;
+  std::optional<std::ofstream> breaks_;  // bond_breaks.csv
+  std::size_t breaks_written_ = 0;
+  void write_breaks(const dem::Solver& solver);
 };
 
 }  // namespace furrow::scenarios

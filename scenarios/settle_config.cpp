@@ -114,8 +114,8 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
   // Which list entry defined each unordered pair, to name both sides of a repeat.
   std::vector<std::pair<std::pair<int, int>, std::size_t>> seen;
   for (std::size_t k = 0; k < items.size(); ++k) {
-    const ConfigMap m = items[k].map(
-        {"pair", "static_friction", "rolling_friction", "restitution", "surface_energy_jm2"});
+    const ConfigMap m = items[k].map({"pair", "static_friction", "rolling_friction", "restitution",
+                                      "surface_energy_jm2", "bond"});
     const ConfigValue pair_value = m.at("pair", "a list of 2 material names");
     const auto pair_items = pair_value.list(2, 2);
     InteractionSpec spec;
@@ -136,6 +136,18 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
     spec.rolling_friction = m.number("rolling_friction", Range::closed(0.0, 10.0));
     spec.restitution = m.number("restitution", Range::open_closed(0.0, 1.0));
     spec.surface_energy = m.number("surface_energy_jm2", Range::closed(0.0, 1000.0), 0.0);
+    if (m.has("bond")) {
+      const ConfigMap b =
+          m.map("bond", {"normal_stiffness_npm3", "shear_stiffness_npm3", "normal_strength_pa",
+                         "shear_strength_pa", "damping_ratio"});
+      InteractionSpec::Bond bond;
+      bond.normal_stiffness = b.number("normal_stiffness_npm3", Range::above(0.0));
+      bond.shear_stiffness = b.number("shear_stiffness_npm3", Range::above(0.0));
+      bond.normal_strength = b.number("normal_strength_pa", Range::above(0.0));
+      bond.shear_strength = b.number("shear_strength_pa", Range::above(0.0));
+      bond.damping_ratio = b.number("damping_ratio", Range::closed(0.0, 10.0), 0.0);
+      spec.bond = bond;
+    }
     set.interactions.push_back(spec);
   }
   // Pairs that never meet (steel on steel when both are walls) may be left out: each
@@ -156,8 +168,9 @@ SettleConfig load_settle_config(const std::string& path,
   SettleConfig cfg;
   cfg.source_path = path;
 
-  const ConfigMap root = reader.root({"kind", "seed", "materials", "time", "gravity_mps2", "domain",
-                                      "particles", "contact", "neighbor", "output", "meshes"});
+  const ConfigMap root =
+      reader.root({"kind", "seed", "materials", "time", "gravity_mps2", "domain", "particles",
+                   "contact", "bonds", "neighbor", "output", "meshes"});
   root.choice("kind", {"settle"});
   cfg.seed = root.uint64("seed", 1);
 
@@ -303,6 +316,25 @@ SettleConfig load_settle_config(const std::string& path,
     const std::string cohesion =
         contact.choice("cohesion", {"none", "jkr"}, any_gamma ? "jkr" : "none");
     cfg.normal_model = cohesion == "jkr" ? dem::NormalModel::kJkr : dem::NormalModel::kHertz;
+  }
+
+  // --- bonds
+  if (root.has("bonds")) {
+    const ConfigMap b = root.map("bonds", {"form_at_s", "disk_radius_ratio", "contact_radius_ratio",
+                                           "base_contact_while_bonded"});
+    SettleConfig::Bonds bonds;
+    bonds.form_at = b.number("form_at_s", Range::closed(0.0, cfg.duration), 0.0);
+    bonds.disk_radius_ratio = b.number("disk_radius_ratio", Range::open_closed(0.0, 10.0), 1.1);
+    bonds.contact_radius_ratio = b.number("contact_radius_ratio", Range::closed(1.0, 2.0), 1.0);
+    bonds.base_contact_while_bonded = b.boolean("base_contact_while_bonded", true);
+    const InteractionSpec* self =
+        cfg.material_set.interaction(cfg.particle_material, cfg.particle_material);
+    if (self == nullptr || !self->bond)
+      b.fail("bonds requested, but the material set gives no bond parameters for the pair [" +
+                 cfg.particle_material + ", " + cfg.particle_material + "]",
+             "interactions[...].bond {normal_stiffness_npm3, shear_stiffness_npm3, "
+             "normal_strength_pa, shear_strength_pa} for that pair, or no bonds section");
+    cfg.bonds = bonds;
   }
 
   // --- neighbour search

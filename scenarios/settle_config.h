@@ -37,6 +37,15 @@ struct InteractionSpec {
   double rolling_friction = 0.0;  ///< rolling friction coefficient, dimensionless, [0, 10]
   double restitution = 0.0;       ///< normal coefficient of restitution, (0, 1]
   double surface_energy = 0.0;    ///< JKR surface energy γ, J/m², [0, 1000] (EDEM's convention)
+  /// Bond parameters of this pair (Bonding V2); absent: this pair never bonds.
+  struct Bond {
+    double normal_stiffness = 0.0;  ///< S_n, N/m³ (per unit area), > 0
+    double shear_stiffness = 0.0;   ///< S_t, N/m³, > 0
+    double normal_strength = 0.0;   ///< σ_c, Pa, > 0
+    double shear_strength = 0.0;    ///< τ_c, Pa, > 0
+    double damping_ratio = 0.0;     ///< ζ, dimensionless, [0, 10]; 0: undamped (EDEM)
+  };
+  std::optional<Bond> bond;
 };
 
 struct MaterialSetSpec {
@@ -105,6 +114,16 @@ struct SettleConfig {
   /// Normal part: Hertz, or JKR with each pair's surface energy. contact.cohesion: none | jkr;
   /// absent, JKR when any interaction of the material set has a surface energy > 0.
   dem::NormalModel normal_model = dem::NormalModel::kHertz;
+
+  /// The scenario's `bonds` section: when and how bonds form between the particles whose
+  /// material pair has bond parameters. Absent: no bonds.
+  struct Bonds {
+    double form_at = 0.0;                   ///< s, [0, duration]; 0: at the start
+    double disk_radius_ratio = 1.1;         ///< λ, (0, 10]: R_b = λ min(R_i, R_j)
+    double contact_radius_ratio = 1.0;      ///< [1, 2]: pairs closer than ratio (R_i + R_j) bond
+    bool base_contact_while_bonded = true;  ///< EDEM / the study: true
+  };
+  std::optional<Bonds> bonds;
   double epsd_viscous_damping = 0.3;  ///< eta_r of the type-C model, dimensionless, [0, 1]
 
   // neighbour search

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 namespace furrow::scenarios {
@@ -63,8 +64,16 @@ SettleScene build_settle_scene(const SettleConfig& cfg) {
   std::vector<std::string> warnings;
   st.meshes = build_mesh_bodies(cfg.meshes, materials, cfg.source_path, warnings);
   st.gravity = vec(cfg.gravity);
+  double bond_step = std::numeric_limits<double>::infinity();
+  if (cfg.bonds) {
+    st.bonds = make_bond_settings(cfg.material_set, cfg.bonds->disk_radius_ratio,
+                                  cfg.bonds->contact_radius_ratio);
+    st.bond_formation_time = cfg.bonds->form_at;
+    st.base_contact_while_bonded = cfg.bonds->base_contact_while_bonded;
+    bond_step = dem::bond_time_step(state, *st.bonds);
+  }
   try {
-    st.dt = dem::choose_time_step(cfg.dt.value_or(0.0), cfg.rayleigh_fraction, rayleigh);
+    st.dt = dem::choose_time_step(cfg.dt.value_or(0.0), cfg.rayleigh_fraction, rayleigh, bond_step);
   } catch (const std::invalid_argument& e) {
     fail(cfg, cfg.dt ? "time.dt_s" : "time.rayleigh_fraction", e.what());
   }
@@ -96,6 +105,8 @@ std::string SettleSummary::to_json() const {
   for (const auto& [name, share] : mesh_force_over_weight) meshes[name] = share;
   j["mesh_force_over_weight"] = meshes;
   j["mesh_candidate_builds"] = mesh_candidate_builds;
+  j["cohesion"] = cohesion;
+  j["bonds"] = {{"formed", bonds_formed}, {"intact", bonds_intact}, {"broken", bonds_broken}};
   j["warnings"] = warnings;
   return j.dump(2);
 }
@@ -113,6 +124,9 @@ std::string SettleSummary::to_text() const {
      << floor_force_over_weight << "\n";
   for (const auto& [name, share] : mesh_force_over_weight)
     os << "  mesh '" << name << "' carries " << share << " of the weight\n";
+  if (bonds_formed > 0)
+    os << "  bonds: " << bonds_formed << " formed, " << bonds_intact << " intact, " << bonds_broken
+       << " broken\n";
   return os.str();
 }
 
@@ -133,6 +147,7 @@ SettleSummary run_settle(const SettleConfig& cfg, const std::filesystem::path& o
   rs.wall_names = scene.wall_names;
   for (std::size_t b = 0; b < cfg.meshes.size(); ++b)
     rs.meshes.push_back({cfg.meshes[b].name, cfg.meshes[b].triangle_forces});
+  rs.bonds = solver.bonds() != nullptr;
   for (const std::string& w : scene.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   RunRecorder recorder(rs);
 
@@ -177,6 +192,12 @@ SettleSummary run_settle(const SettleConfig& cfg, const std::filesystem::path& o
         solver.meshes().body(b).name,
         g.norm() > 0 ? solver.mesh_wrench(b).force.dot(g.normalized()) / weight : 0.0);
   sum.mesh_candidate_builds = solver.mesh_candidate_builds();
+  sum.cohesion = cfg.normal_model == dem::NormalModel::kJkr ? "jkr" : "none";
+  if (const dem::BondSet* b = solver.bonds()) {
+    sum.bonds_formed = b->size();
+    sum.bonds_intact = b->intact_count();
+    sum.bonds_broken = b->broken_count();
+  }
   sum.warnings = scene.warnings;
   std::vector<double> tops;
   tops.reserve(s.size());

@@ -38,6 +38,10 @@ struct SettleSummary {
   /// over the total weight, 1.
   std::vector<std::pair<std::string, double>> mesh_force_over_weight;
   std::uint64_t mesh_candidate_builds = 0;
+  std::string cohesion = "none";  ///< contact.cohesion used: none | jkr
+  std::size_t bonds_formed = 0;   ///< bonds ever formed
+  std::size_t bonds_intact = 0;   ///< at the end
+  std::size_t bonds_broken = 0;   ///< at the end
   std::vector<std::string> warnings;
   double bed_height = 0.0;  ///< m, 99th percentile of particle tops above the floor
   int threads = 1;

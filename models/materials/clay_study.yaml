@@ -16,6 +16,10 @@
 #   docs/dem-physics.md#jkr give the convention. A scenario using this set gets JKR cohesion
 #   (contact.cohesion defaults to jkr when any surface energy is > 0); say
 #   contact.cohesion: none to switch it off.
+#   clay-clay bonds (Bonding V2): the study's Table 16 (S_n 4.71e7 N/m3, S_t 2.32e6 N/m3,
+#     sigma_c 2.75e6 Pa, tau_c 23080 Pa); the disk ratio lambda = 1.1 (the study's text) is a
+#     scenario key (bonds.disk_radius_ratio, default 1.1). Bonds form only in scenarios with a
+#     bonds section. No bonds with 65Mn (the study: clay-65Mn is JKR only).
 materials:
   clay:
     density_kgm3: 1689
@@ -32,6 +36,11 @@ interactions:
     rolling_friction: 0.104
     restitution: 0.355
     surface_energy_jm2: 6.520    # Table 7
+    bond:                        # Table 16
+      normal_stiffness_npm3: 4.71e7
+      shear_stiffness_npm3: 2.32e6
+      normal_strength_pa: 2.75e6
+      shear_strength_pa: 23080
   - pair: [clay, steel_65Mn]     # Table 10
     static_friction: 0.438
     rolling_friction: 0.069
