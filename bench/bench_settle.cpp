@@ -61,6 +61,8 @@ struct Options {
   std::string write_lattice;
   std::uint64_t seed = 12345;
   furrow::dem::RollingModel rolling = furrow::dem::RollingModel::kStandard;
+  bool jkr = false;    // --cohesion jkr: the study's surface energies on the settled bed
+  bool bonds = false;  // --bonds: the study's bonds formed on the settled bed (Table 16)
   std::uint64_t breakdown = 0;
   bool settle_only = false;
   std::uint64_t settle_steps = 0;  // > 0: stop the settle there (profiling; nothing cached)
@@ -94,6 +96,10 @@ void usage(std::ostream& os) {
         "  --write-lattice FILE  write the initial lattice as a LAMMPS data file and exit\n"
         "  --seed S              radius shuffle seed of the lattice                [12345]\n"
         "  --rolling M           none | standard | epsd                            [standard]\n"
+        "  --cohesion C          none | jkr: JKR with the study's surface energies (6.52 J/m2 "
+        "clay-clay, 2.798 clay-steel) on the settled bed                   [none]\n"
+        "  --bonds               form the study's clay bonds (Table 16, lambda 1.1) between "
+        "touching particles of the settled bed before the timed run\n"
         "  --breakdown S         after the timed run, time the stages of S more steps [0]\n"
         "  --settle-only         stop after the settle (fills the cache)\n"
         "  --settle-steps K      profile the settle: stop after K of its steps, cache nothing, "
@@ -164,6 +170,15 @@ Options parse(int argc, char** argv) {
                   << "'\n";
         std::exit(2);
       }
+    } else if (a == "--cohesion") {
+      const std::string m = need(i);
+      if (m != "none" && m != "jkr") {
+        std::cerr << "furrowsim_bench: --cohesion expects none or jkr, got '" << m << "'\n";
+        std::exit(2);
+      }
+      o.jkr = m == "jkr";
+    } else if (a == "--bonds") {
+      o.bonds = true;
     } else if (a == "--help" || a == "-h") {
       usage(std::cout);
       std::exit(0);
@@ -434,8 +449,25 @@ int main(int argc, char** argv) {
 
     // --- the bench -----------------------------------------------------------------------
     omp_set_num_threads(o.threads);
-    const auto settings = workload_settings(bed, o.rolling);
-    d::Solver solver(settings, materials, std::move(state));
+    auto settings = workload_settings(bed, o.rolling);
+    // Cohesion and bonds act on the bed settled without them (the peers' bed): the relax
+    // steps let it find its new rest before the timing starts.
+    const d::MaterialTable timed_materials =
+        o.jkr ? furrow::scenarios::peers::workload_materials(6.52, 2.798) : materials;
+    if (o.jkr) settings.normal = d::NormalModel::kJkr;
+    if (o.bonds) {
+      d::BondSettings b;
+      b.material_count = timed_materials.size();
+      b.pairs.assign(b.material_count * b.material_count, d::BondPairSettings{});
+      d::BondPairSettings& cc = b.pairs[0];  // clay–clay, the study's Table 16
+      cc.enabled = true;
+      cc.normal_stiffness = 4.71e7;
+      cc.shear_stiffness = 2.32e6;
+      cc.normal_strength = 2.75e6;
+      cc.shear_strength = 23080;
+      settings.bonds = b;
+    }
+    d::Solver solver(settings, timed_materials, std::move(state));
     auto t0 = Clock::now();
     for (std::uint64_t k = 0; k < relax; ++k) solver.step();
     const double relax_wall = seconds_since(t0);
@@ -465,10 +497,11 @@ int main(int argc, char** argv) {
     std::printf(
         "furrowsim N=%zu threads=%d steps=%llu wall=%.3f s  %.4g particle-steps/s  builds=%llu  "
         "contacts/particle=%.3f  pairs/particle=%.3f  memory=%.0f B/particle  max_rss=%ld KiB "
-        "(%.0f B/particle)  cpu_use=%.2f  load=[%s]->[%s]\n",
+        "(%.0f B/particle)  cohesion=%s bonds=%zu  cpu_use=%.2f  load=[%s]->[%s]\n",
         n, o.threads, static_cast<unsigned long long>(o.steps), wall, pss,
         static_cast<unsigned long long>(builds), contacts, pairs, mem, rss,
-        1024.0 * static_cast<double>(rss) / nd, cpu_use, load_start.c_str(), load_end.c_str());
+        1024.0 * static_cast<double>(rss) / nd, o.jkr ? "jkr" : "none",
+        solver.bonds() ? solver.bonds()->intact_count() : std::size_t{0}, cpu_use, load_start.c_str(), load_end.c_str());
     std::printf(
         "{\"bench\":\"settle\",\"code\":\"furrowsim\",\"version\":\"%s\",\"n\":%zu,\"threads\":%d,"
         "\"timed_steps\":%llu,\"relax_steps\":%llu,\"wall_s\":%.6f,\"particle_steps_per_s\":%.6g,"
@@ -477,16 +510,21 @@ int main(int argc, char** argv) {
         "\"max_rss_kib\":%ld,\"rss_now_kib\":%ld,\"max_rss_bytes_per_particle\":%.1f,"
         "\"relax_wall_s\":%.4f,\"settle_wall_s\":%.3f,\"settle_steps\":%llu,"
         "\"ke_per_particle_j\":%.4g,\"max_relative_overlap\":%.4g,\"rolling\":\"%s\","
+        "\"cohesion\":\"%s\",\"bonds\":%zu,"
         "\"bed\":\"%s\",\"cpu_use\":%.3f,\"loadavg_start\":\"%s\",\"loadavg_end\":\"%s\"}\n",
         furrow::kGitVersion, n, o.threads, static_cast<unsigned long long>(o.steps),
         static_cast<unsigned long long>(relax), wall, pss, static_cast<unsigned long long>(builds),
         contacts, pairs, mem, rss, rss_now, 1024.0 * static_cast<double>(rss) / nd, relax_wall,
         settle_wall, static_cast<unsigned long long>(settle_nsteps), ke,
-        solver.max_relative_overlap(), rolling_name(o.rolling), source.c_str(), cpu_use,
+        solver.max_relative_overlap(), rolling_name(o.rolling), o.jkr ? "jkr" : "none",
+        solver.bonds() ? solver.bonds()->intact_count() : std::size_t{0}, source.c_str(), cpu_use,
         load_start.c_str(), load_end.c_str());
     std::fflush(stdout);
 
-    if (o.breakdown > 0) {
+    if (o.breakdown > 0 && (o.jkr || o.bonds)) {
+      std::cerr << "furrowsim_bench: --breakdown times the Hertz-Mindlin stages only; run it "
+                   "without --cohesion jkr / --bonds\n";
+    } else if (o.breakdown > 0) {
       const std::uint64_t warm = std::min<std::uint64_t>(relax, 200);
       Breakdown b;
       switch (o.rolling) {

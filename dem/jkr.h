@@ -98,10 +98,19 @@ inline double jkr_elastic_force(double a, double r_eff, double e_star, double ga
          4.0 * std::sqrt(std::numbers::pi * gamma * e_star * a * a * a);
 }
 
-/// JKR normal force with EDEM's damping. History: whether the pair is touching (V2).
+/// JKR normal force with EDEM's damping. History: whether the pair is touching (V2), and
+/// the contact's JKR scale and last contact radius, for a warm-started solve.
+///
+/// Per step, in the units of jkr_contact_radius (a = a₀y², δ = (a₀²/R*) d, y⁴ − y − d = 0):
+/// Newton from the last step's y, which changes little in a step, converges in one or two
+/// iterations; the closed form takes over where Newton would be slow (near tear-off, where
+/// the root is double) or has not converged. In these units the force needs no root at all:
+/// with a₀³ = 4πγR*²/E*, F = πγR* (16/3 y⁶ − 8 y³), and S_n = 2E*a₀y².
 struct JkrNormal {
   static constexpr bool kAdhesive = true;
   struct History {
+    double a0 = 0.0;        ///< a₀ = (4πγR*²/E*)^{1/3}, m; set at first touch (R* is fixed)
+    double y = 1.0;         ///< √(a/a₀) of the last step, 1
     bool touching = false;  ///< on the JKR curve since first touch, until tear-off
   };
   struct Output {
@@ -116,22 +125,57 @@ struct JkrNormal {
     return p.surface_energy > 0.0 ? -jkr_tear_off_overlap(r_eff, p.e_star, p.surface_energy) : 0.0;
   }
   static Output compute(const PairParams& p, const ContactGeometry& g, History& h) {
+    constexpr double kDc = -0.47247039570001;  // tear-off d = −(27/256)^{1/3}
+    constexpr double kYc = 0.62996052494744;   // tear-off y = 4^{−1/3}
+    const double gamma = p.surface_energy;
     if (!h.touching) {
       if (!(g.overlap > 0.0)) return {0.0, 0.0, 0.0, 0.0, false};  // approach: no attraction
       h.touching = true;
-    } else if (g.overlap < 0.0 &&
-               g.overlap < jkr_tear_off_overlap(g.r_eff, p.e_star, p.surface_energy)) {
-      h.touching = false;  // torn off: free until the next touch
-      return {0.0, 0.0, 0.0, 0.0, false};
+      h.y = 1.0;  // δ = 0
     }
-    const double a = jkr_contact_radius(g.overlap, g.r_eff, p.e_star, p.surface_energy);
-    const double sn = 2.0 * p.e_star * a;
-    const double hertz = 4.0 * p.e_star * a * a * a / (3.0 * g.r_eff);
-    const double adhesion =
-        4.0 * std::sqrt(std::numbers::pi * p.surface_energy * p.e_star * a * a * a);
+    // Once per contact (R* and the pair are fixed); also for a history made elsewhere.
+    if (gamma > 0.0 && !(h.a0 > 0.0))
+      h.a0 = std::cbrt(4.0 * std::numbers::pi * gamma * g.r_eff * g.r_eff / p.e_star);
     const double vn = g.v_rel.dot(g.normal);
+    double a, elastic, hertz;
+    if (h.a0 > 0.0) {
+      const double d = g.overlap * g.r_eff / (h.a0 * h.a0);
+      if (d < kDc) {
+        h = History{};  // torn off: free until the next touch
+        return {0.0, 0.0, 0.0, 0.0, false};
+      }
+      double y = h.y;
+      bool converged = false;
+      for (int it = 0; it < 6; ++it) {
+        const double y3 = y * y * y;
+        const double dh = 4.0 * y3 - 1.0;
+        if (!(dh > 0.5)) break;  // near tear-off (4y³ → 1): the closed form is better there
+        const double step = (y3 * y - y - d) / dh;
+        y -= step;
+        if (std::abs(step) <= 1e-13 * y) {
+          converged = true;
+          break;
+        }
+      }
+      if (!converged || !(y >= kYc))
+        y = std::sqrt(jkr_contact_radius(g.overlap, g.r_eff, p.e_star, gamma) / h.a0);
+      h.y = y;
+      const double y3 = y * y * y;
+      const double scale = std::numbers::pi * gamma * g.r_eff;
+      hertz = scale * (16.0 / 3.0) * y3 * y3;
+      elastic = hertz - scale * 8.0 * y3;
+      a = h.a0 * y * y;
+    } else {  // γ = 0 for this pair: Hertz
+      if (!(g.overlap > 0.0)) {
+        h = History{};
+        return {0.0, 0.0, 0.0, 0.0, false};
+      }
+      a = std::sqrt(g.r_eff * g.overlap);
+      hertz = elastic = 4.0 / 3.0 * p.e_star * a * g.overlap;
+    }
+    const double sn = 2.0 * p.e_star * a;
     const double damping = kTwoSqrtFiveSixths * p.beta * std::sqrt(sn * g.m_eff) * vn;
-    return {hertz - adhesion + damping, sn, a, std::max(hertz + damping, 0.0), true};
+    return {elastic + damping, sn, a, std::max(hertz + damping, 0.0), true};
   }
 };
 
