@@ -64,10 +64,8 @@ inline Vec3 rotate_between(const Vec3& v, const Vec3& from, const Vec3& to) {
   return c * v + a.cross(v) + (a.dot(v) / (1.0 + c)) * a;
 }
 
-/// Turns v by angle (rad) about the unit axis n (right-handed).
-inline Vec3 rotate_about(const Vec3& v, const Vec3& n, double angle) {
-  const double c = std::cos(angle);
-  const double s = std::sin(angle);
+/// Turns v about the unit axis n (right-handed) by the angle whose cosine and sine are c, s.
+inline Vec3 rotate_about(const Vec3& v, const Vec3& n, double c, double s) {
   return c * v + s * n.cross(v) + ((1.0 - c) * n.dot(v)) * n;
 }
 
@@ -136,8 +134,10 @@ struct BondLaw {
     }
     const double spin = 0.5 * (g.omega_i + g.omega_j).dot(n) * g.dt;
     if (spin != 0.0) {
-      h.shear_force = rotate_about(h.shear_force, n, spin);
-      h.bend_moment = rotate_about(h.bend_moment, n, spin);
+      const double c = std::cos(spin);
+      const double s = std::sin(spin);
+      h.shear_force = rotate_about(h.shear_force, n, c, s);
+      h.bend_moment = rotate_about(h.bend_moment, n, c, s);
     }
     // Rounding leaves a normal part of order 1e-16 |F_t|; drop it, keeping the length.
     h.shear_force = project_to_tangent_plane(h.shear_force, n);

@@ -53,12 +53,6 @@ void BondSettings::validate() const {
   for (std::size_t a = 0; a < n; ++a) {
     for (std::size_t b = 0; b < n; ++b) {
       const BondPairSettings& p = pairs[a * n + b];
-      const BondPairSettings& q = pairs[b * n + a];
-      if (p.enabled != q.enabled || p.normal_stiffness != q.normal_stiffness ||
-          p.shear_stiffness != q.shear_stiffness || p.normal_strength != q.normal_strength ||
-          p.shear_strength != q.shear_strength || p.damping_ratio != q.damping_ratio)
-        throw std::invalid_argument("bond settings: " + pair_key(a, b, "*") + " differs from " +
-                                    pair_key(b, a, "*") + ", the table must be symmetric");
       if (!p.enabled) continue;
       auto positive_finite = [&](double v, const char* field) {
         if (!(v > 0.0) || !std::isfinite(v))
@@ -75,6 +69,20 @@ void BondSettings::validate() const {
       if (!(p.damping_ratio >= 0.0) || !std::isfinite(p.damping_ratio))
         bad_value(pair_key(a, b, "damping_ratio"), p.damping_ratio,
                   ">= 0 and finite for an enabled pair");
+    }
+  }
+  // The table is per unordered pair; an asymmetric entry is an input error, not a choice.
+  auto same = [](double x, double y) { return x == y || (std::isnan(x) && std::isnan(y)); };
+  for (std::size_t a = 0; a < n; ++a) {
+    for (std::size_t b = a + 1; b < n; ++b) {
+      const BondPairSettings& p = pairs[a * n + b];
+      const BondPairSettings& q = pairs[b * n + a];
+      if (p.enabled != q.enabled || !same(p.normal_stiffness, q.normal_stiffness) ||
+          !same(p.shear_stiffness, q.shear_stiffness) ||
+          !same(p.normal_strength, q.normal_strength) ||
+          !same(p.shear_strength, q.shear_strength) || !same(p.damping_ratio, q.damping_ratio))
+        throw std::invalid_argument("bond settings: " + pair_key(a, b, "*") + " differs from " +
+                                    pair_key(b, a, "*") + ", the table must be symmetric");
     }
   }
 }

@@ -191,9 +191,10 @@ TEST_CASE("bond breaks in shear when |F_t| reaches tau_c A (centres at fixed dis
   // j fixed at the origin; i orbits it about y at rate Ω without spinning, at the fixed
   // distance d = 2R. Then v_rel = v_i = Ω × x_i, purely tangential with |v_t| = Ω d, and
   // ω_rel = 0. In the frame turning with the pair every increment −S_t A v_t dt points the
-  // same way, so |F_t| = S_t A Ω d dt k after k steps (the stored force must turn with n for
-  // this to hold: the orbit turns the pair by ~5 rad before it breaks, with the study's soft
-  // S_t). Ω puts τ_c between increments: break at step 1001.
+  // same way, so |F_t| = S_t A Ω d dt k after k steps, provided the stored force turns with
+  // n: the orbit turns the pair by ~5 rad before it breaks, with the study's soft S_t. (In
+  // a planar motion re-projecting F_t onto the new tangent plane would do as well; the
+  // 3-D case is the rigid-rotation test below.) Ω puts τ_c between increments: break at step 1001.
   const double dt = 1e-6;
   const double d = 2.0 * kR;
   const double omega = kTau / (1000.5 * kSt * d * dt);
@@ -317,9 +318,10 @@ TEST_CASE("bond stiffness in each mode is S_n A, S_t A, S_t J, S_n I", "[bond][u
     CHECK(b.s.torque[0].norm() == 0.0);
   }
   SECTION("shear: F_t / slip = -S_t A; lever torques resist the spins") {
-    // ω_i = ω_j = ω y with the centres held: the surface of i at the contact point moves
-    // at −ω y × (−R x)... i.e. v_rel = −(R ω_i + R ω_j) × n = 2Rω z, a pure slip with no
-    // relative rotation (so no bending). Slip u = 2Rω t; F_t on i = −S_t A u z.
+    // ω_i = ω_j = ω y with the centres held: i's surface point at c (c − x_i = −R x) moves
+    // at ω y × (−R x) = Rω z, j's (c − x_j = +R x) at ω y × (R x) = −Rω z. So the slip rate
+    // is v_rel = 2Rω z, with no relative rotation (no bending). Slip u = 2Rω t; the force on
+    // i is F_t = −S_t A u z.
     const double w = 1e-4 / (steps * dt);
     b.s.angular_velocity[0] = w * Vec3::UnitY();
     b.s.angular_velocity[1] = w * Vec3::UnitY();
@@ -839,6 +841,9 @@ TEST_CASE("BondSettings::validate names the bad key and value", "[bond][unit]") 
   };
   for (const Field& f : {Field{&BondPairSettings::normal_stiffness, "normal_stiffness", 0.0},
                          Field{&BondPairSettings::shear_stiffness, "shear_stiffness", -5.0},
+                         Field{&BondPairSettings::shear_stiffness, "shear_stiffness",
+                               std::numeric_limits<double>::quiet_NaN()},
+                         Field{&BondPairSettings::normal_stiffness, "normal_stiffness", kInf},
                          Field{&BondPairSettings::normal_strength, "normal_strength", 0.0},
                          Field{&BondPairSettings::shear_strength, "shear_strength", -2.5},
                          Field{&BondPairSettings::damping_ratio, "damping_ratio", -0.1}}) {
