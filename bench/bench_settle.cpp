@@ -63,6 +63,7 @@ struct Options {
   furrow::dem::RollingModel rolling = furrow::dem::RollingModel::kStandard;
   bool jkr = false;    // --cohesion jkr: the study's surface energies on the settled bed
   bool bonds = false;  // --bonds: the study's bonds formed on the settled bed (Table 16)
+  std::uint64_t compare_cohesion = 0;  // --compare-cohesion R: four compositions, R chunks
   std::uint64_t breakdown = 0;
   bool settle_only = false;
   std::uint64_t settle_steps = 0;  // > 0: stop the settle there (profiling; nothing cached)
@@ -100,6 +101,8 @@ void usage(std::ostream& os) {
         "clay-clay, 2.798 clay-steel) on the settled bed                   [none]\n"
         "  --bonds               form the study's clay bonds (Table 16, lambda 1.1) between "
         "touching particles of the settled bed before the timed run\n"
+        "  --compare-cohesion R  time base, jkr, bonds and jkr+bonds on the same bed in R "
+        "interleaved chunks of 100 steps each, print the table and exit\n"
         "  --breakdown S         after the timed run, time the stages of S more steps [0]\n"
         "  --settle-only         stop after the settle (fills the cache)\n"
         "  --settle-steps K      profile the settle: stop after K of its steps, cache nothing, "
@@ -179,6 +182,8 @@ Options parse(int argc, char** argv) {
       o.jkr = m == "jkr";
     } else if (a == "--bonds") {
       o.bonds = true;
+    } else if (a == "--compare-cohesion") {
+      o.compare_cohesion = to_u(a, need(i));
     } else if (a == "--help" || a == "-h") {
       usage(std::cout);
       std::exit(0);
@@ -449,24 +454,66 @@ int main(int argc, char** argv) {
 
     // --- the bench -----------------------------------------------------------------------
     omp_set_num_threads(o.threads);
-    auto settings = workload_settings(bed, o.rolling);
     // Cohesion and bonds act on the bed settled without them (the peers' bed): the relax
     // steps let it find its new rest before the timing starts.
-    const d::MaterialTable timed_materials =
-        o.jkr ? furrow::scenarios::peers::workload_materials(6.52, 2.798) : materials;
-    if (o.jkr) settings.normal = d::NormalModel::kJkr;
-    if (o.bonds) {
-      d::BondSettings b;
-      b.material_count = timed_materials.size();
-      b.pairs.assign(b.material_count * b.material_count, d::BondPairSettings{});
-      d::BondPairSettings& cc = b.pairs[0];  // clay–clay, the study's Table 16
-      cc.enabled = true;
-      cc.normal_stiffness = 4.71e7;
-      cc.shear_stiffness = 2.32e6;
-      cc.normal_strength = 2.75e6;
-      cc.shear_strength = 23080;
-      settings.bonds = b;
+    const d::MaterialTable cohesive_materials =
+        furrow::scenarios::peers::workload_materials(6.52, 2.798);
+    auto cohesive_settings = [&](bool jkr, bool bonds) {
+      auto st = workload_settings(bed, o.rolling);
+      if (jkr) st.normal = d::NormalModel::kJkr;
+      if (bonds) {
+        d::BondSettings b;
+        b.material_count = cohesive_materials.size();
+        b.pairs.assign(b.material_count * b.material_count, d::BondPairSettings{});
+        d::BondPairSettings& cc = b.pairs[0];  // clay–clay, the study's Table 16
+        cc.enabled = true;
+        cc.normal_stiffness = 4.71e7;
+        cc.shear_stiffness = 2.32e6;
+        cc.normal_strength = 2.75e6;
+        cc.shear_strength = 23080;
+        st.bonds = b;
+      }
+      return st;
+    };
+    if (o.compare_cohesion > 0) {
+      // The four compositions on the same bed, timed in interleaved chunks of 100 steps in
+      // one process: slow drifts of the machine hit all four alike.
+      const char* names[4] = {"base", "jkr", "bonds", "jkr+bonds"};
+      std::vector<d::Solver> solvers;
+      for (int v = 0; v < 4; ++v) {
+        const bool jkr = v == 1 || v == 3, bonds = v >= 2;
+        solvers.emplace_back(cohesive_settings(jkr, bonds), jkr ? cohesive_materials : materials,
+                             state);
+        for (std::uint64_t k = 0; k < relax; ++k) solvers.back().step();
+      }
+      double wall_v[4] = {0, 0, 0, 0};
+      const std::uint64_t chunk = 100;
+      for (std::uint64_t r = 0; r < o.compare_cohesion; ++r)
+        for (int v = 0; v < 4; ++v) {
+          const auto c0 = Clock::now();
+          for (std::uint64_t k = 0; k < chunk; ++k) solvers[v].step();
+          wall_v[v] += seconds_since(c0);
+        }
+      const double steps = static_cast<double>(chunk * o.compare_cohesion);
+      const double nd = static_cast<double>(n);
+      std::printf("cohesion cost, N=%zu threads=%d, %.0f timed steps each, interleaved:\n", n,
+                  o.threads, steps);
+      std::printf("%-10s %12s %7s %7s\n", "variant", "p-steps/s", "x base", "bonds");
+      for (int v = 0; v < 4; ++v) {
+        const auto* b = solvers[v].bonds();
+        std::printf("%-10s %12.4g %7.2f %7zu\n", names[v], nd * steps / wall_v[v],
+                    wall_v[v] / wall_v[0], b ? b->intact_count() : std::size_t{0});
+      }
+      std::printf(
+          "{\"bench\":\"cohesion\",\"version\":\"%s\",\"n\":%zu,\"threads\":%d,"
+          "\"steps\":%.0f,\"particle_steps_per_s\":{\"base\":%.6g,\"jkr\":%.6g,"
+          "\"bonds\":%.6g,\"jkr_bonds\":%.6g},\"bonds\":%zu}\n",
+          furrow::kGitVersion, n, o.threads, steps, nd * steps / wall_v[0], nd * steps / wall_v[1],
+          nd * steps / wall_v[2], nd * steps / wall_v[3], solvers[2].bonds()->intact_count());
+      return 0;
     }
+    const auto settings = cohesive_settings(o.jkr, o.bonds);
+    const d::MaterialTable& timed_materials = o.jkr ? cohesive_materials : materials;
     d::Solver solver(settings, timed_materials, std::move(state));
     auto t0 = Clock::now();
     for (std::uint64_t k = 0; k < relax; ++k) solver.step();
@@ -501,7 +548,8 @@ int main(int argc, char** argv) {
         n, o.threads, static_cast<unsigned long long>(o.steps), wall, pss,
         static_cast<unsigned long long>(builds), contacts, pairs, mem, rss,
         1024.0 * static_cast<double>(rss) / nd, o.jkr ? "jkr" : "none",
-        solver.bonds() ? solver.bonds()->intact_count() : std::size_t{0}, cpu_use, load_start.c_str(), load_end.c_str());
+        solver.bonds() ? solver.bonds()->intact_count() : std::size_t{0}, cpu_use,
+        load_start.c_str(), load_end.c_str());
     std::printf(
         "{\"bench\":\"settle\",\"code\":\"furrowsim\",\"version\":\"%s\",\"n\":%zu,\"threads\":%d,"
         "\"timed_steps\":%llu,\"relax_steps\":%llu,\"wall_s\":%.6f,\"particle_steps_per_s\":%.6g,"

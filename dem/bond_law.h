@@ -93,8 +93,8 @@ struct BondLaw {
     Vec3 force = Vec3::Zero();     ///< N, on i (j feels −force); zero once broken
     Vec3 torque_i = Vec3::Zero();  ///< N·m, on i about its centre; zero once broken
     Vec3 torque_j = Vec3::Zero();  ///< N·m, on j about its centre; zero once broken
-    double normal_stress = 0.0;    ///< σ = −F_n/A + |M_t| R_b/I, Pa (> 0 tensile rim stress)
-    double shear_stress = 0.0;     ///< τ = |F_t|/A + |M_n| R_b/J, Pa
+    double normal_stress = 0.0;    ///< σ = −F_n/A + |M_t| R_b/I, Pa, if broken (else 0)
+    double shear_stress = 0.0;     ///< τ = |F_t|/A + |M_n| R_b/J, Pa, if broken (else 0)
     bool broken = false;           ///< the bond broke in this update
     BondBreakMode mode = BondBreakMode::kNone;  ///< which criterion, if broken
   };
@@ -108,6 +108,14 @@ struct BondLaw {
   }
   /// J = πR_b⁴/2 (polar moment), m⁴.
   static double polar_inertia(const Params& p) { return 2.0 * bending_inertia(p); }
+  /// σ = −F_n/A + |M_t| R_b/I of a bond state, Pa (> 0: tensile stress on the disk's rim).
+  static double normal_stress(const Params& p, const History& h) {
+    return (-h.normal_force + 4.0 * h.bend_moment.norm() / p.radius) / area(p);
+  }
+  /// τ = |F_t|/A + |M_n| R_b/J of a bond state, Pa.
+  static double shear_stress(const Params& p, const History& h) {
+    return (h.shear_force.norm() + 2.0 * std::abs(h.twist_moment) / p.radius) / area(p);
+  }
 
   /// Advances an intact bond over g.dt: turns the stored vectors with the bond frame,
   /// increments, checks breakage, and returns the force and torques. g is built as for a
@@ -134,14 +142,25 @@ struct BondLaw {
     }
     const double spin = 0.5 * (g.omega_i + g.omega_j).dot(n) * g.dt;
     if (spin != 0.0) {
-      const double c = std::cos(spin);
-      const double s = std::sin(spin);
+      // The spin per step is tiny at any stable step (|ω dt| ≪ 0.01): Taylor terms to the
+      // sixth order are exact to rounding there and cost no libm call; larger angles (never
+      // in a stable run) take the library functions.
+      double c, s;
+      const double s2 = spin * spin;
+      if (std::abs(spin) < 1e-2) {
+        c = 1.0 - 0.5 * s2 * (1.0 - s2 / 12.0 * (1.0 - s2 / 30.0));
+        s = spin * (1.0 - s2 / 6.0 * (1.0 - s2 / 20.0));
+      } else {
+        c = std::cos(spin);
+        s = std::sin(spin);
+      }
       h.shear_force = rotate_about(h.shear_force, n, c, s);
       h.bend_moment = rotate_about(h.bend_moment, n, c, s);
     }
-    // Rounding leaves a normal part of order 1e-16 |F_t|; drop it, keeping the length.
-    h.shear_force = project_to_tangent_plane(h.shear_force, n);
-    h.bend_moment = project_to_tangent_plane(h.bend_moment, n);
+    // Rounding leaves a normal part of order 1e-16 |F_t|: drop it (the length changes by
+    // 1e-32 relative, so no renormalisation is needed).
+    h.shear_force -= h.shear_force.dot(n) * n;
+    h.bend_moment -= h.bend_moment.dot(n) * n;
     h.normal = n;
 
     // 2. Increments of the elastic springs.
@@ -155,17 +174,25 @@ struct BondLaw {
     h.twist_moment -= p.shear_stiffness * jp * wn * g.dt;
     h.bend_moment -= (p.normal_stiffness * ib * g.dt) * wt;
 
-    // 3. Breakage (see the header comment: compression does not break).
+    // 3. Breakage (see the header comment: compression does not break), tested without a
+    // root or a division (R_b/I = 4/(A R_b), R_b/J = 2/(A R_b)):
+    //   σ ≥ σ_c ⟺ 4|M_t| ≥ x R_b,  x = σ_c A + F_n;   τ ≥ τ_c ⟺ |F_t| R_b ≥ y,  y = τ_c A R_b −
+    //   2|M_n|.
+    // The stresses themselves are computed only for a bond that breaks (normal_stress()).
     Result r;
-    r.normal_stress = -h.normal_force / a + h.bend_moment.norm() * p.radius / ib;
-    r.shear_stress = h.shear_force.norm() / a + std::abs(h.twist_moment) * p.radius / jp;
-    const double sigma_ratio = r.normal_stress / p.normal_strength;
-    const double tau_ratio = r.shear_stress / p.shear_strength;
-    if (sigma_ratio >= 1.0 || tau_ratio >= 1.0) {
-      // Both reached in one step: report the criterion exceeded by more.
+    const double rb = p.radius;
+    const double x = p.normal_strength * a + h.normal_force;
+    const double y = p.shear_strength * a * rb - 2.0 * std::abs(h.twist_moment);
+    const bool tension = x <= 0.0 || 16.0 * h.bend_moment.squaredNorm() >= x * x * rb * rb;
+    const bool shear = y <= 0.0 || h.shear_force.squaredNorm() * rb * rb >= y * y;
+    if (tension || shear) {
+      r.normal_stress = normal_stress(p, h);
+      r.shear_stress = shear_stress(p, h);
       r.broken = true;
-      r.mode =
-          sigma_ratio >= tau_ratio ? BondBreakMode::kTensionBending : BondBreakMode::kShearTwist;
+      // Both reached in one step: report the criterion exceeded by more.
+      r.mode = r.normal_stress / p.normal_strength >= r.shear_stress / p.shear_strength
+                   ? BondBreakMode::kTensionBending
+                   : BondBreakMode::kShearTwist;
       return r;
     }
 

@@ -119,11 +119,72 @@ void BondSet::rebuild_incidence(std::size_t particle_count) {
   for (std::size_t p = 0; p < particle_count; ++p) incidence_start_[p + 1] += incidence_start_[p];
   incidence_.assign(2 * nb, 0);
   std::vector<std::uint32_t> fill(incidence_start_.begin(), incidence_start_.end() - 1);
-  // Filling in increasing k leaves every list sorted: the fixed summation order.
   for (std::size_t k = 0; k < nb; ++k) {
     incidence_[fill[i_[k]]++] = static_cast<std::uint32_t>(k);
     incidence_[fill[j_[k]]++] = static_cast<std::uint32_t>(k);
   }
+  // The fused force pass (forces.h): bonds are sorted by their smaller endpoint index
+  // (sort_for_locality), so the bonds particle p owns are one contiguous range; the bonds
+  // whose other end is p are listed, in increasing bond index, for p's gather.
+  owner_start_.assign(particle_count + 1, 0);
+  partner_start_.assign(particle_count + 1, 0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    ++owner_start_[std::min(i_[k], j_[k]) + 1];
+    ++partner_start_[std::max(i_[k], j_[k]) + 1];
+  }
+  for (std::size_t p = 0; p < particle_count; ++p) {
+    owner_start_[p + 1] += owner_start_[p];
+    partner_start_[p + 1] += partner_start_[p];
+  }
+  partner_bonds_.assign(nb, 0);
+  {
+    std::vector<std::uint32_t> pf(partner_start_.begin(), partner_start_.end() - 1);
+    for (std::size_t k = 0; k < nb; ++k)
+      partner_bonds_[pf[std::max(i_[k], j_[k])]++] = static_cast<std::uint32_t>(k);
+  }
+  fused_ready_ = true;
+  for (std::size_t k = 1; k < nb; ++k)  // owned ranges need the locality order
+    if (std::min(i_[k], j_[k]) < std::min(i_[k - 1], j_[k - 1])) fused_ready_ = false;
+  // Each particle sums its bonds in the order of the partners' stable ids: the summation
+  // order, and so every rounding, depends neither on the thread count nor on where the
+  // bonds or the particles sit in memory.
+  for (std::size_t p = 0; p < particle_count; ++p) {
+    const auto partner_id = [&](std::uint32_t k) { return i_[k] == p ? id_j_[k] : id_i_[k]; };
+    std::sort(incidence_.begin() + incidence_start_[p],
+              incidence_.begin() + incidence_start_[p + 1],
+              [&](std::uint32_t a, std::uint32_t b) { return partner_id(a) < partner_id(b); });
+  }
+}
+
+void BondSet::sort_for_locality() {
+  // Bonds in the memory order of their endpoints (particles are sorted by cell): the force
+  // pass then walks the particle arrays nearly in order instead of jumping for every bond.
+  const std::size_t nb = size();
+  std::vector<std::uint32_t> perm(nb);
+  for (std::size_t k = 0; k < nb; ++k) perm[k] = static_cast<std::uint32_t>(k);
+  std::sort(perm.begin(), perm.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const auto ka = std::minmax(i_[a], j_[a]);
+    const auto kb = std::minmax(i_[b], j_[b]);
+    return ka < kb;
+  });
+  auto apply = [&](auto& v) {
+    std::remove_reference_t<decltype(v)> out;
+    out.reserve(v.size());
+    for (std::uint32_t k : perm) out.push_back(v[k]);
+    v.swap(out);
+  };
+  apply(i_);
+  apply(j_);
+  apply(id_i_);
+  apply(id_j_);
+  apply(params_);
+  apply(created_at_);
+  apply(history_);
+  apply(state_);
+  apply(mode_);
+  apply(force_);
+  apply(torque_i_);
+  apply(torque_j_);
 }
 
 std::size_t BondSet::create(const ParticleState& s, const Domain& d, double time) {
@@ -229,10 +290,9 @@ std::size_t BondSet::create(const ParticleState& s, const Domain& d, double time
     force_.push_back(Vec3::Zero());
     torque_i_.push_back(Vec3::Zero());
     torque_j_.push_back(Vec3::Zero());
-    normal_stress_.push_back(0.0);
-    shear_stress_.push_back(0.0);
   }
   intact_count_ += found.size();
+  sort_for_locality();
   rebuild_incidence(n);
   return found.size();
 }
@@ -255,66 +315,116 @@ void BondSet::reorder(const std::vector<std::uint32_t>& order) {
     i_[k] = new_of_old[i_[k]];
     j_[k] = new_of_old[j_[k]];
   }
+  sort_for_locality();
   rebuild_incidence(n);
 }
 
-void BondSet::compute(const ParticleState& s, const Domain& d, double dt, double time) {
-  if (s.size() < particle_count_)
-    throw std::logic_error("BondSet::compute: the state has " + std::to_string(s.size()) +
-                           " particles but the bonds refer to " + std::to_string(particle_count_));
-  const std::size_t nb = size();
-  int stale = 0;
-  std::size_t broke = 0;
-#pragma omp parallel for schedule(static) reduction(| : stale) reduction(+ : broke)
-  for (std::size_t k = 0; k < nb; ++k) {
-    if (state_[k] != kIntact) continue;
-    const std::uint32_t i = i_[k];
-    const std::uint32_t j = j_[k];
-    if (s.id[i] != id_i_[k] || s.id[j] != id_j_[k]) {
-      stale = 1;
-      continue;
-    }
-    BondLaw::History& h = history_[k];
-    const Vec3 dx = d.minimum_image(s.position[i] - s.position[j]);
-    const double dist = dx.norm();
-    const double ri = s.radius[i];
-    const double rj = s.radius[j];
-    ContactGeometry g;
-    // Coincident centres (never in a sane run) keep the last axis.
-    g.normal = dist > 0.0 ? Vec3(dx / dist)
-                          : (h.normal.squaredNorm() > 0.0 ? h.normal : Vec3(Vec3::UnitX()));
-    g.overlap = ri + rj - dist;
-    g.r_eff = ri * rj / (ri + rj);
+int BondSet::update(std::size_t k, const ParticleState& s, const Domain& d, double dt) {
+  const std::uint32_t i = i_[k];
+  const std::uint32_t j = j_[k];
+  if (s.id[i] != id_i_[k] || s.id[j] != id_j_[k]) return kUpdateStale;
+  BondLaw::History& h = history_[k];
+  const Vec3 dx = d.minimum_image(s.position[i] - s.position[j]);
+  const double dist = dx.norm();
+  const double ri = s.radius[i];
+  const double rj = s.radius[j];
+  ContactGeometry g;
+  // Coincident centres (never in a sane run) keep the last axis.
+  g.normal = dist > 0.0 ? Vec3(dx * (1.0 / dist))
+                        : (h.normal.squaredNorm() > 0.0 ? h.normal : Vec3(Vec3::UnitX()));
+  g.overlap = ri + rj - dist;
+  g.r_eff = 0.0;  // unused by the bond law
+  g.arm_i = ri - 0.5 * g.overlap;
+  g.arm_j = rj - 0.5 * g.overlap;
+  g.omega_i = s.angular_velocity[i];
+  g.omega_j = s.angular_velocity[j];
+  g.v_rel =
+      s.velocity[i] - s.velocity[j] - (g.arm_i * g.omega_i + g.arm_j * g.omega_j).cross(g.normal);
+  g.dt = dt;
+  if (params_[k].damping_ratio > 0.0) {               // the dashpots alone need masses and inertias
     g.m_eff = 1.0 / (s.inv_mass[i] + s.inv_mass[j]);  // +∞ when both are held fixed
-    g.arm_i = ri - 0.5 * g.overlap;
-    g.arm_j = rj - 0.5 * g.overlap;
-    g.omega_i = s.angular_velocity[i];
-    g.omega_j = s.angular_velocity[j];
-    g.v_rel =
-        s.velocity[i] - s.velocity[j] - (g.arm_i * g.omega_i + g.arm_j * g.omega_j).cross(g.normal);
     g.inertia_i = 1.0 / s.inv_inertia[i];
     g.inertia_j = 1.0 / s.inv_inertia[j];
-    g.dt = dt;
-    const BondLaw::Result r = BondLaw::compute(params_[k], g, h);
-    force_[k] = r.force;
-    torque_i_[k] = r.torque_i;
-    torque_j_[k] = r.torque_j;
-    normal_stress_[k] = r.normal_stress;
-    shear_stress_[k] = r.shear_stress;
-    if (r.broken) {
-      state_[k] = kBrokeThisStep;
-      mode_[k] = r.mode;
-      ++broke;
+  } else {
+    g.m_eff = g.inertia_i = g.inertia_j = 0.0;
+  }
+  const BondLaw::Result r = BondLaw::compute(params_[k], g, h);
+  force_[k] = r.force;
+  torque_i_[k] = r.torque_i;
+  torque_j_[k] = r.torque_j;
+  if (r.broken) {
+    state_[k] = kBrokeThisStep;
+    mode_[k] = r.mode;
+    return kUpdateBroke;
+  }
+  return kUpdateIntact;
+}
+
+void BondSet::check_state_size(const ParticleState& s, const char* who) const {
+  if (s.size() < particle_count_)
+    throw std::logic_error(std::string("BondSet::") + who + ": the state has " +
+                           std::to_string(s.size()) + " particles but the bonds refer to " +
+                           std::to_string(particle_count_));
+}
+
+void BondSet::compute(const ParticleState& s, const Domain& d, double dt, double time) {
+  check_state_size(s, "compute");
+  const std::size_t nb = size();
+  int stale = 0;
+#pragma omp parallel for schedule(static) reduction(| : stale)
+  for (std::size_t k = 0; k < nb; ++k)
+    if (state_[k] == kIntact && update(k, s, d, dt) == kUpdateStale) stale = 1;
+  if (stale != 0) throw_stale();
+  finish_step(s, d, time);
+}
+
+void BondSet::throw_stale() {
+  throw std::logic_error(
+      "BondSet::compute: a bond endpoint holds another particle than it was made with; "
+      "call reorder() whenever the particles are permuted");
+}
+
+int BondSet::owner_forces(std::uint32_t p, const ParticleState& s, const Domain& d, double dt,
+                          Vec3& f, Vec3& t) {
+  int stale = 0;
+  for (std::uint32_t k = owner_start_[p]; k < owner_start_[p + 1]; ++k) {
+    if (state_[k] != kIntact) continue;
+    const int u = update(k, s, d, dt);
+    if (u == kUpdateStale) stale = 1;
+    if (u != kUpdateIntact) continue;
+    if (i_[k] == p) {
+      f += force_[k];
+      t += torque_i_[k];
+    } else {
+      f -= force_[k];
+      t += torque_j_[k];
     }
   }
-  if (stale != 0)
-    throw std::logic_error(
-        "BondSet::compute: a bond endpoint holds another particle than it was made with; "
-        "call reorder() whenever the particles are permuted");
-  if (broke == 0) return;
-  // Rare: record the breaks serially, in bond order (deterministic).
+  return stale;
+}
+
+void BondSet::partner_forces(std::uint32_t p, Vec3& f, Vec3& t) const {
+  for (std::uint32_t m = partner_start_[p]; m < partner_start_[p + 1]; ++m) {
+    const std::uint32_t k = partner_bonds_[m];
+    if (state_[k] != kIntact) continue;
+    if (i_[k] == p) {
+      f += force_[k];
+      t += torque_i_[k];
+    } else {
+      f -= force_[k];
+      t += torque_j_[k];
+    }
+  }
+}
+
+void BondSet::finish_step(const ParticleState& s, const Domain& d, double time) {
+  // Record this step's breaks serially, in bond order (deterministic). A scan of one byte
+  // per bond: negligible next to the update.
+  const std::size_t nb = size();
+  std::size_t broke = 0;
   for (std::size_t k = 0; k < nb; ++k) {
     if (state_[k] != kBrokeThisStep) continue;
+    ++broke;
     state_[k] = kBroken;
     const std::uint32_t i = i_[k];
     const std::uint32_t j = j_[k];
@@ -328,8 +438,8 @@ void BondSet::compute(const ParticleState& s, const Domain& d, double dt, double
     b.id_i = id_i_[k];
     b.id_j = id_j_[k];
     b.mode = mode_[k];
-    b.normal_stress = normal_stress_[k];
-    b.shear_stress = shear_stress_[k];
+    b.normal_stress = BondLaw::normal_stress(params_[k], history_[k]);
+    b.shear_stress = BondLaw::shear_stress(params_[k], history_[k]);
     breaks_.push_back(b);
   }
   intact_count_ -= broke;

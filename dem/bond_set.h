@@ -8,13 +8,15 @@
 // parameters can stretch far beyond the neighbour skin and still pull.
 //
 // Bond k joins particles i(k) and j(k), oriented so that i has the smaller stable id; the
-// normal runs from j to i and the stored force is the force on i. Bond indices never
-// change; reorder() only remaps the endpoints when the particles are permuted.
+// normal runs from j to i and the stored force is the force on i. A bond's identity is its
+// pair of stable ids; its index k changes when create() or reorder() re-sorts the bonds by
+// their endpoints' memory position (the force pass then walks the particle arrays nearly in
+// order — bonds in creation order cost a cache miss per endpoint).
 //
 // Per step: compute() (after the drift, in the force stage; parallel over bonds, each
 // writes only its own slots) then add_forces() (parallel over particles: each particle sums
-// its incident bonds in increasing bond index, so the result is bit-identical at any thread
-// count).
+// its incident bonds in the order of the partners' stable ids, so the result is
+// bit-identical at any thread count and for any particle or bond order).
 #pragma once
 
 #include "dem/bond_law.h"
@@ -94,12 +96,32 @@ class BondSet {
   /// count. Parallel over particles.
   void add_forces(ParticleState& s) const;
 
+  // --- the fused force pass (forces.h): the same update, split by particle -------------
+  /// Updates the intact bonds particle p owns (those whose smaller endpoint index is p), as
+  /// compute() does, and adds their force and torque on p to f, t (N, N·m). Writes only
+  /// those bonds' slots: safe in a parallel loop over p. Returns 1 if an endpoint is stale
+  /// (see compute()), else 0; the caller throws via throw_stale().
+  int owner_forces(std::uint32_t p, const ParticleState& s, const Domain& d, double dt, Vec3& f,
+                   Vec3& t);
+  /// Adds the force and torque on p of the intact bonds p does not own, as the last
+  /// owner_forces() left them, in increasing bond index. Reads only.
+  void partner_forces(std::uint32_t p, Vec3& f, Vec3& t) const;
+  /// After a fused pass: records the step's breaks (time in s) in bond order.
+  void finish_step(const ParticleState& s, const Domain& d, double time);
+  /// Whether the owner/partner lists are valid (bonds sorted by endpoint, as create() and
+  /// reorder() leave them).
+  [[nodiscard]] bool fused_ready() const { return fused_ready_; }
+  [[noreturn]] static void throw_stale();
+  /// Throws std::logic_error if the state has fewer particles than the bonds refer to.
+  void check_state_size(const ParticleState& s, const char* who) const;
+
   [[nodiscard]] const BondSettings& settings() const { return settings_; }
   /// Bonds ever formed, intact or broken; bond indices are [0, size()).
   [[nodiscard]] std::size_t size() const { return i_.size(); }
   [[nodiscard]] std::size_t intact_count() const { return intact_count_; }
   [[nodiscard]] std::size_t broken_count() const { return size() - intact_count_; }
-  /// Every breakage so far, in the order of the steps, within a step by bond index.
+  /// Every breakage so far, in the order of the steps, within a step by bond index (the
+  /// particles' memory order: deterministic, thread-count independent).
   [[nodiscard]] const std::vector<BondBreak>& breaks() const { return breaks_; }
 
   /// Whether particles i and j (current indices) share an intact bond. Walks i's bonds.
@@ -123,8 +145,12 @@ class BondSet {
   /// Torque on j about its centre of the last compute(), N·m.
   [[nodiscard]] const Vec3& torque_j(std::size_t k) const { return torque_j_[k]; }
   /// σ and τ of the last compute() (at breakage for a broken bond), Pa.
-  [[nodiscard]] double normal_stress(std::size_t k) const { return normal_stress_[k]; }
-  [[nodiscard]] double shear_stress(std::size_t k) const { return shear_stress_[k]; }
+  [[nodiscard]] double normal_stress(std::size_t k) const {
+    return BondLaw::normal_stress(params_[k], history_[k]);
+  }
+  [[nodiscard]] double shear_stress(std::size_t k) const {
+    return BondLaw::shear_stress(params_[k], history_[k]);
+  }
 
  private:
   static constexpr std::uint8_t kIntact = 0;
@@ -132,6 +158,13 @@ class BondSet {
   static constexpr std::uint8_t kBroken = 2;
 
   void rebuild_incidence(std::size_t particle_count);
+  static constexpr int kUpdateIntact = 0;
+  static constexpr int kUpdateBroke = 1;
+  static constexpr int kUpdateStale = 2;
+  // Advances intact bond k over dt (the law, the stored results, the break flag).
+  int update(std::size_t k, const ParticleState& s, const Domain& d, double dt);
+  // Re-sorts the bonds by their endpoints' current indices (every per-bond array together).
+  void sort_for_locality();
   // Whether i and j share a bond, intact or broken (i, j current indices).
   [[nodiscard]] bool ever_bonded(std::uint32_t i, std::uint32_t j) const;
 
@@ -146,13 +179,15 @@ class BondSet {
   std::vector<BondBreakMode> mode_;         // kNone while intact; compute
   std::vector<Vec3> force_;                 // N, on i; compute
   std::vector<Vec3> torque_i_, torque_j_;   // N·m; compute
-  std::vector<double> normal_stress_;       // σ, Pa; compute
-  std::vector<double> shear_stress_;        // τ, Pa; compute
   // Per particle: bonds incident to particle p (either end, intact or broken) are
   // incidence_[incidence_start_[p] .. incidence_start_[p+1]), in increasing bond index.
   // Rebuilt by create() and reorder().
   std::vector<std::uint32_t> incidence_start_;  // particle_count_ + 1
   std::vector<std::uint32_t> incidence_;
+  // The fused pass: bonds [owner_start_[p], owner_start_[p+1]) have min(i, j) = p;
+  // partner_bonds_[partner_start_[p] .. partner_start_[p+1]) have max(i, j) = p.
+  std::vector<std::uint32_t> owner_start_, partner_start_, partner_bonds_;
+  bool fused_ready_ = false;
   std::size_t particle_count_ = 0;  // particles the incidence lists cover
   std::size_t intact_count_ = 0;
   std::vector<BondBreak> breaks_;

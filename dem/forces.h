@@ -17,6 +17,7 @@
 #include "dem/mesh_forces.h"
 
 #include <limits>
+#include <stdexcept>
 
 namespace furrow::dem {
 
@@ -30,19 +31,30 @@ struct ForceSettings {
 };
 
 /// SkipBonded: pairs sharing an intact bond of `bonds` get no base contact (the solver's
-/// base_contact_while_bonded = false); `bonds` is unused otherwise and may be null.
+/// base_contact_while_bonded = false). With `bonds` and advance_bonds, the bonds are
+/// advanced over this step in the same two passes (bond_set.h: each particle updates the
+/// bonds it owns in pass 1, gathers the others' in pass 2); the caller then records the
+/// breaks (BondSet::finish_step). `bonds` may be null.
 template <class Law, bool SkipBonded = false>
 void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
                     const std::vector<Plane>& walls, const MeshScene& meshes, const Domain& domain,
                     ContactRegister<typename Law::History>& reg,
                     MeshRegister<typename Law::History>& mesh_reg, ParticleState& s,
-                    const BondSet* bonds = nullptr) {
+                    BondSet* bonds = nullptr, bool advance_bonds = false) {
   const bool with_meshes = !mesh_reg.empty();
   const std::size_t n = s.size();
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const double reach = Law::kAdhesive ? fs.reach : 0.0;
 
-#pragma omp parallel for schedule(static)
+  const bool with_bonds = bonds != nullptr && advance_bonds && bonds->size() > 0;
+  if (with_bonds) {
+    bonds->check_state_size(s, "compute_forces");
+    if (!bonds->fused_ready())
+      throw std::logic_error("compute_forces: the bonds are not sorted by endpoint");
+  }
+  int stale = 0;
+
+#pragma omp parallel for schedule(static) reduction(| : stale)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 xi = s.position[i];
     const Vec3 vi = s.velocity[i];
@@ -120,6 +132,8 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
     }
     if (with_meshes)
       particle_mesh_contacts<Law>(i, s, materials, meshes, fs.dt, reach, mesh_reg, f, t);
+    if (with_bonds)
+      stale |= bonds->owner_forces(static_cast<std::uint32_t>(i), s, domain, fs.dt, f, t);
     s.force[i] = f;
     s.torque[i] = t;
   }
@@ -133,9 +147,11 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
       f -= reg.pair_force[k];
       t += reg.pair_torque_j[k];
     }
+    if (with_bonds) bonds->partner_forces(static_cast<std::uint32_t>(j), f, t);
     s.force[j] = f;
     s.torque[j] = t;
   }
+  if (stale != 0) BondSet::throw_stale();
 }
 
 }  // namespace furrow::dem

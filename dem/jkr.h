@@ -152,7 +152,8 @@ struct JkrNormal {
         if (!(dh > 0.5)) break;  // near tear-off (4y³ → 1): the closed form is better there
         const double step = (y3 * y - y - d) / dh;
         y -= step;
-        if (std::abs(step) <= 1e-13 * y) {
+        // Quadratic convergence: after a step of s the error is ~ s²·h''/(2h') < 1e-16 y.
+        if (std::abs(step) <= 1e-8 * y) {
           converged = true;
           break;
         }

@@ -161,19 +161,17 @@ template <class E>
 void Solver::forces(E& e, bool advance_bonds) {
   using Law = typename E::LawType;
   const ForceSettings fs{settings_.gravity, settings_.dt, reach_};
-  if (bonds_ && !settings_.base_contact_while_bonded)
+  // Bonds act in parallel with the contacts (bond_law.h), updated inside the contact pass at
+  // the end-of-step positions and the half-step velocities, as the contact laws see them.
+  // At construction (advance_bonds false) they have no force yet: they form unstressed.
+  BondSet* bonds = bonds_ ? &*bonds_ : nullptr;
+  if (bonds && !settings_.base_contact_while_bonded)
     compute_forces<Law, true>(fs, materials_, settings_.walls, meshes_, settings_.domain, e.reg,
-                              e.mesh_reg, state_, &*bonds_);
+                              e.mesh_reg, state_, bonds, advance_bonds);
   else
     compute_forces<Law, false>(fs, materials_, settings_.walls, meshes_, settings_.domain, e.reg,
-                               e.mesh_reg, state_, nullptr);
-  // Bonds act in parallel with the contacts (bond_law.h), at the end-of-step positions and
-  // the half-step velocities, as the contact laws see them.
-  if (bonds_ && bonds_->size() > 0) {
-    if (advance_bonds)
-      bonds_->compute(state_, settings_.domain, settings_.dt, time_ + settings_.dt);
-    bonds_->add_forces(state_);
-  }
+                               e.mesh_reg, state_, bonds, advance_bonds);
+  if (bonds && advance_bonds) bonds->finish_step(state_, settings_.domain, time_ + settings_.dt);
   wrenches_ = mesh_wrenches(state_, meshes_, e.mesh_reg);
 }
 
