@@ -32,14 +32,15 @@ if(FURROW_NATIVE)
   target_compile_options(furrow_warnings INTERFACE -march=native)
 endif()
 
-# Code version written into every output: git describe at configure time, plus a dirty flag.
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE FURROW_GIT_VERSION
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT FURROW_GIT_VERSION)
-  set(FURROW_GIT_VERSION "unknown")
-endif()
-configure_file(app/version.h.in ${CMAKE_BINARY_DIR}/generated/furrow_version.h @ONLY)
+# Code version written into every output: git describe (plus a dirty flag) at every build,
+# by cmake/write_version.cmake; targets that include furrow_version.h depend on it.
+set(FURROW_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/furrow_version.h)
+add_custom_target(furrow_version
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                          -DOUT=${FURROW_VERSION_HEADER} -DPROJECT_VERSION=${PROJECT_VERSION}
+                          -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+                  BYPRODUCTS ${FURROW_VERSION_HEADER}
+                  COMMENT "furrow_version.h from git describe")
 
 add_subdirectory(dem)
 add_subdirectory(mbd)

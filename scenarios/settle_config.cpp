@@ -1,6 +1,7 @@
 #include "scenarios/settle_config.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <utility>
@@ -155,6 +156,14 @@ MaterialSetSpec read_material_set(const ConfigValue& value) {
   return set;
 }
 
+fs::path material_sets_dir() {
+  // FURROW_MODELS_DIR in the environment overrides the models/ of the source tree this
+  // binary was built from.
+  if (const char* env = std::getenv("FURROW_MODELS_DIR"); env != nullptr && *env != '\0')
+    return fs::path(env) / "materials";
+  return fs::path(FURROW_MODELS_DIR) / "materials";
+}
+
 MaterialSetSpec load_material_set(const std::string& path,
                                   const std::vector<std::string>& overrides) {
   return load_material_set_impl(path, overrides, nullptr);
@@ -180,15 +189,31 @@ SettleConfig load_settle_config(const std::string& path,
     cfg.material_set = read_material_set(mv);
   } else {
     constexpr const char* kExpected =
-        "a path to a material-set file (relative to the scenario file's directory) or an "
-        "inline {materials, interactions} map";
+        "a path to a material-set file (relative to the scenario file's directory), the name of "
+        "a set in models/materials (e.g. clay_study), or an inline {materials, interactions} map";
     if (!mv.is_scalar() || mv.node().Scalar().empty()) mv.fail("wrong type", kExpected);
-    fs::path p(mv.node().Scalar());
-    if (p.is_relative()) p = fs::path(path).parent_path() / p;
-    p = p.lexically_normal();
+    const std::string text = mv.node().Scalar();
+    fs::path p(text);
     std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) {
-      mv.fail("material-set file not found (looked for '" + p.string() + "')", kExpected);
+    if (text.find('/') == std::string::npos && p.extension().empty()) {
+      // A set by name: models/materials/<name>.yaml of this installation.
+      const fs::path dir = material_sets_dir();
+      p = dir / (text + ".yaml");
+      if (!fs::is_regular_file(p, ec)) {
+        std::string known;
+        for (const auto& e : fs::directory_iterator(dir, ec))
+          if (e.path().extension() == ".yaml")
+            known += (known.empty() ? "" : ", ") + e.path().stem().string();
+        mv.fail("no material set named '" + text + "' in " + dir.string() + " (there: " +
+                    (known.empty() ? std::string("none") : known) + ")",
+                kExpected);
+      }
+    } else {
+      if (p.is_relative()) p = fs::path(path).parent_path() / p;
+      p = p.lexically_normal();
+      if (!fs::is_regular_file(p, ec)) {
+        mv.fail("material-set file not found (looked for '" + p.string() + "')", kExpected);
+      }
     }
     YAML::Node resolved;
     cfg.material_set = load_material_set_impl(p.string(), {}, &resolved);

@@ -12,6 +12,7 @@
 #include "scenarios/mesh_spec.h"
 
 #include <array>
+#include <filesystem>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -153,5 +154,9 @@ MaterialSetSpec load_material_set(const std::string& path,
 
 /// Reads a material set from an already-opened map: {materials: ..., interactions: ...}.
 MaterialSetSpec read_material_set(const ConfigValue& value);
+
+/// Where material sets named in a scenario (`materials: clay_study`) are looked up:
+/// $FURROW_MODELS_DIR/materials, else the source tree's models/materials.
+std::filesystem::path material_sets_dir();
 
 }  // namespace furrow::scenarios

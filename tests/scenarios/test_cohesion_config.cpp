@@ -192,3 +192,22 @@ TEST_CASE("a JKR scenario builds a JKR solver whose lists reach the tear-off gap
   const double dc = std::cbrt(27 * pi * pi * 6.52 * 6.52 * 2e-3 / (16 * e_cc * e_cc));
   CHECK(scene.solver.contact_reach() == Approx(dc).epsilon(1e-9));
 }
+
+TEST_CASE("a scenario includes a material set of models/materials by name", "[config]") {
+  TempDir dir;
+  std::string sc = kScenario;
+  sc.replace(sc.find("materials: mats.yaml"), std::string("materials: mats.yaml").size(),
+             "materials: clay_study");
+  sc.replace(sc.find("walls_material: steel"), std::string("walls_material: steel").size(),
+             "walls_material: steel_65Mn");
+  const SettleConfig c = load_settle_config(dir.write("scenario.yaml", sc));
+  CHECK(c.materials_path ==
+        (furrow::scenarios::material_sets_dir() / "clay_study.yaml").lexically_normal().string());
+  REQUIRE(c.material_set.interaction("clay", "clay") != nullptr);
+  CHECK(c.material_set.interaction("clay", "clay")->surface_energy == 6.520);
+  // An unknown name lists the sets there.
+  sc.replace(sc.find("materials: clay_study"), std::string("materials: clay_study").size(),
+             "materials: clay_studdy");
+  const auto e = config_error_of([&] { (void)load_settle_config(dir.write("s2.yaml", sc)); });
+  CHECK_THAT(std::string(e.what()), Contains("clay_studdy") && Contains("clay_study"));
+}

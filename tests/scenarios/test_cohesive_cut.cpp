@@ -23,8 +23,8 @@ using furrow::test::TempDir;
 namespace {
 
 std::string cut_scenario(bool cohesive) {
-  std::string s = std::string("kind: settle\n") + "seed: 7\n" + "materials: " + FURROW_SOURCE_DIR +
-                  "/models/materials/clay_study.yaml\n" +
+  std::string s = std::string("kind: settle\n") + "seed: 7\n" +
+                  "materials: clay_study\n"  // the study's set, by name
                   "time: {duration_s: 0.55}\n"
                   "domain:\n"
                   "  min_m: [0, 0, 0]\n"
