@@ -181,6 +181,7 @@ void BondSet::sort_for_locality() {
   apply(created_at_);
   apply(history_);
   apply(state_);
+  apply(broke_now_);
   apply(mode_);
   apply(force_);
   apply(torque_i_);
@@ -286,6 +287,7 @@ std::size_t BondSet::create(const ParticleState& s, const Domain& d, double time
     created_at_.push_back(time);
     history_.push_back(BondLaw::History{});
     state_.push_back(kIntact);
+    broke_now_.push_back(0);
     mode_.push_back(BondBreakMode::kNone);
     force_.push_back(Vec3::Zero());
     torque_i_.push_back(Vec3::Zero());
@@ -353,7 +355,9 @@ int BondSet::update(std::size_t k, const ParticleState& s, const Domain& d, doub
   torque_i_[k] = r.torque_i;
   torque_j_[k] = r.torque_j;
   if (r.broken) {
-    state_[k] = kBrokeThisStep;
+    // Not state_: other threads read state_ in this pass (bonded()); the serial
+    // finish_step() turns the flag into kBroken.
+    broke_now_[k] = 1;
     mode_[k] = r.mode;
     return kUpdateBroke;
   }
@@ -406,7 +410,7 @@ int BondSet::owner_forces(std::uint32_t p, const ParticleState& s, const Domain&
 void BondSet::partner_forces(std::uint32_t p, Vec3& f, Vec3& t) const {
   for (std::uint32_t m = partner_start_[p]; m < partner_start_[p + 1]; ++m) {
     const std::uint32_t k = partner_bonds_[m];
-    if (state_[k] != kIntact) continue;
+    if (state_[k] != kIntact || broke_now_[k] != 0) continue;
     if (i_[k] == p) {
       f += force_[k];
       t += torque_i_[k];
@@ -423,8 +427,9 @@ void BondSet::finish_step(const ParticleState& s, const Domain& d, double time) 
   const std::size_t nb = size();
   std::size_t broke = 0;
   for (std::size_t k = 0; k < nb; ++k) {
-    if (state_[k] != kBrokeThisStep) continue;
+    if (broke_now_[k] == 0) continue;
     ++broke;
+    broke_now_[k] = 0;
     state_[k] = kBroken;
     const std::uint32_t i = i_[k];
     const std::uint32_t j = j_[k];

@@ -13,10 +13,13 @@
 // their endpoints' memory position (the force pass then walks the particle arrays nearly in
 // order — bonds in creation order cost a cache miss per endpoint).
 //
-// Per step: compute() (after the drift, in the force stage; parallel over bonds, each
+// Per step, either compute() (after the drift, in the force stage; parallel over bonds, each
 // writes only its own slots) then add_forces() (parallel over particles: each particle sums
 // its incident bonds in the order of the partners' stable ids, so the result is
-// bit-identical at any thread count and for any particle or bond order).
+// bit-identical at any thread count and for any particle or bond order); or, in the solver,
+// the fused pass: owner_forces() and partner_forces() inside the contact passes (forces.h),
+// each in bond-index order (fixed for a given particle order, at any thread count), then
+// finish_step(). Whether a bond is intact changes only in finish_step(), serially.
 #pragma once
 
 #include "dem/bond_law.h"
@@ -154,7 +157,6 @@ class BondSet {
 
  private:
   static constexpr std::uint8_t kIntact = 0;
-  static constexpr std::uint8_t kBrokeThisStep = 1;  // compute() records it, then kBroken
   static constexpr std::uint8_t kBroken = 2;
 
   void rebuild_incidence(std::size_t particle_count);
@@ -175,7 +177,9 @@ class BondSet {
   std::vector<BondLaw::Params> params_;     // fixed at creation
   std::vector<double> created_at_;          // s
   std::vector<BondLaw::History> history_;   // compute
-  std::vector<std::uint8_t> state_;         // kIntact / kBrokeThisStep / kBroken; compute
+  std::vector<std::uint8_t> state_;         // kIntact / kBroken; finish_step (serial) only, so
+                                            // bonded() may read it during the force pass
+  std::vector<std::uint8_t> broke_now_;     // 1: broke in this pass (update), until finish_step
   std::vector<BondBreakMode> mode_;         // kNone while intact; compute
   std::vector<Vec3> force_;                 // N, on i; compute
   std::vector<Vec3> torque_i_, torque_j_;   // N·m; compute

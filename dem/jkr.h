@@ -101,8 +101,12 @@ struct JkrNormal {
       h.y = 1.0;  // δ = 0
     }
     // Once per contact (R* and the pair are fixed); also for a history made elsewhere.
-    if (gamma > 0.0 && !(h.a0 > 0.0))
-      h.a0 = std::cbrt(4.0 * std::numbers::pi * gamma * g.r_eff * g.r_eff / p.e_star);
+    // A JKR scale below 10⁻⁹ R* (γ ≲ 10⁻²⁰ J/m² for clay) is Hertz to every digit, and its
+    // y⁶ would overflow: such a pair takes the Hertz branch.
+    if (gamma > 0.0 && !(h.a0 > 0.0)) {
+      const double a0 = std::cbrt(4.0 * std::numbers::pi * gamma * g.r_eff * g.r_eff / p.e_star);
+      if (a0 > 1e-9 * g.r_eff) h.a0 = a0;
+    }
     const double vn = g.v_rel.dot(g.normal);
     double a, elastic, hertz;
     if (h.a0 > 0.0) {

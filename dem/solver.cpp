@@ -127,7 +127,9 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
           "bond settings cover " + std::to_string(settings_.bonds->material_count) +
           " materials, the material table has " + std::to_string(materials_.size()));
     if (!std::isfinite(settings_.bond_formation_time))
-      throw std::invalid_argument("bond formation time must be finite");
+      throw std::invalid_argument("bond formation time " +
+                                  std::to_string(settings_.bond_formation_time) +
+                                  " s is not allowed: it must be a finite time in s");
     bonds_.emplace(*settings_.bonds);  // validates
   }
 

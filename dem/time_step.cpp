@@ -45,6 +45,10 @@ double choose_time_step(double requested, double fraction, double rayleigh) {
 double bond_time_step(const ParticleState& s, const BondSettings& b) {
   double t = std::numeric_limits<double>::infinity();
   const std::size_t nm = b.material_count;
+  // The most bonds a particle can have: 12 equal spheres touch one (ratio 1); pairs formed
+  // out to ratio·(R_i + R_j) scale with the volume, ratio³.
+  const double ratio = b.contact_radius_ratio;
+  const double bonds_per_particle = 12.0 * ratio * ratio * ratio;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const std::uint16_t a = s.material[i];
     if (a >= nm) continue;
@@ -59,8 +63,8 @@ double bond_time_step(const ParticleState& s, const BondSettings& b) {
     const double r = s.radius[i], m = s.mass[i], ip = 0.4 * m * r * r;
     const double rb = b.disk_radius_ratio * r;
     const double area = std::numbers::pi * rb * rb, ib = area * rb * rb / 4.0, j = 2.0 * ib;
-    const double w2 =
-        6.0 * std::max({sn * area / m, 3.5 * st * area / m, sn * ib / ip, st * j / ip});
+    const double w2 = bonds_per_particle *
+                      std::max({sn * area / m, 3.5 * st * area / m, sn * ib / ip, st * j / ip});
     t = std::min(t, 2.0 / std::sqrt(w2));
   }
   return t;

@@ -25,8 +25,10 @@ double rayleigh_time_step(const ParticleState& s, const MaterialTable& materials
 double choose_time_step(double requested, double fraction, double rayleigh);
 
 /// The bonds' counterpart of the Rayleigh step, s (+∞ with no enabled pair): the critical
-/// explicit step 2/ω of the smallest particle of a bonded material held by six bonds to
-/// fixed neighbours, ω² = 6 k/m for the stiffest of its modes — S_n A/m (stretch),
+/// explicit step 2/ω of the smallest particle of a bonded material held by n_b bonds to fixed
+/// neighbours, ω² = n_b k/m (a bound on the stiffest mode: the sum of the springs), with
+/// n_b = 12 ratio³ (12 equal spheres can touch one; bonds formed out to ratio (R_i + R_j)
+/// grow with the volume) and k/m the stiffest of — S_n A/m (stretch),
 /// 3.5 S_t A/m (shear: the spring at the contact turns the sphere as well, 1 + m r²/I = 3.5),
 /// S_n I_b/I_p (bending) and S_t J/I_p (twist), with R_b = λ r, I_p = 0.4 m r². It is used with
 /// the same fractions as T_R (auto 20 %, refused above 40 %): 0.4 T_b stays well inside the

@@ -9,6 +9,7 @@
 // the bond's −S_n A (d − d₀) written from the physics.
 #include <catch2/catch.hpp>
 
+#include "dem/particle_generation.h"
 #include "dem/solver.h"
 #include "dem/time_step.h"
 #include "dem_test_support.h"
@@ -197,11 +198,16 @@ TEST_CASE("bond stiffness enters the stable time step", "[dem][bond]") {
   b.pairs = {bp};
   // The smallest particle: m = 7.075e-6 kg; R_b = 1.1 mm, A = 3.801e-6 m²; stretch
   // dominates (S_n A/m = 5.37e12 s⁻² against 3.5 S_t A/m = 1.88e12, bending S_n I_b/I_p =
-  // S_n π λ⁴ r²/(1.6 m) = 4.06e12): T_b = 2/√(6 · 5.37e12) = 3.52e-7 s.
+  // S_n π λ⁴ r²/(1.6 m) = 4.06e12); 12 bonds at contact_radius_ratio 1:
+  // T_b = 2/√(12 · 5.37e12) = 2.49e-7 s.
   const double m = 1689 * 4.0 / 3.0 * kPi * 1e-9;
-  const double w2 = 6 * 1e13 * kPi * 1.21e-6 / m;
+  const double w2 = 12 * 1e13 * kPi * 1.21e-6 / m;
   const double tb = bond_time_step(s, b);
   CHECK(tb == Approx(2 / std::sqrt(w2)).epsilon(1e-12));
+  // Bonds formed out to 1.5 (R_i + R_j): 12 · 1.5³ bonds.
+  BondSettings wide = b;
+  wide.contact_radius_ratio = 1.5;
+  CHECK(bond_time_step(s, wide) == Approx(tb / std::sqrt(1.5 * 1.5 * 1.5)).epsilon(1e-12));
   const double tr = 4.3e-5;  // a Rayleigh step far above it
   CHECK(choose_time_step(0.0, 0.2, tr, tb) == Approx(0.2 * tb).epsilon(1e-12));
   CHECK_THROWS_WITH(choose_time_step(1e-6, 0.2, tr, tb),
@@ -210,4 +216,73 @@ TEST_CASE("bond stiffness enters the stable time step", "[dem][bond]") {
   // Without enabled pairs there is no bond limit.
   b.pairs[0].enabled = false;
   CHECK(bond_time_step(s, b) == std::numeric_limits<double>::infinity());
+}
+
+// The solver's fused bond pass has a fixed summation order, and whether a bond is intact
+// changes only between passes: one and two threads give bit-identical states with JKR and
+// bonds, bonds breaking, the base contact on and off (compared by stable id).
+TEST_CASE("JKR and bonds: bit-identical at 1 and 2 threads, with bonds breaking",
+          "[dem][bond][jkr][determinism]") {
+  MaterialTable table;
+  const auto soil = table.add({"clay", 1689, 2.8e7, 0.4, 1e7});
+  table.set_interaction(soil, soil, {0.5, 0.05, 0.3, 6.52});
+  table.finalize(0.3);
+  SolverSettings set;
+  set.domain.lo = Vec3(0, 0, 0);
+  set.domain.hi = Vec3(0.04, 0.04, 0.08);
+  set.domain.periodic = {true, false, false};
+  set.walls = box_walls(set.domain, soil, /*open_top=*/true);
+  set.normal = NormalModel::kJkr;
+  ParticleState s;
+  InsertionSettings ins;
+  ins.region_lo = Vec3(0, 0, 0);
+  ins.region_hi = Vec3(0.04, 0.04, 0.06);
+  ins.density = 1689;
+  ins.material = soil;
+  ins.velocity = Vec3(0.2, 0, -0.5);
+  ins.seed = 7;
+  insert_random(s, {{0.002, 0.6}, {0.003, 0.4}}, 400, ins);
+  set.dt = 0.2 * rayleigh_time_step(s, table);
+  set.skin = 0.0004;
+  BondSettings b;
+  b.material_count = 1;
+  b.contact_radius_ratio = 1.05;
+  BondPairSettings bp;
+  bp.enabled = true;
+  bp.normal_stiffness = 4.71e7;
+  bp.shear_stiffness = 2.32e6;
+  bp.normal_strength = 2e4;  // weak: the falling bed breaks some
+  bp.shear_strength = 300;
+  b.pairs = {bp};
+  set.bonds = b;
+  set.bond_formation_time = 600 * set.dt;  // mid-fall: the later impacts break bonds
+  for (bool base : {true, false}) {
+    set.base_contact_while_bonded = base;
+    auto run = [&](int threads) {
+      const ScopedThreads scoped(threads);
+      Solver solver(set, table, s);
+      for (int k = 0; k < 2000; ++k) solver.step();
+      return solver;
+    };
+    const Solver one = run(1);
+    const Solver two = run(2);
+    INFO("base contact while bonded " << base << ": " << one.bonds()->size() << " bonds, "
+                                      << one.bonds()->broken_count() << " broken, "
+                                      << one.neighbor_builds() << " neighbour builds");
+    CHECK(one.bonds()->size() > 100);
+    CHECK(one.bonds()->broken_count() > 5);
+    CHECK(one.neighbor_builds() > 2);
+    CHECK(one.bonds()->broken_count() == two.bonds()->broken_count());
+    const ParticleState& a = one.state();
+    const ParticleState& c = two.state();
+    REQUIRE(a.size() == c.size());
+    std::size_t mismatches = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::size_t j = furrow::dem::test::index_of_id(c, a.id[i]);
+      if (a.position[i] != c.position[j] || a.velocity[i] != c.velocity[j] ||
+          a.angular_velocity[i] != c.angular_velocity[j])
+        ++mismatches;
+    }
+    CHECK(mismatches == 0);
+  }
 }
