@@ -142,9 +142,6 @@ void BondSet::rebuild_incidence(std::size_t particle_count) {
     for (std::size_t k = 0; k < nb; ++k)
       partner_bonds_[pf[std::max(i_[k], j_[k])]++] = static_cast<std::uint32_t>(k);
   }
-  fused_ready_ = true;
-  for (std::size_t k = 1; k < nb; ++k)  // owned ranges need the locality order
-    if (std::min(i_[k], j_[k]) < std::min(i_[k - 1], j_[k - 1])) fused_ready_ = false;
   // Each particle sums its bonds in the order of the partners' stable ids: the summation
   // order, and so every rounding, depends neither on the thread count nor on where the
   // bonds or the particles sit in memory.

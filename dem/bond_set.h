@@ -111,9 +111,6 @@ class BondSet {
   void partner_forces(std::uint32_t p, Vec3& f, Vec3& t) const;
   /// After a fused pass: records the step's breaks (time in s) in bond order.
   void finish_step(const ParticleState& s, const Domain& d, double time);
-  /// Whether the owner/partner lists are valid (bonds sorted by endpoint, as create() and
-  /// reorder() leave them).
-  [[nodiscard]] bool fused_ready() const { return fused_ready_; }
   [[noreturn]] static void throw_stale();
   /// Throws std::logic_error if the state has fewer particles than the bonds refer to.
   void check_state_size(const ParticleState& s, const char* who) const;
@@ -191,7 +188,6 @@ class BondSet {
   // The fused pass: bonds [owner_start_[p], owner_start_[p+1]) have min(i, j) = p;
   // partner_bonds_[partner_start_[p] .. partner_start_[p+1]) have max(i, j) = p.
   std::vector<std::uint32_t> owner_start_, partner_start_, partner_bonds_;
-  bool fused_ready_ = false;
   std::size_t particle_count_ = 0;  // particles the incidence lists cover
   std::size_t intact_count_ = 0;
   std::vector<BondBreak> breaks_;

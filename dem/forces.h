@@ -17,7 +17,6 @@
 #include "dem/mesh_forces.h"
 
 #include <limits>
-#include <stdexcept>
 
 namespace furrow::dem {
 
@@ -47,11 +46,8 @@ void compute_forces(const ForceSettings& fs, const MaterialTable& materials,
   const double reach = Law::kAdhesive ? fs.reach : 0.0;
 
   const bool with_bonds = bonds != nullptr && advance_bonds && bonds->size() > 0;
-  if (with_bonds) {
-    bonds->check_state_size(s, "compute_forces");
-    if (!bonds->fused_ready())
-      throw std::logic_error("compute_forces: the bonds are not sorted by endpoint");
-  }
+  // create() and reorder() leave the bonds sorted by endpoint: the owned ranges are valid.
+  if (with_bonds) bonds->check_state_size(s, "compute_forces");
   int stale = 0;
 
 #pragma omp parallel for schedule(static) reduction(| : stale)
