@@ -45,6 +45,7 @@ add_custom_target(furrow_version
 add_subdirectory(dem)
 add_subdirectory(mbd)
 add_subdirectory(io)
+add_subdirectory(coupling)
 add_subdirectory(scenarios)
 add_subdirectory(app)
 add_subdirectory(tools)
