@@ -36,6 +36,7 @@ MeshScene::MeshScene(std::vector<MeshBodySettings> bodies) : bodies_(std::move(b
     pose_.push_back(s.pose);
     twist_.push_back(s.twist);
     driven_.push_back(s.has_motion);
+    placed_.push_back(false);
     if (s.has_motion) s.motion.evaluate(s.pose, 0.0, pose_[b], twist_[b]);
   }
   world_vertex_.resize(vertex_offset_.back());
@@ -64,11 +65,21 @@ void MeshScene::set_state(std::size_t b, const Pose& pose, const Twist& twist) {
   pose_[b].orientation.normalize();
   twist_[b] = twist;
   driven_[b] = false;
+  placed_[b] = false;
   update_world(b);
+}
+
+void MeshScene::place(std::size_t b, const Pose& pose, const Twist& twist) {
+  set_state(b, pose, twist);
+  placed_[b] = true;  // after set_state, which clears it
 }
 
 void MeshScene::advance(double t, double dt) {
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (placed_[b]) {
+      placed_[b] = false;  // already at its end-of-step pose
+      continue;
+    }
     if (driven_[b]) {
       const Pose before = pose_[b];
       bodies_[b].motion.evaluate(bodies_[b].pose, t + dt, pose_[b], twist_[b]);

@@ -35,6 +35,11 @@ class MeshScene {
   /// Sets body b's pose and twist now; from then on it moves with that twist (a prescribed
   /// motion of the body is dropped: the caller drives it). m, quaternion, m/s, rad/s.
   void set_state(std::size_t b, const Pose& pose, const Twist& twist);
+  /// Places body b at `pose` with `twist` as its state at the end of the next advance():
+  /// that advance leaves it where it is (the caller has moved it), later ones move it with
+  /// the twist. The coupling layer places the opener at each substep's end pose this way,
+  /// so the forces of the substep are computed at the pose the multibody path gives.
+  void place(std::size_t b, const Pose& pose, const Twist& twist);
   /// Moves every body from time t to t + dt (s): prescribed bodies to their motion's pose
   /// at t + dt, the others by their constant twist (exact for a constant twist).
   void advance(double t, double dt);
@@ -66,6 +71,7 @@ class MeshScene {
   std::vector<Pose> pose_;
   std::vector<Twist> twist_;
   std::vector<bool> driven_;  // true: follows its prescribed motion
+  std::vector<bool> placed_;  // true: the next advance() leaves it in place (see place())
   std::vector<Vec3> world_vertex_;
   std::vector<std::array<std::uint32_t, 3>> tri_vertex_;
   std::vector<std::uint16_t> tri_body_;

@@ -227,20 +227,36 @@ Vec3 Solver::wall_force(std::size_t w) const {
       engine_);
 }
 
-void Solver::set_mesh_state(std::size_t b, const Pose& pose, const Twist& twist) {
-  if (b >= meshes_.body_count())
-    throw std::out_of_range("set_mesh_state: no mesh body " + std::to_string(b));
+namespace {
+
+// The coupling's pose and twist must be finite; anything else means the driver went unstable.
+void check_mesh_state(const std::string& name, double time, const Pose& pose, const Twist& twist) {
   if (!pose.position.allFinite() || !pose.orientation.coeffs().allFinite() ||
       !(pose.orientation.norm() > 0.5) || !twist.linear.allFinite() || !twist.angular.allFinite()) {
     std::ostringstream os;
-    os << "mesh body '" << meshes_.body(b).name << "' was given a non-finite or zero pose or twist"
-       << " at t = " << time_ << " s (position " << pose.position.transpose() << ", quaternion "
+    os << "mesh body '" << name << "' was given a non-finite or zero pose or twist"
+       << " at t = " << time << " s (position " << pose.position.transpose() << ", quaternion "
        << pose.orientation.coeffs().transpose() << ", velocity " << twist.linear.transpose()
        << ", angular velocity " << twist.angular.transpose()
        << "); the caller driving it (the coupling) has gone unstable";
     throw InstabilityError(os.str());
   }
+}
+
+}  // namespace
+
+void Solver::set_mesh_state(std::size_t b, const Pose& pose, const Twist& twist) {
+  if (b >= meshes_.body_count())
+    throw std::out_of_range("set_mesh_state: no mesh body " + std::to_string(b));
+  check_mesh_state(meshes_.body(b).name, time_, pose, twist);
   meshes_.set_state(b, pose, twist);
+}
+
+void Solver::place_mesh(std::size_t b, const Pose& pose, const Twist& twist) {
+  if (b >= meshes_.body_count())
+    throw std::out_of_range("place_mesh: no mesh body " + std::to_string(b));
+  check_mesh_state(meshes_.body(b).name, time_, pose, twist);
+  meshes_.place(b, pose, twist);
 }
 
 std::vector<Vec3> Solver::mesh_triangle_forces(std::size_t b) const {

@@ -101,6 +101,11 @@ class Solver {
   /// moves with that twist through the next step. Its prescribed motion, if any, is dropped.
   /// A non-finite pose or twist throws InstabilityError naming the body.
   void set_mesh_state(std::size_t b, const Pose& pose, const Twist& twist);
+  /// Places mesh body b at `pose` moving with `twist` as its state at the end of the next
+  /// step: that step does not move it, and its contact forces (mesh_wrench) are computed at
+  /// this pose and twist. The coupling layer calls this before every substep with the pose
+  /// its interpolated multibody path has at the substep's end. Same checks as set_mesh_state.
+  void place_mesh(std::size_t b, const Pose& pose, const Twist& twist);
   /// Force of the particles on each triangle of body b in the last force stage, N, world
   /// frame, one entry per triangle of the body's mesh.
   [[nodiscard]] std::vector<Vec3> mesh_triangle_forces(std::size_t b) const;
