@@ -16,6 +16,48 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 dem::Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 }  // namespace
 
+void read_mesh_shape(const ConfigMap& m, const std::string& scenario_path,
+                     const std::vector<std::string>& materials, MeshSpec& s) {
+  if (m.has("file") == m.has("generator"))
+    m.fail("exactly one of 'file' and 'generator' is needed",
+           "file: <path to .stl/.obj> or generator: {type: opener, ...}");
+  if (m.has("file")) {
+    const ConfigValue file = m.at("file", "a path to an STL or OBJ file");
+    fs::path p(file.string());
+    if (p.is_relative()) p = fs::path(scenario_path).parent_path() / p;
+    p = fs::absolute(p).lexically_normal();
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec))
+      file.fail("mesh file not found (looked for '" + p.string() + "')",
+                "a path to an STL or OBJ file, relative to the scenario file's directory");
+    s.file = p.string();
+    file.record(YAML::Node(s.file));  // absolute: the resolved config runs from anywhere
+    s.unit = m.choice("unit", {"m", "mm"});
+  } else {
+    // The opener generator (scenarios/mesh_generators.h), its key dimensions as inputs.
+    const ConfigMap g = m.map("generator", {"type", "tip_width_mm", "shank_thickness_mm",
+                                            "shank_chord_mm", "tip_height_mm", "working_height_mm",
+                                            "entry_angle_deg", "shank_rake_deg", "edge_angle_deg"});
+    g.choice("type", {"opener"});
+    s.generated_opener = true;
+    OpenerSettings& o = s.opener;
+    const Range len = Range::open_closed(0.0, 5000.0);
+    const Range ang = Range::open(0.0, 180.0);
+    o.tip_width = g.number("tip_width_mm", len, o.tip_width * 1000) / 1000;
+    o.shank_thickness = g.number("shank_thickness_mm", len, o.shank_thickness * 1000) / 1000;
+    o.shank_chord = g.number("shank_chord_mm", len, o.shank_chord * 1000) / 1000;
+    o.tip_height = g.number("tip_height_mm", len, o.tip_height * 1000) / 1000;
+    o.working_height = g.number("working_height_mm", len, o.working_height * 1000) / 1000;
+    o.entry_angle_deg = g.number("entry_angle_deg", ang, o.entry_angle_deg);
+    o.shank_rake_deg = g.number("shank_rake_deg", ang, o.shank_rake_deg);
+    o.edge_angle_deg = g.number("edge_angle_deg", ang, o.edge_angle_deg);
+  }
+  s.material = m.one_of("material", materials);
+  s.sides = m.choice("sides", {"auto", "one", "two"}, "auto");
+  s.orient_outward = m.boolean("orient_outward", false);
+  s.triangle_forces = m.boolean("triangle_forces", false);
+}
+
 std::vector<MeshSpec> read_mesh_specs(const ConfigMap& root, const std::string& scenario_path,
                                       const std::vector<std::string>& materials) {
   std::vector<MeshSpec> out;
@@ -31,44 +73,7 @@ std::vector<MeshSpec> read_mesh_specs(const ConfigMap& root, const std::string& 
     for (const MeshSpec& other : out)
       if (other.name == s.name)
         m.at("name", "").fail("duplicate mesh name", "a name no other mesh has");
-    if (m.has("file") == m.has("generator"))
-      m.fail("exactly one of 'file' and 'generator' is needed",
-             "file: <path to .stl/.obj> or generator: {type: opener, ...}");
-    if (m.has("file")) {
-      const ConfigValue file = m.at("file", "a path to an STL or OBJ file");
-      fs::path p(file.string());
-      if (p.is_relative()) p = fs::path(scenario_path).parent_path() / p;
-      p = fs::absolute(p).lexically_normal();
-      std::error_code ec;
-      if (!fs::is_regular_file(p, ec))
-        file.fail("mesh file not found (looked for '" + p.string() + "')",
-                  "a path to an STL or OBJ file, relative to the scenario file's directory");
-      s.file = p.string();
-      file.record(YAML::Node(s.file));  // absolute: the resolved config runs from anywhere
-      s.unit = m.choice("unit", {"m", "mm"});
-    } else {
-      // The opener generator (scenarios/mesh_generators.h), its key dimensions as inputs.
-      const ConfigMap g =
-          m.map("generator",
-                {"type", "tip_width_mm", "shank_thickness_mm", "shank_chord_mm", "tip_height_mm",
-                 "working_height_mm", "entry_angle_deg", "shank_rake_deg", "edge_angle_deg"});
-      g.choice("type", {"opener"});
-      s.generated_opener = true;
-      OpenerSettings& o = s.opener;
-      const Range len = Range::open_closed(0.0, 5000.0);
-      const Range ang = Range::open(0.0, 180.0);
-      o.tip_width = g.number("tip_width_mm", len, o.tip_width * 1000) / 1000;
-      o.shank_thickness = g.number("shank_thickness_mm", len, o.shank_thickness * 1000) / 1000;
-      o.shank_chord = g.number("shank_chord_mm", len, o.shank_chord * 1000) / 1000;
-      o.tip_height = g.number("tip_height_mm", len, o.tip_height * 1000) / 1000;
-      o.working_height = g.number("working_height_mm", len, o.working_height * 1000) / 1000;
-      o.entry_angle_deg = g.number("entry_angle_deg", ang, o.entry_angle_deg);
-      o.shank_rake_deg = g.number("shank_rake_deg", ang, o.shank_rake_deg);
-      o.edge_angle_deg = g.number("edge_angle_deg", ang, o.edge_angle_deg);
-    }
-    s.material = m.one_of("material", materials);
-    s.sides = m.choice("sides", {"auto", "one", "two"}, "auto");
-    s.orient_outward = m.boolean("orient_outward", false);
+    read_mesh_shape(m, scenario_path, materials, s);
     s.position = m.numbers<3>("position_m", Range::any(), std::array<double, 3>{0, 0, 0});
     s.rotation_axis = m.numbers<3>("rotation_axis", Range::any(), std::array<double, 3>{0, 0, 1});
     if (!(vec(s.rotation_axis).norm() > 0))
@@ -76,7 +81,6 @@ std::vector<MeshSpec> read_mesh_specs(const ConfigMap& root, const std::string& 
     s.rotation_angle = m.number("rotation_deg", Range::closed(-360, 360), 0.0) * kDeg;
     s.reference_point =
         m.numbers<3>("reference_point_m", Range::any(), std::array<double, 3>{0, 0, 0});
-    s.triangle_forces = m.boolean("triangle_forces", false);
     if (m.has("motion")) {
       for (const ConfigValue& seg : m.list("motion", 1)) {
         const ConfigMap g =

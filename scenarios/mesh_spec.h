@@ -41,6 +41,13 @@ struct MeshSpec {
   std::string key_path;                          ///< "meshes[i]", for messages
 };
 
+/// The keys of one mesh that describe its shape and surface, not where it is: exactly one
+/// of file (+ unit) and generator; material, sides, orient_outward, triangle_forces. Fills
+/// those fields of `s`. Used by read_mesh_specs and by scenarios whose mesh is placed by
+/// the coupling (the furrow opener).
+void read_mesh_shape(const ConfigMap& m, const std::string& scenario_path,
+                     const std::vector<std::string>& materials, MeshSpec& s);
+
 /// Reads the optional list `meshes` of `root`. File paths are relative to the scenario
 /// file's directory; `materials` are the names allowed. Throws ConfigError.
 std::vector<MeshSpec> read_mesh_specs(const ConfigMap& root, const std::string& scenario_path,

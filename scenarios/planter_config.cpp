@@ -10,33 +10,24 @@ namespace furrow::scenarios {
 
 namespace fs = std::filesystem;
 
-PlanterConfig load_planter_config(const std::string& path,
-                                  const std::vector<std::string>& overrides) {
-  ConfigSource src = load_config_file(path);
-  apply_overrides(src, overrides);
-  const ConfigReader reader(std::move(src));
-  PlanterConfig cfg;
-  cfg.source_path = path;
-
-  const ConfigMap root = reader.root({"kind", "model", "model_set", "slope_deg", "gravity_mps2",
-                                      "time", "towing", "soil", "target_depth_mm", "output"});
-  root.choice("kind", {"planter"});
-
+mbd::PlanterModel resolve_planter_model(const ConfigMap& map, const std::string& path,
+                                        std::string& model_path,
+                                        std::vector<std::string>& model_set) {
+  mbd::PlanterModel model;
   // --- model: a file path (relative to this file) or the model itself, inline.
-  std::vector<std::string> model_set;
-  if (const auto ms = root.find("model_set")) {
+  if (const auto ms = map.find("model_set")) {
     for (const ConfigValue& v : ms->list(0)) model_set.push_back(v.string());
     // The embedded model already has them applied: recorded empty, so the resolved file
     // loads back as the same run.
     ms->record(YAML::Node(YAML::NodeType::Sequence));
   }
-  const ConfigValue mv = root.at("model", "a planter model file path or an inline model map");
+  const ConfigValue mv = map.at("model", "a planter model file path or an inline model map");
   if (mv.is_map()) {
     if (!model_set.empty())
-      root.at("model_set", "")
+      map.at("model_set", "")
           .fail("model_set with an inline model",
                 "edit the inline model instead (or give model as a path)");
-    cfg.model = read_planter_model(mv);
+    model = read_planter_model(mv);
   } else {
     constexpr const char* kExpected =
         "a path to a planter model file (relative to the scenario file's directory), e.g. "
@@ -49,12 +40,39 @@ PlanterConfig load_planter_config(const std::string& path,
     if (!fs::is_regular_file(p, ec))
       mv.fail("model file not found (looked for '" + p.string() + "')", kExpected);
     YAML::Node resolved;
-    cfg.model = load_planter_model(p.string(), model_set, &resolved);
+    model = load_planter_model(p.string(), model_set, &resolved);
     // Embedded, not the path: the resolved config must reproduce the run by itself.
     mv.record(resolved);
-    cfg.model_path = p.string();
+    model_path = p.string();
   }
 
+  return model;
+}
+
+mbd::TowingProfile read_towing_profile(const ConfigMap& towing, const Range& speed_kmh) {
+  mbd::TowingProfile t;
+  constexpr double kKmh = 1.0 / 3.6;
+  t.speed = towing.number("speed_kmh", speed_kmh, 5.0) * kKmh;
+  t.fluctuation_amplitude = towing.number("fluctuation_kmh", Range::closed(0.0, 20.0), 0.0) * kKmh;
+  t.fluctuation_frequency = towing.number("fluctuation_hz", Range::closed(0.0, 1e3), 0.0);
+  t.ramp_time = towing.number("ramp_s", Range::at_least(0.0), 0.0);
+  return t;
+}
+
+PlanterConfig load_planter_config(const std::string& path,
+                                  const std::vector<std::string>& overrides) {
+  ConfigSource src = load_config_file(path);
+  apply_overrides(src, overrides);
+  const ConfigReader reader(std::move(src));
+  PlanterConfig cfg;
+  cfg.source_path = path;
+
+  const ConfigMap root = reader.root({"kind", "model", "model_set", "slope_deg", "gravity_mps2",
+                                      "time", "towing", "soil", "target_depth_mm", "output"});
+  root.choice("kind", {"planter"});
+
+  std::vector<std::string> model_set;
+  cfg.model = resolve_planter_model(root, path, cfg.model_path, model_set);
   constexpr double kDeg = std::numbers::pi / 180.0;
   cfg.slope = root.number("slope_deg", Range::open(-45.0, 45.0), 0.0) * kDeg;
   cfg.gravity = root.number("gravity_mps2", Range::above(0.0), 9.80665);
@@ -64,15 +82,7 @@ PlanterConfig load_planter_config(const std::string& path,
   cfg.dt = time.number("dt_s", Range::open_closed(0.0, 1e-2), 1e-4);
   cfg.settle_time = time.number("settle_s", Range::closed_open(0.0, cfg.duration), 0.0);
 
-  const ConfigMap towing =
-      root.map("towing", {"speed_kmh", "fluctuation_kmh", "fluctuation_hz", "ramp_s"});
-  constexpr double kKmh = 1.0 / 3.6;
-  cfg.towing.speed = towing.number("speed_kmh", Range::closed(0.0, 50.0), 5.0) * kKmh;
-  cfg.towing.fluctuation_amplitude =
-      towing.number("fluctuation_kmh", Range::closed(0.0, 20.0), 0.0) * kKmh;
-  cfg.towing.fluctuation_frequency = towing.number("fluctuation_hz", Range::closed(0.0, 1e3), 0.0);
-  cfg.towing.ramp_time = towing.number("ramp_s", Range::at_least(0.0), 0.0);
-
+  cfg.towing = read_towing_profile(root.map("towing", kTowingKeys), Range::closed(0.0, 50.0));
   const ConfigMap soil = root.map("soil", {"law", "draft_n", "lift_n", "draft_npmm", "lift_npmm"});
   const std::string law = soil.choice("law", {"none", "constant", "depth_proportional"},
                                       std::string_view("depth_proportional"));

@@ -7,7 +7,9 @@
 #include "mbd/prescribed_soil_force.h"
 #include "mbd/towing_profile.h"
 
+#include <initializer_list>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace furrow::scenarios {
@@ -36,6 +38,26 @@ struct PlanterConfig {
   std::string resolved_yaml;  ///< every key used with its final value; model embedded
   std::string source_path;    ///< scenario file as given
 };
+
+class ConfigMap;
+
+/// The `model:` (and optional `model_set:`) keys of `map`: a planter model file path
+/// (relative to the directory of the scenario file `path`) or an inline model, with the
+/// `model_set` overrides applied. The model is embedded into the resolved YAML;
+/// `model_path` receives the file used, `model_set` the overrides applied.
+mbd::PlanterModel resolve_planter_model(const ConfigMap& map, const std::string& path,
+                                        std::string& model_path,
+                                        std::vector<std::string>& model_set);
+
+struct Range;
+
+/// The keys of a `towing:` section.
+inline const std::initializer_list<std::string_view> kTowingKeys = {"speed_kmh", "fluctuation_kmh",
+                                                                    "fluctuation_hz", "ramp_s"};
+
+/// Reads a `towing:` section: speed_kmh (within `speed_kmh`, default 5), fluctuation_kmh,
+/// fluctuation_hz, ramp_s; SI result.
+mbd::TowingProfile read_towing_profile(const ConfigMap& towing, const Range& speed_kmh);
 
 /// Loads a planter scenario: parses `path`, applies `overrides`, checks every key, loads
 /// the model (`model:` a path relative to the scenario file, or an inline map;

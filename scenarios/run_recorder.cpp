@@ -3,6 +3,8 @@
 #include "furrow_version.h"
 
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 namespace furrow::scenarios {
 
@@ -35,6 +37,7 @@ RunRecorder::RunRecorder(RecorderSettings settings) : settings_(std::move(settin
              << "time_s,x_m,y_m,z_m,id_i,id_j,mode,normal_stress_pa,shear_stress_pa\n";
     breaks_->flush();
   }
+  for (const auto& c : settings_.extra_columns) cols.push_back(c);
   if (settings_.hdf5) {
     hdf5_.emplace(settings_.directory / "run.h5", settings_.resolved_yaml, version, settings_.seed);
     for (auto& [name, unit] : cols) hdf5_->add_series(name, unit);
@@ -66,7 +69,8 @@ void RunRecorder::write_snapshot(const dem::Solver& solver) {
   }
 }
 
-void RunRecorder::write_row(const dem::Solver& solver, const dem::Solver::Health& h) {
+void RunRecorder::write_row(const dem::Solver& solver, const dem::Solver::Health& h,
+                            std::span<const double> extra) {
   std::vector<double> v = {h.kinetic_energy, static_cast<double>(h.contacts.contacts),
                            h.contacts.max_relative_overlap};
   for (std::size_t w = 0; w < settings_.wall_names.size(); ++w) {
@@ -84,6 +88,7 @@ void RunRecorder::write_row(const dem::Solver& solver, const dem::Solver::Health
     v.push_back(b ? static_cast<double>(b->broken_count()) : 0.0);
     write_breaks(solver);
   }
+  v.insert(v.end(), extra.begin(), extra.end());
   if (hdf5_) hdf5_->append_row(solver.time(), v);
   if (csv_) csv_->append_row(solver.time(), v);
 }
@@ -104,7 +109,13 @@ void RunRecorder::write_breaks(const dem::Solver& solver) {
   breaks_->flush();
 }
 
-void RunRecorder::record(const dem::Solver& solver) {
+void RunRecorder::record(const dem::Solver& solver) { record(solver, {}); }
+
+void RunRecorder::record(const dem::Solver& solver, std::span<const double> extra) {
+  if (extra.size() != settings_.extra_columns.size())
+    throw std::invalid_argument("RunRecorder::record: " + std::to_string(extra.size()) +
+                                " extra values for " +
+                                std::to_string(settings_.extra_columns.size()) + " extra columns");
   const double t = solver.time();
   const double eps = 1e-12;
   if (t + eps >= next_row_) {
@@ -117,7 +128,7 @@ void RunRecorder::record(const dem::Solver& solver) {
       write_breaks(solver);
       throw;
     }
-    write_row(solver, health);
+    write_row(solver, health, extra);
     next_row_ += settings_.series_interval;
     if (next_row_ < t) next_row_ = t + settings_.series_interval;
   }

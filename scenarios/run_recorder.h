@@ -16,6 +16,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,9 @@ struct RecorderSettings {
   /// time, bond centre, the two particles' stable ids, the mode and the stresses), appended
   /// at every series row so a crash loses none already written.
   bool bonds = false;
+  /// Further series columns (name, unit) the runner supplies at every record() call, after
+  /// the solver's own: e.g. the co-simulation's machine state.
+  std::vector<std::pair<std::string, std::string>> extra_columns;
 };
 
 class RunRecorder {
@@ -49,6 +53,9 @@ class RunRecorder {
   /// Call after every step (and once before the first): writes what is due. Throws
   /// dem::InstabilityError (after flushing) if the state has gone non-physical.
   void record(const dem::Solver& solver);
+  /// The same, with the current values of settings().extra_columns (in their order and
+  /// units; std::invalid_argument if the count differs). Only used when a row is due.
+  void record(const dem::Solver& solver, std::span<const double> extra);
   /// Writes the final snapshot and the summary (JSON text) and closes the files.
   void finish(const dem::Solver& solver, const std::string& summary_json);
 
@@ -56,7 +63,8 @@ class RunRecorder {
 
  private:
   void write_snapshot(const dem::Solver& solver);
-  void write_row(const dem::Solver& solver, const dem::Solver::Health& health);
+  void write_row(const dem::Solver& solver, const dem::Solver::Health& health,
+                 std::span<const double> extra);
 
   RecorderSettings settings_;
   std::optional<io::Hdf5Output> hdf5_;

@@ -1,8 +1,8 @@
 #include "scenarios/settle_config.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <utility>
 
@@ -169,24 +169,13 @@ MaterialSetSpec load_material_set(const std::string& path,
   return load_material_set_impl(path, overrides, nullptr);
 }
 
-SettleConfig load_settle_config(const std::string& path,
-                                const std::vector<std::string>& overrides) {
-  ConfigSource src = load_config_file(path);
-  apply_overrides(src, overrides);
-  const ConfigReader reader(std::move(src));
-  SettleConfig cfg;
-  cfg.source_path = path;
-
-  const ConfigMap root =
-      reader.root({"kind", "seed", "materials", "time", "gravity_mps2", "domain", "particles",
-                   "contact", "bonds", "neighbor", "output", "meshes"});
-  root.choice("kind", {"settle"});
-  cfg.seed = root.uint64("seed", 1);
-
-  // --- materials: a file path (relative to this file) or the set itself, inline.
+MaterialSetSpec resolve_material_set(const ConfigMap& root, const std::string& path,
+                                     std::string& materials_path) {
+  MaterialSetSpec set;
+  // materials: a file path (relative to this file) or the set itself, inline.
   const ConfigValue mv = root.at("materials", "a material-set file path or an inline material set");
   if (mv.is_map()) {
-    cfg.material_set = read_material_set(mv);
+    set = read_material_set(mv);
   } else {
     constexpr const char* kExpected =
         "a path to a material-set file (relative to the scenario file's directory), the name of "
@@ -204,8 +193,8 @@ SettleConfig load_settle_config(const std::string& path,
         for (const auto& e : fs::directory_iterator(dir, ec))
           if (e.path().extension() == ".yaml")
             known += (known.empty() ? "" : ", ") + e.path().stem().string();
-        mv.fail("no material set named '" + text + "' in " + dir.string() + " (there: " +
-                    (known.empty() ? std::string("none") : known) + ")",
+        mv.fail("no material set named '" + text + "' in " + dir.string() +
+                    " (there: " + (known.empty() ? std::string("none") : known) + ")",
                 kExpected);
       }
     } else {
@@ -216,11 +205,29 @@ SettleConfig load_settle_config(const std::string& path,
       }
     }
     YAML::Node resolved;
-    cfg.material_set = load_material_set_impl(p.string(), {}, &resolved);
+    set = load_material_set_impl(p.string(), {}, &resolved);
     // Embedded, not the path: the resolved config must reproduce the run by itself.
     mv.record(resolved);
-    cfg.materials_path = p.string();
+    materials_path = p.string();
   }
+  return set;
+}
+
+SettleConfig load_settle_config(const std::string& path,
+                                const std::vector<std::string>& overrides) {
+  ConfigSource src = load_config_file(path);
+  apply_overrides(src, overrides);
+  const ConfigReader reader(std::move(src));
+  SettleConfig cfg;
+  cfg.source_path = path;
+
+  const ConfigMap root =
+      reader.root({"kind", "seed", "materials", "time", "gravity_mps2", "domain", "particles",
+                   "contact", "bonds", "neighbor", "output", "meshes"});
+  root.choice("kind", {"settle"});
+  cfg.seed = root.uint64("seed", 1);
+
+  cfg.material_set = resolve_material_set(root, path, cfg.materials_path);
   std::vector<std::string> names;
   for (const auto& m : cfg.material_set.materials) names.push_back(m.name);
 

@@ -12,8 +12,8 @@
 #include "scenarios/mesh_spec.h"
 
 #include <array>
-#include <filesystem>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -151,6 +151,13 @@ SettleConfig load_settle_config(const std::string& path,
 /// Loads a material-set file (same checks, errors name that file).
 MaterialSetSpec load_material_set(const std::string& path,
                                   const std::vector<std::string>& overrides = {});
+
+/// The `materials:` key of a scenario's root map: a file path (relative to the directory of
+/// the scenario file `path`), a set's name in material_sets_dir(), or an inline set. The
+/// resolved set is recorded into the map's resolved YAML (embedded, so the run reproduces
+/// by itself); `materials_path` receives the file used ("" for an inline set).
+MaterialSetSpec resolve_material_set(const ConfigMap& root, const std::string& path,
+                                     std::string& materials_path);
 
 /// Reads a material set from an already-opened map: {materials: ..., interactions: ...}.
 MaterialSetSpec read_material_set(const ConfigValue& value);

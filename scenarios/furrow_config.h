@@ -1,0 +1,98 @@
+// Configuration of the "furrow" scenario: the DART planter drawing the meshed 65Mn opener
+// through a prepared, bonded, cohesive clay bin on a slope (the co-simulation, issue 7).
+// Keys are documented in docs/scenario-schema.md#furrow; every field here is SI.
+//
+// Frames: the bin frame of mbd/slope_gravity.h — x along the slope in the direction of
+// travel, y across, z normal to the soil, the undisturbed (levelled) surface at z = 0. The
+// bin spans x in [0, length], y in [−width/2, width/2], z from −depth up.
+#pragma once
+
+#include "dem/contact_law.h"
+#include "mbd/planter_model.h"
+#include "mbd/towing_profile.h"
+#include "scenarios/mesh_spec.h"
+#include "scenarios/settle_config.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace furrow::scenarios {
+
+/// How the soil bin is made: filled under the slope's gravity, settled, levelled at z = 0.
+/// Everything here (and the material set) keys the prepared-bed cache.
+struct SoilBinSpec {
+  double length = 0.5;                  ///< m, along travel (x)
+  double width = 0.16;                  ///< m, across (y)
+  double depth = 0.09;                  ///< m, soil depth below the levelled surface
+  bool periodic_y = true;               ///< y periodic (no side walls); false: steel side walls
+  std::string particle_material;        ///< e.g. clay
+  std::string walls_material;           ///< floor and end walls, e.g. steel_65Mn
+  double particle_scale = 3.0;          ///< coarse-graining factor on every radius, (0, 100]
+  std::vector<SizeClass> size_classes;  ///< before particle_scale; mass fractions sum to 1
+  double settle_time = 0.3;             ///< s of settling before levelling
+  double relax_time = 0.02;             ///< s of settling after levelling
+  double packing = 0.58;                ///< solid fraction expected after settling, for the count
+  double overfill = 1.25;               ///< particles for overfill × depth, so levelling cuts
+  double rayleigh_fraction = 0.2;       ///< DEM step / Rayleigh step, (0, 1]
+  std::uint64_t seed = 1;
+  std::string cache_dir;  ///< where prepared beds are kept; "" = no cache
+};
+
+struct FurrowOutputSpec {
+  double series_interval = 0.002;   ///< s
+  double snapshot_interval = 0.02;  ///< s
+  bool hdf5 = true;
+  bool vtk = true;
+  bool csv = true;
+  bool plots = true;
+};
+
+struct FurrowConfig {
+  MaterialSetSpec material_set;
+  std::string materials_path;
+  double slope = 0.0;        ///< rad, + uphill (mbd/slope_gravity.h), |θ| < 45°
+  double gravity = 9.80665;  ///< m/s², magnitude
+
+  mbd::PlanterModel model;  ///< opener mass properties replaced by the mesh's (65Mn density)
+  std::string model_path;
+  double start_clearance = 0.0;  ///< m, the tip's height above the surface at t = 0
+  mbd::TowingProfile towing;     ///< speed > 0
+
+  MeshSpec opener;  ///< the opener mesh; its body frame origin is mounted at model.tip
+  SoilBinSpec bin;
+
+  double start_x = 0.0;          ///< m, tip x at t = 0, inside the bin
+  double steady_start = 0.0;     ///< m, tip x where the steady region (statistics) begins
+  double steady_end = 0.0;       ///< m, tip x where it ends (and the run stops)
+  double sample_spacing = 0.01;  ///< m, depth samples along travel in the steady region
+
+  double target_depth = 0.05;      ///< m
+  double depth_tolerance = 0.005;  ///< m, the qualified band ±
+  double profile_cell = 0.01;      ///< m, grid cell of the cross-section profile
+
+  double coupling_step = 1e-4;  ///< s, the co-simulation step (= the multibody step)
+  RollingModel rolling_model = RollingModel::kStandard;
+  dem::NormalModel normal_model = dem::NormalModel::kJkr;
+  std::optional<SettleConfig::Bonds> bonds;  ///< formed at the run's start; absent: none
+  double skin_fraction = 0.3;
+  double epsd_viscous_damping = 0.3;
+  FurrowOutputSpec output;
+
+  std::string resolved_yaml;
+  std::string source_path;
+};
+
+/// Loads a furrow scenario (overrides `key.path=value` as for every scenario). Throws
+/// ConfigError naming file, key, value and what is allowed: an opener start or steady
+/// region outside the bin, speed ≤ 0, slope beyond ±45°, unknown keys, …
+FurrowConfig load_furrow_config(const std::string& path,
+                                const std::vector<std::string>& overrides = {});
+
+/// The linkage angle φ (rad) at which the tip sits `clearance` m above the surface, from
+/// the model's geometry: tip z = B_z − L sin φ + tip_z. Throws ConfigError (key
+/// `planter.start_clearance_mm`) if the stops do not allow it.
+double start_angle_for_clearance(const mbd::PlanterModel& model, double clearance,
+                                 const std::string& source_path);
+
+}  // namespace furrow::scenarios
