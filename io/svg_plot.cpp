@@ -57,12 +57,16 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
 }
 
 void write_svg_plot(const SvgPlot& plot, const std::filesystem::path& path) {
+  const auto abscissa = [&](const SvgSeries& s) -> const std::vector<double>& {
+    return s.x.empty() ? plot.x : s.x;
+  };
   for (const auto& p : plot.panels)
     for (const auto& s : p.series)
-      if (s.y.size() != plot.x.size())
+      if (s.y.size() != abscissa(s).size())
         throw std::invalid_argument("write_svg_plot: series '" + s.label + "' has " +
-                                    std::to_string(s.y.size()) + " values, x has " +
-                                    std::to_string(plot.x.size()));
+                                    std::to_string(s.y.size()) + " values, " +
+                                    (s.x.empty() ? "the plot's x" : "its own x") + " has " +
+                                    std::to_string(abscissa(s).size()));
   const double left = 80, right = 20, top = 40, gap = 50, bottom = 50;
   const double w = plot.width - left - right;
   const double h = plot.panel_height - gap;
@@ -71,6 +75,9 @@ void write_svg_plot(const SvgPlot& plot, const std::filesystem::path& path) {
 
   Range1 xr;
   for (double v : plot.x) xr.add(v);
+  for (const auto& p : plot.panels)
+    for (const auto& s : p.series)
+      for (double v : s.x) xr.add(v);
   xr.fix();
   const auto sx = [&](double v) { return left + (v - xr.lo) / (xr.hi - xr.lo) * w; };
 
@@ -87,6 +94,7 @@ void write_svg_plot(const SvgPlot& plot, const std::filesystem::path& path) {
     for (const auto& s : panel.series)
       for (double v : s.y) yr.add(v);
     for (double v : panel.reference_lines) yr.add(v);
+    for (const auto& b : panel.bands) yr.add(b.lo), yr.add(b.hi);
     yr.fix();
     const double pad = 0.05 * (yr.hi - yr.lo);
     yr.lo -= pad;
@@ -95,6 +103,19 @@ void write_svg_plot(const SvgPlot& plot, const std::filesystem::path& path) {
 
     svg << "<rect x=\"" << left << "\" y=\"" << y0 << "\" width=\"" << w << "\" height=\"" << h
         << "\" fill=\"none\" stroke=\"#333\"/>\n";
+    double legend_x = left + 10;
+    for (const auto& b : panel.bands) {
+      if (!std::isfinite(b.lo) || !std::isfinite(b.hi)) continue;
+      const double top_px = sy(std::max(b.lo, b.hi)), bottom_px = sy(std::min(b.lo, b.hi));
+      svg << "<rect class=\"band\" x=\"" << left << "\" y=\"" << fmt(top_px) << "\" width=\"" << w
+          << "\" height=\"" << fmt(bottom_px - top_px) << "\" fill=\"" << xml_escape(b.color)
+          << "\" fill-opacity=\"0.15\" stroke=\"none\"/>\n";
+      if (!b.label.empty()) {
+        svg << "<text x=\"" << legend_x << "\" y=\"" << y0 + 16 << "\" fill=\""
+            << xml_escape(b.color) << "\">" << xml_escape(b.label) << "</text>\n";
+        legend_x += 12 + 7.0 * static_cast<double>(b.label.size());
+      }
+    }
     for (double t : nice_ticks(yr.lo, yr.hi, 5)) {
       svg << "<line x1=\"" << left << "\" x2=\"" << left + w << "\" y1=\"" << sy(t) << "\" y2=\""
           << sy(t) << "\" stroke=\"#ddd\"/>\n<text x=\"" << left - 6 << "\" y=\"" << sy(t) + 4
@@ -112,18 +133,26 @@ void write_svg_plot(const SvgPlot& plot, const std::filesystem::path& path) {
           << sy(v) << "\" stroke=\"#888\" stroke-dasharray=\"6,4\"/>\n";
     svg << "<text transform=\"translate(" << 18 << "," << y0 + h / 2
         << ") rotate(-90)\" text-anchor=\"middle\">" << xml_escape(panel.y_label) << "</text>\n";
-    double legend_x = left + 10;
     for (const auto& s : panel.series) {
-      svg << "<polyline fill=\"none\" stroke=\"" << xml_escape(s.color)
-          << "\" stroke-width=\"1.5\" points=\"";
-      // Thin to about two points per pixel: SVG viewers choke on 1e5-point lines.
-      const std::size_t n = plot.x.size();
-      const std::size_t stride = std::max<std::size_t>(1, n / static_cast<std::size_t>(2 * w));
-      for (std::size_t i = 0; i < n; i += stride)
-        if (std::isfinite(s.y[i]) && std::isfinite(plot.x[i]))
-          svg << fmt(sx(plot.x[i])) << "," << fmt(sy(s.y[i])) << " ";
-      svg << "\"/>\n<text x=\"" << legend_x << "\" y=\"" << y0 + 16 << "\" fill=\""
-          << xml_escape(s.color) << "\">" << xml_escape(s.label) << "</text>\n";
+      const std::vector<double>& xs = abscissa(s);
+      const std::size_t n = xs.size();
+      if (s.line) {
+        svg << "<polyline fill=\"none\" stroke=\"" << xml_escape(s.color)
+            << "\" stroke-width=\"1.5\" points=\"";
+        // Thin to about two points per pixel: SVG viewers choke on 1e5-point lines.
+        const std::size_t stride = std::max<std::size_t>(1, n / static_cast<std::size_t>(2 * w));
+        for (std::size_t i = 0; i < n; i += stride)
+          if (std::isfinite(s.y[i]) && std::isfinite(xs[i]))
+            svg << fmt(sx(xs[i])) << "," << fmt(sy(s.y[i])) << " ";
+        svg << "\"/>\n";
+      }
+      if (s.markers)
+        for (std::size_t i = 0; i < n; ++i)
+          if (std::isfinite(s.y[i]) && std::isfinite(xs[i]))
+            svg << "<circle cx=\"" << fmt(sx(xs[i])) << "\" cy=\"" << fmt(sy(s.y[i]))
+                << "\" r=\"3\" fill=\"" << xml_escape(s.color) << "\"/>\n";
+      svg << "<text x=\"" << legend_x << "\" y=\"" << y0 + 16 << "\" fill=\"" << xml_escape(s.color)
+          << "\">" << xml_escape(s.label) << "</text>\n";
       legend_x += 12 + 7.0 * static_cast<double>(s.label.size());
     }
   }

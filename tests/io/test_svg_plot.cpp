@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "io/svg_plot.h"
+#include "support/read_text.h"
 #include "support/temp_dir.h"
 
 #include <fstream>
@@ -51,5 +52,42 @@ TEST_CASE("an SVG plot has its panels, labels and polylines", "[io][svg]") {
   CHECK(svg.find("</svg>") != std::string::npos);
 
   plot.panels[0].series[0].y.pop_back();
+  CHECK_THROWS_AS(write_svg_plot(plot, path), std::invalid_argument);
+}
+
+TEST_CASE("bands, markers and series with their own abscissa", "[io][svg]") {
+  furrow::test::TempDir dir;
+  SvgPlot plot;
+  plot.x = {0.0, 1.0, 2.0};
+  SvgPanel panel;
+  panel.y_label = "depth (mm)";
+  panel.series.push_back({"dense", {50, 51, 52}, "#00f"});
+  SvgSeries samples{"samples", {40, 60}, "#f00"};
+  samples.x = {0.5, 4.0};  // beyond the plot's x: the axis must reach 4
+  samples.line = false;
+  samples.markers = true;
+  panel.series.push_back(samples);
+  panel.bands.push_back({45.0, 55.0, "#0a0", "±5 mm"});
+  plot.panels.push_back(panel);
+  const auto path = dir.path() / "bands.svg";
+  write_svg_plot(plot, path);
+  const std::string svg = furrow::test::read_text(path);
+  const auto count = [&](const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = svg.find(what); at != std::string::npos; at = svg.find(what, at + 1)) ++n;
+    return n;
+  };
+  CHECK(count("<polyline") == 1);  // the scatter draws no line
+  CHECK(count("<circle") == 2);
+  CHECK(count("class=\"band\"") == 1);
+  CHECK(svg.find("±5 mm") != std::string::npos);
+  // x axis 0 … 4: the last sample sits at the right end of the plot area (80 + 800 px).
+  CHECK(svg.find("<circle cx=\"880\"") != std::string::npos);
+  // y range 40 … 60 padded 5 % → band 45 … 55 spans half the 210 px panel / 1.1 = 95.45 px.
+  const auto at = svg.find("class=\"band\"");
+  const auto hpos = svg.find("height=\"", at);
+  CHECK(std::stod(svg.substr(hpos + 8)) == Approx(210.0 * 10.0 / 22.0).epsilon(1e-4));
+
+  plot.panels[0].series[1].x.pop_back();
   CHECK_THROWS_AS(write_svg_plot(plot, path), std::invalid_argument);
 }
