@@ -1,9 +1,11 @@
 // furrowsim command line: `furrowsim run SCENARIO.yaml [--out DIR] [--set key=value]...
 // [--threads N] [--quiet]`. The scenario's `kind` selects the runner: settle (DEM),
-// planter (the row unit alone against a prescribed soil force).
+// planter (the row unit alone against a prescribed soil force), furrow (the co-simulation).
 #include "dem/solver.h"
 #include "furrow_version.h"
 #include "scenarios/config_reader.h"
+#include "scenarios/furrow_config.h"
+#include "scenarios/furrow_run.h"
 #include "scenarios/planter_config.h"
 #include "scenarios/planter_run.h"
 #include "scenarios/settle_config.h"
@@ -23,7 +25,8 @@ std::string scenario_kind(const std::string& path) {
   auto src = furrow::scenarios::load_config_file(path);
   if (!src.root.IsMap() || !src.root["kind"])
     throw furrow::scenarios::ConfigError(
-        path + ": missing required key 'kind' (allowed: settle, planter)", path, 1, 1, "kind");
+        path + ": missing required key 'kind' (allowed: settle, planter, furrow)", path, 1, 1,
+        "kind");
   return src.root["kind"].as<std::string>();
 }
 
@@ -59,6 +62,12 @@ int main(int argc, char** argv) {
       const auto summary = furrow::scenarios::run_settle(cfg, out_dir, quiet);
       std::cout << summary.to_text() << "  outputs in " << out_dir
                 << " (run.h5, series.csv, particles/particles.pvd, summary.json, config.yaml)\n";
+    } else if (kind == "furrow") {
+      const auto cfg = furrow::scenarios::load_furrow_config(scenario, sets);
+      const auto summary = furrow::scenarios::run_furrow(cfg, out_dir, quiet);
+      std::cout << summary.to_text() << "  outputs in " << out_dir
+                << " (run.h5, series.csv, particles/, meshes/, depth.svg, forces.svg, "
+                   "profile.svg, summary.json, config.yaml)\n";
     } else if (kind == "planter") {
       const auto cfg = furrow::scenarios::load_planter_config(scenario, sets);
       const auto summary = furrow::scenarios::run_planter(cfg, out_dir, quiet);
@@ -66,7 +75,7 @@ int main(int argc, char** argv) {
                 << " (run.h5, series.csv, plot.svg, summary.json, config.yaml)\n";
     } else {
       std::cerr << "error: " << scenario << ": key 'kind' = '" << kind
-                << "': unknown scenario kind (allowed: settle, planter)\n";
+                << "': unknown scenario kind (allowed: settle, planter, furrow)\n";
       return 2;
     }
   } catch (const furrow::scenarios::ConfigError& e) {

@@ -1,0 +1,404 @@
+#include "scenarios/furrow_run.h"
+
+#include "coupling/co_simulator.h"
+#include "coupling/dem_soil.h"
+#include "coupling/depth_statistics.h"
+#include "coupling/furrow_profile.h"
+#include "dem/mesh_mass_properties.h"
+#include "dem/time_step.h"
+#include "furrow_version.h"
+#include "mbd/planter_row_unit.h"
+#include "mbd/slope_gravity.h"
+#include "scenarios/config_reader.h"
+#include "scenarios/furrow_plots.h"
+#include "scenarios/material_set.h"
+#include "scenarios/progress.h"
+#include "scenarios/run_recorder.h"
+#include "scenarios/soil_bin.h"
+
+#include <omp.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace furrow::scenarios {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The profile grid: y across the whole bin, z from the floor to 60 mm above the surface
+// (ridges), both snapped to whole cells; x the steady region.
+coupling::FurrowProfileSettings profile_settings(const FurrowConfig& cfg) {
+  coupling::FurrowProfileSettings p;
+  const double c = cfg.profile_cell;
+  p.cell_size = c;
+  p.x_min = cfg.steady_start;
+  p.x_max = cfg.steady_end;
+  const double half = c * std::floor(0.5 * cfg.bin.width / c);
+  p.y_min = -half;
+  p.y_max = half;
+  p.z_min = -c * std::floor(cfg.bin.depth / c);
+  p.z_max = c * std::ceil(0.06 / c);
+  p.surface_z = 0.0;
+  p.furrow_centre_y = 0.0;
+  return p;
+}
+
+struct Track {  // in-memory series for statistics and plots, one row per series interval
+  std::vector<double> time, travel, depth, draft, vertical, spring;
+};
+
+}  // namespace
+
+std::string FurrowSummary::to_json() const {
+  nlohmann::ordered_json j;
+  j["scenario"] = "furrow";
+  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["slope_deg"] = slope_deg;
+  j["speed_kmh"] = speed_kmh;
+  j["spring_precompression_mm"] = spring_precompression_mm;
+  j["depth_samples"] = depth_samples;
+  j["depth_mean_mm"] = depth_mean_mm;
+  j["qualified_rate_pct"] = qualified_rate_pct;
+  j["cv_pct"] = cv_pct;
+  j["depth_min_mm"] = depth_min_mm;
+  j["depth_max_mm"] = depth_max_mm;
+  j["draft_mean_N"] = draft_mean_N;
+  j["draft_std_N"] = draft_std_N;
+  j["vertical_mean_N"] = vertical_mean_N;
+  j["vertical_std_N"] = vertical_std_N;
+  j["spring_force_mean_N"] = spring_force_mean_N;
+  j["furrow_width_mm"] = furrow_width_mm;
+  j["furrow_depth_mm"] = furrow_depth_mm;
+  j["ridge_height_mm"] = ridge_height_mm;
+  j["ridge_left_mm"] = ridge_left_mm;
+  j["ridge_right_mm"] = ridge_right_mm;
+  j["interface_work_soil_J"] = interface_work_soil_J;
+  j["interface_work_machine_J"] = interface_work_machine_J;
+  j["interface_energy_error_J"] = interface_work_machine_J - interface_work_soil_J;
+  j["particles"] = particles;
+  j["bonds_formed"] = bonds_formed;
+  j["bonds_broken"] = bonds_broken;
+  j["dem_dt_s"] = dem_dt_s;
+  j["dem_substeps"] = substeps;
+  j["coupling_step_s"] = coupling_step_s;
+  j["simulated_s"] = simulated_s;
+  j["wall_time_s"] = wall_s;
+  j["bed_wall_time_s"] = bed_wall_s;
+  j["bed_from_cache"] = bed_from_cache;
+  j["bed_file"] = bed_file;
+  j["threads"] = threads;
+  return j.dump(2);
+}
+
+std::string FurrowSummary::to_text() const {
+  std::ostringstream os;
+  os.precision(4);
+  os << "furrow: slope " << slope_deg << " deg, " << speed_kmh << " km/h, pre-compression "
+     << spring_precompression_mm << " mm; " << particles << " particles, DEM dt " << dem_dt_s
+     << " s (" << substeps << " per coupling step of " << coupling_step_s << " s)\n"
+     << "  depth over " << depth_samples << " samples: mean " << depth_mean_mm << " mm, qualified "
+     << qualified_rate_pct << " %, CV " << cv_pct << " % (min " << depth_min_mm << ", max "
+     << depth_max_mm << " mm)\n"
+     << "  draft " << draft_mean_N << " ± " << draft_std_N << " N, vertical " << vertical_mean_N
+     << " ± " << vertical_std_N << " N, spring " << spring_force_mean_N << " N\n"
+     << "  furrow width " << furrow_width_mm << " mm, depth " << furrow_depth_mm << " mm, ridges "
+     << ridge_left_mm << " / " << ridge_right_mm << " mm; bonds " << bonds_formed << " formed, "
+     << bonds_broken << " broken\n"
+     << "  interface work: soil " << interface_work_soil_J << " J, machine "
+     << interface_work_machine_J << " J\n"
+     << "  wall time " << format_duration(wall_s) << " (bed "
+     << (bed_from_cache ? "read" : "prepared") << " in " << format_duration(bed_wall_s) << ") on "
+     << threads << " thread(s)\n";
+  return os.str();
+}
+
+FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool quiet) {
+  FurrowSummary sum;
+  sum.slope_deg = cfg.slope / kDeg;
+  sum.speed_kmh = cfg.towing.speed * 3.6;
+  sum.spring_precompression_mm = cfg.model.spring.precompression * 1e3;
+  sum.coupling_step_s = cfg.coupling_step;
+  sum.threads = omp_get_max_threads();
+
+  PreparedBed bed = prepare_soil_bin(cfg, quiet);
+  sum.bed_wall_s = bed.wall_seconds;
+  sum.bed_from_cache = bed.from_cache;
+  sum.bed_file = bed.file.string();
+  const auto t0 = std::chrono::steady_clock::now();
+
+  // --- DEM side: the bin with the opener mesh, JKR and bonds as configured
+  dem::MaterialTable materials = make_material_table(cfg.material_set, cfg.epsd_viscous_damping);
+  std::vector<std::string> warnings;
+  std::vector<dem::MeshBodySettings> meshes =
+      build_mesh_bodies({cfg.opener}, materials, cfg.source_path, warnings);
+  dem::MeshBodySettings& opener = meshes.at(0);
+
+  // --- machine: the opener's mass properties from its mesh, the tip on the mesh origin
+  mbd::PlanterModel model = cfg.model;
+  {
+    const dem::MassProperties mp =
+        dem::mesh_mass_properties(*opener.mesh, materials.material(opener.material).density);
+    model.opener.mass = mp.mass;
+    model.opener.com = model.tip + mp.centre_of_mass;
+    model.opener.inertia = mp.inertia;
+  }
+  model.initial_angle = start_angle_for_clearance(model, cfg.start_clearance, cfg.source_path);
+  mbd::PlanterSimSettings ms;
+  ms.time_step = cfg.coupling_step;
+  ms.gravity = mbd::bin_gravity(cfg.slope, cfg.gravity);
+  ms.towing = cfg.towing;
+  const double tip_x_in_frame = model.lower_frame_pin.x() -
+                                model.lower_link.length * std::cos(model.initial_angle) +
+                                model.tip.x();
+  ms.start_x = cfg.start_x - tip_x_in_frame;
+  mbd::PlanterRowUnit machine(model, ms);
+
+  dem::Pose mount;  // mesh frame in the opener (shank) frame: same axes, origin on the tip
+  mount.position = model.tip;
+  opener.reference_point_body = -model.tip;  // torque about pin D, the opener frame origin
+  {
+    const mbd::Pose p = machine.opener_pose();
+    opener.pose.position = p.position + p.orientation * mount.position;
+    opener.pose.orientation = p.orientation;
+  }
+
+  dem::SolverSettings st;
+  st.domain.lo = {0.0, -0.5 * cfg.bin.width, -cfg.bin.depth};
+  st.domain.hi = {cfg.bin.length, 0.5 * cfg.bin.width, 0.15};
+  st.domain.periodic = {false, cfg.bin.periodic_y, false};
+  std::vector<std::string> wall_names;
+  st.walls =
+      dem::box_walls(st.domain, materials.index_of(cfg.bin.walls_material), true, &wall_names);
+  st.gravity = ms.gravity;
+  st.meshes = meshes;
+  st.rolling = cfg.rolling_model;
+  st.normal = cfg.normal_model;
+  const double rayleigh = dem::rayleigh_time_step(bed.state, materials);
+  double bond_step = std::numeric_limits<double>::infinity();
+  if (cfg.bonds) {
+    st.bonds = make_bond_settings(cfg.material_set, cfg.bonds->disk_radius_ratio,
+                                  cfg.bonds->contact_radius_ratio);
+    st.bond_formation_time = 0.0;
+    st.base_contact_while_bonded = cfg.bonds->base_contact_while_bonded;
+    bond_step = dem::bond_time_step(bed.state, *st.bonds);
+  }
+  const double dt_stable =
+      dem::choose_time_step(0.0, cfg.bin.rayleigh_fraction, rayleigh, bond_step);
+  sum.substeps = static_cast<int>(std::ceil(cfg.coupling_step / dt_stable - 1e-9));
+  st.dt = cfg.coupling_step / sum.substeps;
+  sum.dem_dt_s = st.dt;
+  const double rmin = *std::min_element(bed.state.radius.begin(), bed.state.radius.end());
+  st.skin = cfg.skin_fraction * rmin;
+  sum.particles = bed.state.size();
+
+  // The undisturbed bed's cross-section: the reference count of a filled cell.
+  coupling::FurrowProfileSettings ps = profile_settings(cfg);
+  {
+    coupling::FurrowProfileSettings p0 = ps;
+    p0.reference_offset = 0.0;  // no furrow yet: every deep cell is a reference
+    p0.reference_depth = std::min(p0.reference_depth, 0.5 * cfg.bin.depth);
+    ps.reference_count = coupling::furrow_profile(bed.state.position, p0).reference_count;
+  }
+
+  dem::Solver solver(std::move(st), std::move(materials), std::move(bed.state));
+  coupling::DemSoil soil(solver, 0, mount);
+  coupling::CoSimulator cosim(machine, soil);
+
+  // --- outputs
+  RecorderSettings rs;
+  rs.directory = out_dir;
+  rs.resolved_yaml = cfg.resolved_yaml;
+  rs.seed = cfg.bin.seed;
+  rs.snapshot_interval = cfg.output.snapshot_interval;
+  rs.series_interval = cfg.output.series_interval;
+  rs.hdf5 = cfg.output.hdf5;
+  rs.vtk = cfg.output.vtk;
+  rs.csv = cfg.output.csv;
+  rs.wall_names = wall_names;
+  rs.meshes.push_back({"opener", cfg.opener.triangle_forces});
+  rs.bonds = solver.bonds() != nullptr;
+  rs.extra_columns = {{"tip_x", "m"},
+                      {"tip_z", "m"},
+                      {"depth", "m"},
+                      {"opener_x", "m"},
+                      {"opener_y", "m"},
+                      {"opener_z", "m"},
+                      {"opener_qw", "1"},
+                      {"opener_qx", "1"},
+                      {"opener_qy", "1"},
+                      {"opener_qz", "1"},
+                      {"opener_vx", "m/s"},
+                      {"opener_vy", "m/s"},
+                      {"opener_vz", "m/s"},
+                      {"opener_wx", "rad/s"},
+                      {"opener_wy", "rad/s"},
+                      {"opener_wz", "rad/s"},
+                      {"soil_fx", "N"},
+                      {"soil_fy", "N"},
+                      {"soil_fz", "N"},
+                      {"soil_tx", "N*m"},
+                      {"soil_ty", "N*m"},
+                      {"soil_tz", "N*m"},
+                      {"draft", "N"},
+                      {"vertical", "N"},
+                      {"spring_force", "N"},
+                      {"spring_compression", "m"},
+                      {"towing_force", "N"},
+                      {"linkage_angle", "rad"},
+                      {"interface_work_soil", "J"},
+                      {"interface_work_machine", "J"}};
+  RunRecorder recorder(rs);
+
+  Track track;
+  std::vector<double> extra(rs.extra_columns.size());
+  auto fill_extra = [&] {
+    const mbd::Pose p = machine.opener_pose();
+    const mbd::Twist v = machine.opener_twist();
+    const Eigen::Vector3d tip = machine.tip_position();
+    const mbd::Wrench& w = cosim.last_interval().mean;
+    extra = {tip.x(),
+             tip.z(),
+             machine.tip_depth(),
+             p.position.x(),
+             p.position.y(),
+             p.position.z(),
+             p.orientation.w(),
+             p.orientation.x(),
+             p.orientation.y(),
+             p.orientation.z(),
+             v.linear.x(),
+             v.linear.y(),
+             v.linear.z(),
+             v.angular.x(),
+             v.angular.y(),
+             v.angular.z(),
+             w.force.x(),
+             w.force.y(),
+             w.force.z(),
+             w.torque.x(),
+             w.torque.y(),
+             w.torque.z(),
+             -w.force.x(),
+             w.force.z(),
+             machine.spring_force(),
+             machine.spring_compression(),
+             machine.towing_force(),
+             machine.linkage_angle(),
+             cosim.energy().soil_side,
+             cosim.energy().machine_side};
+  };
+  double next_row = 0.0;
+  const double travel = cfg.steady_end - cfg.start_x;
+  const double t_max = 1.5 * travel / cfg.towing.speed + cfg.towing.ramp_time + 0.2;
+  Progress progress(travel / cfg.towing.speed + 0.5 * cfg.towing.ramp_time, quiet);
+  fill_extra();
+  recorder.record(solver, extra);
+  while (machine.tip_position().x() < cfg.steady_end) {
+    if (cosim.time() > t_max) {
+      std::ostringstream os;
+      os << cfg.source_path << ": the opener tip reached x = " << machine.tip_position().x() * 1e3
+         << " mm by t = " << cosim.time() << " s, short of the steady region's end "
+         << cfg.steady_end * 1e3 << " mm (stuck in the soil, or a towing speed too low)";
+      throw std::runtime_error(os.str());
+    }
+    cosim.step();
+    const Eigen::Vector3d tip = machine.tip_position();
+    if (!tip.allFinite() || machine.loop_closure_error() > 1e-3) {
+      std::ostringstream os;
+      os << "the planter model went unstable at t = " << cosim.time() << " s (tip "
+         << tip.transpose() << " m, loop closure error " << machine.loop_closure_error()
+         << " m); soil wrench " << cosim.last_interval().mean.force.transpose() << " N";
+      throw std::runtime_error(os.str());
+    }
+    fill_extra();
+    recorder.record(solver, extra);
+    if (cosim.time() + 1e-12 >= next_row) {
+      next_row += cfg.output.series_interval;
+      track.time.push_back(cosim.time());
+      track.travel.push_back(tip.x());
+      track.depth.push_back(machine.tip_depth());
+      track.draft.push_back(-cosim.last_interval().mean.force.x());
+      track.vertical.push_back(cosim.last_interval().mean.force.z());
+      track.spring.push_back(machine.spring_force());
+    }
+    if (cosim.steps() % 50 == 0) progress.update(cosim.time(), cosim.steps());
+  }
+  progress.finish();
+  sum.simulated_s = cosim.time();
+
+  // --- statistics over the steady region
+  const coupling::DepthStatsSettings ds{cfg.target_depth, cfg.depth_tolerance};
+  std::vector<double> sample_x;
+  for (double x = cfg.steady_start; x <= cfg.steady_end + 1e-12; x += cfg.sample_spacing)
+    sample_x.push_back(x);
+  const std::vector<double> samples = coupling::sample_at_travel(
+      track.travel, track.depth, cfg.steady_start, cfg.steady_end, cfg.sample_spacing);
+  sample_x.resize(samples.size());
+  const coupling::DepthStats d = coupling::depth_statistics(samples, ds);
+  sum.depth_samples = d.samples;
+  sum.depth_mean_mm = d.mean * 1e3;
+  sum.qualified_rate_pct = d.qualified_rate * 100;
+  sum.cv_pct = d.cv * 100;
+  sum.depth_min_mm = d.min * 1e3;
+  sum.depth_max_mm = d.max * 1e3;
+  const auto draft =
+      coupling::series_statistics(track.travel, track.draft, cfg.steady_start, cfg.steady_end);
+  const auto vertical =
+      coupling::series_statistics(track.travel, track.vertical, cfg.steady_start, cfg.steady_end);
+  const auto spring =
+      coupling::series_statistics(track.travel, track.spring, cfg.steady_start, cfg.steady_end);
+  sum.draft_mean_N = draft.mean;
+  sum.draft_std_N = draft.std;
+  sum.vertical_mean_N = vertical.mean;
+  sum.vertical_std_N = vertical.std;
+  sum.spring_force_mean_N = spring.mean;
+  sum.interface_work_soil_J = cosim.energy().soil_side;
+  sum.interface_work_machine_J = cosim.energy().machine_side;
+  if (const dem::BondSet* b = solver.bonds()) {
+    sum.bonds_formed = b->intact_count() + b->broken_count();
+    sum.bonds_broken = b->broken_count();
+  }
+
+  // The cross-section once the opener has passed the whole steady region.
+  const coupling::FurrowProfile profile = coupling::furrow_profile(solver.state().position, ps);
+  sum.furrow_width_mm = profile.width * 1e3;
+  sum.furrow_depth_mm = profile.depth * 1e3;
+  sum.ridge_left_mm = profile.left_ridge * 1e3;
+  sum.ridge_right_mm = profile.right_ridge * 1e3;
+  sum.ridge_height_mm = profile.mean_ridge * 1e3;
+  sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  {
+    std::ofstream f(out_dir / "profile.csv");
+    f << "# furrow cross-section over x in [" << ps.x_min << ", " << ps.x_max
+      << "] m; surface height of the loose-particle boundary per column\ny_mm,surface_mm\n";
+    for (std::size_t k = 0; k < profile.y.size(); ++k)
+      f << profile.y[k] * 1e3 << ',' << profile.surface[k] * 1e3 << '\n';
+    std::ofstream g(out_dir / "depth_samples.csv");
+    g << "travel_mm,depth_mm\n";
+    for (std::size_t k = 0; k < samples.size(); ++k)
+      g << sample_x[k] * 1e3 << ',' << samples[k] * 1e3 << '\n';
+  }
+  if (cfg.output.plots) {
+    write_depth_plot(
+        track.travel, track.depth, ds, out_dir / "depth.svg", sample_x, samples,
+        "Opener tip depth along travel, slope " + format_number(sum.slope_deg) + " deg");
+    write_force_plot(track.time, track.draft, track.vertical, track.spring, out_dir / "forces.svg");
+    const ProfileCurve curve{"slope " + format_number(sum.slope_deg) + " deg", &profile, ""};
+    write_profile_plot(std::span<const ProfileCurve>(&curve, 1), out_dir / "profile.svg");
+  }
+  recorder.finish(solver, sum.to_json());
+  return sum;
+}
+
+}  // namespace furrow::scenarios
