@@ -1,6 +1,7 @@
 // furrowsim command line: `furrowsim run SCENARIO.yaml [--out DIR] [--set key=value]...
 // [--threads N] [--quiet]`. The scenario's `kind` selects the runner: settle (DEM),
 // planter (the row unit alone against a prescribed soil force).
+#include "app/sweep_command.h"
 #include "dem/solver.h"
 #include "furrow_version.h"
 #include "scenarios/config_reader.h"
@@ -48,7 +49,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "No progress line");
 
+  const auto sweep = furrow::app::add_sweep_command(app);  // furrowsim sweep: docs/sweeps.md
   CLI11_PARSE(app, argc, argv);
+  if (sweep.parsed()) return sweep.run();
 
   try {
     if (threads > 0) omp_set_num_threads(threads);

@@ -12,6 +12,7 @@ PACKAGES=(
   nlohmann-json3-dev       # nlohmann/json: JSON summaries
   catch2                   # Catch2 2.13: the test suite
   libdart-dev libdart-utils-urdf-dev libdart-external-ikfast-dev  # DART 6.12 (mbd/)
+  libopenmpi-dev openmpi-bin  # OpenMPI: `furrowsim sweep` under mpirun (app/ only) and its test
   python3                  # bench/ scripts
 )
 
