@@ -5,6 +5,9 @@ add_executable(furrowsim_tests ${FURROW_TEST_SOURCES})
 target_link_libraries(furrowsim_tests PRIVATE furrow_scenarios Catch2::Catch2 furrow_warnings)
 target_include_directories(furrowsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(furrowsim_tests PRIVATE FURROW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The sweep tests run the command line itself (children, --case/--merge, mpirun).
+target_compile_definitions(furrowsim_tests PRIVATE FURROW_CLI_PATH="$<TARGET_FILE:furrowsim>")
+add_dependencies(furrowsim_tests furrowsim)
 # Default suite: everything not tagged [validation]. Slow validation runs: ctest -L validation.
 catch_discover_tests(furrowsim_tests TEST_SPEC "~[validation]" PROPERTIES LABELS unit)
 catch_discover_tests(furrowsim_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
