@@ -1,0 +1,13 @@
+# Issue 7's sweep: the furrow co-simulation over travel speed × spring pre-compression,
+# uphill and downhill (3 × 3 × 2 = 18 cases). NOT RUNNABLE YET: it needs the `furrow`
+# scenario kind and its scenarios/furrow_uphill.yaml and scenarios/furrow_downhill.yaml,
+# which are being written; until they land, loading this file stops with "scenario file not
+# found". Slurm: docs/sweeps.md (`#SBATCH --array=0-17`, then `--merge`).
+kind: sweep
+scenarios: [furrow_uphill.yaml, furrow_downhill.yaml]   # a factor of its own ("scenario")
+variables:
+  - {key: towing.speed_kmh, values: [3, 5, 7]}
+  - {key: planter.spring_precompression_mm, values: [20, 30, 40]}
+metrics: [depth_mean_mm, qualified_rate_pct, cv_pct, draft_mean_N, vertical_mean_N,
+          furrow_width_mm, ridge_height_mm]
+parallel: {threads_per_job: 1}      # jobs: the core count
