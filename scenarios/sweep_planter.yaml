@@ -1,6 +1,6 @@
 # The row unit alone (scenarios/planter.yaml, prescribed soil force) over travel speed and
-# spring pre-compression, uphill and downhill: 3 × 3 × 2 = 18 cases of 6 s each, about a
-# minute on 2 cores. `furrowsim sweep scenarios/sweep_planter.yaml` (docs/sweeps.md);
+# spring pre-compression, uphill and downhill: 3 × 3 × 2 = 18 cases of 6 s each, about 13 s
+# wall time on 2 cores. `furrowsim sweep scenarios/sweep_planter.yaml` (docs/sweeps.md);
 # results in out/sweep_planter/ (sweep.csv, sweep.json, plots/).
 kind: sweep
 scenarios: [planter.yaml]            # relative to this file

@@ -276,11 +276,16 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
         argv.push_back(s);
       }
       // The child is a plain run: it must not think it is an MPI rank.
-      running.push_back({c.index,
-                         ChildProcess::spawn(argv, dir / kLogFile,
-                                             {"OMP_NUM_THREADS=" + std::to_string(opts.threads)},
-                                             {"OMPI_", "PMIX_"}),
-                         std::chrono::steady_clock::now()});
+      try {
+        running.push_back({c.index,
+                           ChildProcess::spawn(argv, dir / kLogFile,
+                                               {"OMP_NUM_THREADS=" + std::to_string(opts.threads)},
+                                               {"OMPI_", "PMIX_"}),
+                           std::chrono::steady_clock::now()});
+      } catch (...) {  // cannot start a child (the binary is gone?): no orphans, then report
+        for (Running& r : running) (void)r.child.wait();
+        throw;
+      }
     }
     bool reaped = false;
     for (auto it = running.begin(); it != running.end();) {
@@ -497,6 +502,12 @@ SweepMergeResult merge_sweep(const SweepConfig& cfg, const fs::path& out_dir) {
         }
         panel.series.push_back(std::move(s));
       }
+      // write_svg_plot lays the legend out in one row, ~7 px a character: widen the plot
+      // so that every series' label stays on the canvas.
+      double legend = 120;
+      for (const io::SvgSeries& s : panel.series)
+        legend += 12 + 7.0 * static_cast<double>(s.label.size());
+      plot.width = std::max(plot.width, static_cast<int>(std::ceil(legend)));
       plot.panels.push_back(std::move(panel));
       const fs::path p =
           out_dir / "plots" / (file_safe(m) + "__vs__" + file_safe(var.name) + ".svg");

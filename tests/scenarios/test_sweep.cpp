@@ -141,7 +141,7 @@ TEST_CASE("sweep without variables: one case per scenario", "[sweep]") {
   CHECK(cases[0].sets.empty());
 }
 
-TEST_CASE("sweep file errors name the file, key, value and what is allowed", "[sweep]") {
+TEST_CASE("sweep file errors name the file and key and value and what is allowed", "[sweep]") {
   TempDir dir;
   dir.write("a.yaml", "kind: planter\n");
   auto error_for = [&](const std::string& body) {
@@ -190,7 +190,7 @@ TEST_CASE("sweep file errors name the file, key, value and what is allowed", "[s
   CHECK(msg.find("sweep") != std::string::npos);
 }
 
-TEST_CASE("local sweep: table matches each case's summary.json; a rerun reruns nothing",
+TEST_CASE("local sweep: the table matches each case's summary.json and a rerun reruns nothing",
           "[sweep]") {
   TempDir dir;
   const auto path = dir.write("s.yaml", planter_sweep());
@@ -319,7 +319,7 @@ TEST_CASE("local sweep: a failing case is reported, the others finish", "[sweep]
   CHECK(table["counts"]["failed"] == 1);
 }
 
-TEST_CASE("sweep metrics: listed ones only; one in no summary is an error", "[sweep]") {
+TEST_CASE("sweep metrics: listed ones only and one in no summary is an error", "[sweep]") {
   TempDir dir;
   const auto path =
       dir.write("s.yaml", planter_sweep("[5]", "[0]") + "metrics: [mean_depth_m, depth_cv]\n");
@@ -344,7 +344,7 @@ TEST_CASE("sweep metrics: listed ones only; one in no summary is an error", "[sw
   CHECK(msg.find("mean_depth_m") != std::string::npos);  // among the keys present
 }
 
-TEST_CASE("furrowsim sweep --list, --case N (Slurm array task) and --merge", "[sweep]") {
+TEST_CASE("furrowsim sweep --list and --case N (Slurm array task) and --merge", "[sweep]") {
   TempDir dir;
   const auto path = dir.write("s.yaml", planter_sweep());
   const std::string out = dir.file("out");
@@ -382,7 +382,7 @@ TEST_CASE("furrowsim sweep --list, --case N (Slurm array task) and --merge", "[s
   CHECK(table["counts"]["missing"] == 0);
 }
 
-TEST_CASE("furrowsim sweep under mpirun -n 2: each rank runs its share, rank 0 the table",
+TEST_CASE("furrowsim sweep under mpirun -n 2: each rank runs its share and rank 0 the table",
           "[sweep][mpi]") {
   const std::string mpirun = find_in_path("mpirun");
   if (mpirun.empty()) {
