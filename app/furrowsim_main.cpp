@@ -6,6 +6,8 @@
 #include "dem/solver.h"
 #include "furrow_version.h"
 #include "scenarios/config_reader.h"
+#include "scenarios/field_comparison.h"
+#include "scenarios/furrow_compare.h"
 #include "scenarios/furrow_config.h"
 #include "scenarios/furrow_run.h"
 #include "scenarios/planter_config.h"
@@ -54,8 +56,33 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "No progress line");
 
   const auto sweep = furrow::app::add_sweep_command(app);  // furrowsim sweep: docs/sweeps.md
+  auto* compare = app.add_subcommand(
+      "compare", "Compare furrow runs with field measurements (the study's table, profiles)");
+  std::vector<std::string> run_dirs;
+  std::string field_file = furrow::scenarios::default_field_file().string();
+  std::string compare_out = "out/comparison";
+  compare->add_option("runs", run_dirs, "Output directories of furrow runs")->required();
+  compare->add_option("--field", field_file, "Field measurement file (default: the study's)");
+  compare->add_option("--out", compare_out, "Where comparison.json and profiles.svg go");
+
   CLI11_PARSE(app, argc, argv);
   if (sweep.parsed()) return sweep.run();
+
+  if (compare->parsed()) {
+    try {
+      std::string table;
+      furrow::scenarios::compare_furrow_runs({run_dirs.begin(), run_dirs.end()}, field_file,
+                                             compare_out, table);
+      std::cout << table << "  (comparison.json and profiles.svg in " << compare_out << ")\n";
+      return 0;
+    } catch (const furrow::scenarios::ConfigError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return 1;
+    }
+  }
 
   try {
     if (threads > 0) omp_set_num_threads(threads);

@@ -305,20 +305,30 @@ Solver::ContactStats Solver::contact_stats() const {
             const double dist2 = d.minimum_image(s.position[i] - s.position[j]).squaredNorm();
             if (dist2 >= rs * rs) continue;
             ++st.contacts;
-            st.max_relative_overlap =
-                std::max(st.max_relative_overlap,
-                         (rs - std::sqrt(dist2)) / std::min(s.radius[i], s.radius[j]));
+            const double rel = (rs - std::sqrt(dist2)) / std::min(s.radius[i], s.radius[j]);
+            if (rel > st.max_relative_overlap) {
+              st.max_relative_overlap = rel;
+              st.worst_id = s.id[i];
+              st.worst_partner = "particle " + std::to_string(s.id[j]);
+            }
           }
           for (std::uint32_t k = e.reg.wall_start[i]; k < e.reg.wall_start[i + 1]; ++k) {
             const double ov =
                 s.radius[i] - settings_.walls[e.reg.wall_index[k]].distance(s.position[i]);
-            st.max_relative_overlap = std::max(st.max_relative_overlap, ov / s.radius[i]);
+            if (ov / s.radius[i] > st.max_relative_overlap) {
+              st.max_relative_overlap = ov / s.radius[i];
+              st.worst_id = s.id[i];
+              st.worst_partner = "wall " + std::to_string(e.reg.wall_index[k]);
+            }
           }
           if (i < e.mesh_reg.block_of.size() && e.mesh_reg.block_of[i] != e.mesh_reg.kNoBlock) {
             const auto& block = e.mesh_reg.blocks[e.mesh_reg.block_of[i]];
             for (int q = 0; q < block.count; ++q)
-              st.max_relative_overlap =
-                  std::max(st.max_relative_overlap, block.contact[q].overlap / s.radius[i]);
+              if (block.contact[q].overlap / s.radius[i] > st.max_relative_overlap) {
+                st.max_relative_overlap = block.contact[q].overlap / s.radius[i];
+                st.worst_id = s.id[i];
+                st.worst_partner = "mesh " + meshes_.body(block.contact[q].body).name;
+              }
           }
         }
         return st;
@@ -351,7 +361,8 @@ Solver::Health Solver::check_health() const {
   if (ov > 0.5) {
     std::ostringstream os;
     os << "an overlap of " << ov * 100 << " % of the smaller radius at t = " << time_ << " s (step "
-       << steps_ << "): contacts are far too soft for the impact speeds, or the "
+       << steps_ << ") between particle id " << cs.worst_id << " and " << cs.worst_partner
+       << ": contacts are far too soft for the impact speeds, or the "
        << "time step is too large; remedy: raise the modulus, lower impact speeds or dt_s";
     throw InstabilityError(os.str());
   }

@@ -121,6 +121,9 @@ class Solver {
   struct ContactStats {
     std::size_t contacts = 0;           ///< particle–particle pairs with overlap > 0
     double max_relative_overlap = 0.0;  ///< largest overlap / smaller radius, walls included, 1
+    std::uint32_t worst_id = 0;         ///< stable id of the particle with that overlap
+    /// Its partner: "particle <id>", "wall <index>" or "mesh <name>" ("" if no contact).
+    std::string worst_partner;
   };
   [[nodiscard]] ContactStats contact_stats() const;
   [[nodiscard]] std::size_t contact_count() const { return contact_stats().contacts; }

@@ -10,6 +10,7 @@
 #include <dart/dynamics/Skeleton.hpp>
 #include <dart/simulation/World.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -236,6 +237,12 @@ void PlanterRowUnit::clear_opener_wrench() {
   impl_->has_wrench = false;
 }
 const Wrench& PlanterRowUnit::opener_wrench() const { return impl_->wrench; }
+
+void PlanterRowUnit::set_lower_stop(double phi) {
+  const PlanterModel& m = impl_->model;
+  impl_->lower_joint->setPositionUpperLimit(0, std::clamp(phi, m.min_angle, m.max_angle));
+}
+double PlanterRowUnit::lower_stop() const { return impl_->lower_joint->getPositionUpperLimit(0); }
 
 double PlanterRowUnit::time() const { return impl_->world->getTime(); }
 double PlanterRowUnit::time_step() const { return impl_->settings.time_step; }

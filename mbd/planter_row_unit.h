@@ -55,6 +55,13 @@ class PlanterRowUnit {
   void clear_opener_wrench();
   [[nodiscard]] const Wrench& opener_wrench() const;
 
+  /// Moves the lower travel stop (the largest linkage angle, the opener's lowest position)
+  /// to `phi` rad, clamped to [model.min_angle, model.max_angle]: a hitch being lowered
+  /// lowers this stop over time, so the opener enters the soil at the hitch's rate instead
+  /// of being thrown in by the spring.
+  void set_lower_stop(double phi);
+  [[nodiscard]] double lower_stop() const;  ///< rad
+
   [[nodiscard]] double time() const;       ///< s, simulated
   [[nodiscard]] double time_step() const;  ///< s
   [[nodiscard]] std::uint64_t steps() const;

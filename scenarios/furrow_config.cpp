@@ -43,12 +43,20 @@ FurrowConfig load_furrow_config(const std::string& path,
   const ConfigReader reader(std::move(src));
   FurrowConfig cfg;
   cfg.source_path = path;
-  const ConfigMap root = reader.root(
-      {"kind", "seed", "materials", "slope_deg", "gravity_mps2", "planter", "towing", "opener",
-       "bin", "travel", "depth", "profile", "coupling", "contact", "bonds", "neighbor", "output"});
+  const ConfigMap root =
+      reader.root({"kind", "seed", "materials", "materials_set", "slope_deg", "gravity_mps2",
+                   "planter", "towing", "opener", "bin", "travel", "depth", "profile", "coupling",
+                   "contact", "bonds", "neighbor", "output"});
   root.choice("kind", {"furrow"});
   cfg.bin.seed = root.uint64("seed", 1);
-  cfg.material_set = resolve_material_set(root, path, cfg.materials_path);
+  // materials_set: overrides of the material-set file (e.g. a stiffer clay for coarse
+  // particles), recorded empty since the embedded set has them applied.
+  std::vector<std::string> materials_set;
+  if (const auto ms = root.find("materials_set")) {
+    for (const ConfigValue& v : ms->list(0)) materials_set.push_back(v.string());
+    ms->record(YAML::Node(YAML::NodeType::Sequence));
+  }
+  cfg.material_set = resolve_material_set(root, path, cfg.materials_path, materials_set);
   std::vector<std::string> names;
   for (const auto& m : cfg.material_set.materials) names.push_back(m.name);
 
@@ -56,8 +64,8 @@ FurrowConfig load_furrow_config(const std::string& path,
   cfg.gravity = root.number("gravity_mps2", Range::above(0.0), 9.80665);
 
   // --- the machine
-  const ConfigMap planter =
-      root.map("planter", {"model", "model_set", "spring_precompression_mm", "start_clearance_mm"});
+  const ConfigMap planter = root.map("planter", {"model", "model_set", "spring_precompression_mm",
+                                                 "start_clearance_mm", "lowering_mps"});
   std::vector<std::string> model_set;
   cfg.model = resolve_planter_model(planter, path, cfg.model_path, model_set);
   if (planter.has("spring_precompression_mm"))
@@ -65,6 +73,7 @@ FurrowConfig load_furrow_config(const std::string& path,
         planter.number("spring_precompression_mm", Range::closed(0.0, 500.0)) * kMm;
   cfg.start_clearance =
       planter.number("start_clearance_mm", Range::closed(-50.0, 200.0), 5.0) * kMm;
+  cfg.lowering_speed = planter.number("lowering_mps", Range::open_closed(0.0, 10.0), 0.3);
   cfg.towing = read_towing_profile(root.map("towing", kTowingKeys), Range::open_closed(0.0, 50.0));
 
   // --- the opener mesh: its body frame origin goes on the model's tip
@@ -213,6 +222,8 @@ FurrowConfig load_furrow_config(const std::string& path,
       "materials embedded",
       "source: " + path};
   if (!cfg.materials_path.empty()) header.push_back("materials from: " + cfg.materials_path);
+  for (const auto& set : materials_set)
+    header.push_back("materials_set " + set + " (applied above)");
   if (!cfg.model_path.empty()) header.push_back("model from: " + cfg.model_path);
   for (const auto& set : model_set) header.push_back("model_set " + set + " (applied above)");
   for (const auto& arg : reader.source().overrides.arguments()) header.push_back("--set " + arg);

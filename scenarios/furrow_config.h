@@ -57,7 +57,10 @@ struct FurrowConfig {
   mbd::PlanterModel model;  ///< opener mass properties replaced by the mesh's (65Mn density)
   std::string model_path;
   double start_clearance = 0.0;  ///< m, the tip's height above the surface at t = 0
-  mbd::TowingProfile towing;     ///< speed > 0
+  /// m/s, how fast the hitch lowers the opener's lower travel stop from the start (the tip
+  /// may descend no faster than this until the stop reaches the model's own), > 0.
+  double lowering_speed = 0.3;
+  mbd::TowingProfile towing;  ///< speed > 0
 
   MeshSpec opener;  ///< the opener mesh; its body frame origin is mounted at model.tip
   SoilBinSpec bin;

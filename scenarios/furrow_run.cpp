@@ -22,8 +22,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -82,6 +85,7 @@ std::string FurrowSummary::to_json() const {
   j["ridge_height_mm"] = ridge_height_mm;
   j["ridge_left_mm"] = ridge_left_mm;
   j["ridge_right_mm"] = ridge_right_mm;
+  j["profile_note"] = profile_note;  // why there is no profile (NaN above), else ""
   j["interface_work_soil_J"] = interface_work_soil_J;
   j["interface_work_machine_J"] = interface_work_machine_J;
   j["interface_energy_error_J"] = interface_work_machine_J - interface_work_soil_J;
@@ -142,6 +146,19 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
   std::vector<dem::MeshBodySettings> meshes =
       build_mesh_bodies({cfg.opener}, materials, cfg.source_path, warnings);
   dem::MeshBodySettings& opener = meshes.at(0);
+  {
+    // The whole opener must start inside the bin: behind its tip it reaches back to min x.
+    double rear = 0.0;
+    for (const dem::Vec3& v : opener.mesh->vertices) rear = std::min(rear, v.x());
+    if (cfg.start_x + rear < 0.0)
+      throw ConfigError(cfg.source_path +
+                            ": travel.start_mm = " + format_number(cfg.start_x * 1e3) +
+                            ": the opener reaches " + format_number(-rear * 1e3) +
+                            " mm behind its tip, so it would start through the bin's end wall; "
+                            "allowed: start_mm >= " +
+                            format_number(-rear * 1e3),
+                        cfg.source_path, 0, 0, "travel.start_mm");
+  }
 
   // --- machine: the opener's mass properties from its mesh, the tip on the mesh origin
   mbd::PlanterModel model = cfg.model;
@@ -303,7 +320,19 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
   Progress progress(travel / cfg.towing.speed + 0.5 * cfg.towing.ramp_time, quiet);
   fill_extra();
   recorder.record(solver, extra);
-  while (machine.tip_position().x() < cfg.steady_end) {
+  // The hitch lowers the opener: the lower stop follows a tip height falling at
+  // lowering_speed from the start clearance, until it reaches the model's own stop.
+  const double phi_start = model.initial_angle;
+  auto lower_stop_at = [&](double t) {
+    const double clearance = cfg.start_clearance - cfg.lowering_speed * t;
+    const double sn =
+        (model.lower_frame_pin.z() + model.tip.z() - clearance) / model.lower_link.length;
+    return sn >= 1.0 ? model.max_angle : std::max(phi_start, std::asin(std::max(-1.0, sn)));
+  };
+  machine.set_lower_stop(phi_start);
+  // Until a recorded row lies past the steady region's end (rows are series_interval apart).
+  while (track.travel.empty() || track.travel.back() < cfg.steady_end) {
+    machine.set_lower_stop(lower_stop_at(cosim.time() + cosim.time_step()));
     if (cosim.time() > t_max) {
       std::ostringstream os;
       os << cfg.source_path << ": the opener tip reached x = " << machine.tip_position().x() * 1e3
@@ -369,21 +398,32 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
     sum.bonds_broken = b->broken_count();
   }
 
-  // The cross-section once the opener has passed the whole steady region.
-  const coupling::FurrowProfile profile = coupling::furrow_profile(solver.state().position, ps);
-  sum.furrow_width_mm = profile.width * 1e3;
-  sum.furrow_depth_mm = profile.depth * 1e3;
-  sum.ridge_left_mm = profile.left_ridge * 1e3;
-  sum.ridge_right_mm = profile.right_ridge * 1e3;
-  sum.ridge_height_mm = profile.mean_ridge * 1e3;
+  // The cross-section once the opener has passed the whole steady region. A bed too coarse
+  // for the grid (no undisturbed columns beside the furrow) gives no profile, not a failure.
+  std::optional<coupling::FurrowProfile> profile;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  sum.furrow_width_mm = sum.furrow_depth_mm = sum.ridge_left_mm = sum.ridge_right_mm =
+      sum.ridge_height_mm = nan;
+  try {
+    profile = coupling::furrow_profile(solver.state().position, ps);
+    sum.furrow_width_mm = profile->width * 1e3;
+    sum.furrow_depth_mm = profile->depth * 1e3;
+    sum.ridge_left_mm = profile->left_ridge * 1e3;
+    sum.ridge_right_mm = profile->right_ridge * 1e3;
+    sum.ridge_height_mm = profile->mean_ridge * 1e3;
+  } catch (const std::invalid_argument& e) {
+    sum.profile_note = e.what();
+    if (!quiet) std::fprintf(stderr, "furrow: no cross-section profile: %s\n", e.what());
+  }
   sum.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   {
     std::ofstream f(out_dir / "profile.csv");
     f << "# furrow cross-section over x in [" << ps.x_min << ", " << ps.x_max
       << "] m; surface height of the loose-particle boundary per column\ny_mm,surface_mm\n";
-    for (std::size_t k = 0; k < profile.y.size(); ++k)
-      f << profile.y[k] * 1e3 << ',' << profile.surface[k] * 1e3 << '\n';
+    if (profile)
+      for (std::size_t k = 0; k < profile->y.size(); ++k)
+        f << profile->y[k] * 1e3 << ',' << profile->surface[k] * 1e3 << '\n';
     std::ofstream g(out_dir / "depth_samples.csv");
     g << "travel_mm,depth_mm\n";
     for (std::size_t k = 0; k < samples.size(); ++k)
@@ -394,8 +434,10 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
         track.travel, track.depth, ds, out_dir / "depth.svg", sample_x, samples,
         "Opener tip depth along travel, slope " + format_number(sum.slope_deg) + " deg");
     write_force_plot(track.time, track.draft, track.vertical, track.spring, out_dir / "forces.svg");
-    const ProfileCurve curve{"slope " + format_number(sum.slope_deg) + " deg", &profile, ""};
-    write_profile_plot(std::span<const ProfileCurve>(&curve, 1), out_dir / "profile.svg");
+    if (profile) {
+      const ProfileCurve curve{"slope " + format_number(sum.slope_deg) + " deg", &*profile, ""};
+      write_profile_plot(std::span<const ProfileCurve>(&curve, 1), out_dir / "profile.svg");
+    }
   }
   recorder.finish(solver, sum.to_json());
   return sum;

@@ -28,6 +28,7 @@ struct FurrowSummary {
   double spring_force_mean_N = 0.0;
   double furrow_width_mm = 0.0, furrow_depth_mm = 0.0;  ///< from the cross-section profile
   double ridge_height_mm = 0.0, ridge_left_mm = 0.0, ridge_right_mm = 0.0;
+  std::string profile_note;  ///< why the profile could not be taken (its fields NaN), or ""
   double interface_work_soil_J = 0.0, interface_work_machine_J = 0.0;
   std::size_t particles = 0, bonds_formed = 0, bonds_broken = 0;
   double dem_dt_s = 0.0;

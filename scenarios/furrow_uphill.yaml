@@ -5,6 +5,9 @@
 kind: furrow
 seed: 11
 materials: clay_study
+materials_set:              # the study's clay modulus, E = 1e9 Pa (G = E / 2(1 + 0.4)): the
+  - materials.clay.shear_modulus_pa=3.571e8  # file's reduced G = 1e7 Pa lets coarse particles
+                                             # under the opener's ~1 kN overlap by > 50 %
 slope_deg: 15               # + uphill: the machine's weight pulls back against the tow
 
 planter:
@@ -31,9 +34,9 @@ bin:
   settle_s: 0.3
 
 travel:
-  start_mm: 40               # tip x at t = 0
-  steady_start_mm: 200       # statistics from here...
-  steady_end_mm: 440         # ...to here, where the run stops
+  start_mm: 150              # tip x at t = 0 (the opener reaches 136 mm behind its tip)
+  steady_start_mm: 280       # statistics from here...
+  steady_end_mm: 470         # ...to here, where the run stops
   sample_spacing_mm: 10      # a depth sample every 10 mm of travel
 
 depth:

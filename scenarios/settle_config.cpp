@@ -170,7 +170,8 @@ MaterialSetSpec load_material_set(const std::string& path,
 }
 
 MaterialSetSpec resolve_material_set(const ConfigMap& root, const std::string& path,
-                                     std::string& materials_path) {
+                                     std::string& materials_path,
+                                     const std::vector<std::string>& overrides) {
   MaterialSetSpec set;
   // materials: a file path (relative to this file) or the set itself, inline.
   const ConfigValue mv = root.at("materials", "a material-set file path or an inline material set");
@@ -205,7 +206,7 @@ MaterialSetSpec resolve_material_set(const ConfigMap& root, const std::string& p
       }
     }
     YAML::Node resolved;
-    set = load_material_set_impl(p.string(), {}, &resolved);
+    set = load_material_set_impl(p.string(), overrides, &resolved);
     // Embedded, not the path: the resolved config must reproduce the run by itself.
     mv.record(resolved);
     materials_path = p.string();

@@ -156,8 +156,10 @@ MaterialSetSpec load_material_set(const std::string& path,
 /// the scenario file `path`), a set's name in material_sets_dir(), or an inline set. The
 /// resolved set is recorded into the map's resolved YAML (embedded, so the run reproduces
 /// by itself); `materials_path` receives the file used ("" for an inline set).
+/// `overrides` (`key.path=value`) are applied to a material-set file before it is read.
 MaterialSetSpec resolve_material_set(const ConfigMap& root, const std::string& path,
-                                     std::string& materials_path);
+                                     std::string& materials_path,
+                                     const std::vector<std::string>& overrides = {});
 
 /// Reads a material set from an already-opened map: {materials: ..., interactions: ...}.
 MaterialSetSpec read_material_set(const ConfigValue& value);

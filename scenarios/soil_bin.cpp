@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kBedFormat = 2;  // 2: levelled by particle tops
+constexpr int kBedFormat = 3;  // 2: levelled by particle tops; 3: looser insertion
 
 std::uint64_t fnv1a(const std::string& s) {
   std::uint64_t h = 1469598103934665603ull;
@@ -196,7 +196,7 @@ PreparedBed prepare_soil_bin(const FurrowConfig& cfg, bool quiet) {
   const double v_mean = mean_particle_volume(b.size_classes, b.particle_scale);
   const double solid = b.length * b.width * b.depth * b.overfill * b.packing;
   const auto count = static_cast<std::int64_t>(std::ceil(solid / v_mean));
-  const double fill_height = b.depth * b.overfill * b.packing / 0.30;
+  const double fill_height = b.depth * b.overfill * b.packing / 0.25;
   SettleConfig pc = preparation_config(cfg, count, -b.depth + fill_height);
   if (!quiet)
     std::fprintf(stderr,
