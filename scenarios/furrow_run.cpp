@@ -224,7 +224,11 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
     coupling::FurrowProfileSettings p0 = ps;
     p0.reference_offset = 0.0;  // no furrow yet: every deep cell is a reference
     p0.reference_depth = std::min(p0.reference_depth, 0.5 * cfg.bin.depth);
-    ps.reference_count = coupling::furrow_profile(bed.state.position, p0).reference_count;
+    try {
+      ps.reference_count = coupling::furrow_profile(bed.state.position, p0).reference_count;
+    } catch (const std::exception&) {
+      // A bed too coarse for the grid: the final profile reports why (profile_note).
+    }
   }
 
   dem::Solver solver(std::move(st), std::move(materials), std::move(bed.state));
@@ -411,7 +415,7 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
     sum.ridge_left_mm = profile->left_ridge * 1e3;
     sum.ridge_right_mm = profile->right_ridge * 1e3;
     sum.ridge_height_mm = profile->mean_ridge * 1e3;
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {  // furrow_profile's invalid_argument / runtime_error
     sum.profile_note = e.what();
     if (!quiet) std::fprintf(stderr, "furrow: no cross-section profile: %s\n", e.what());
   }
