@@ -30,7 +30,7 @@ bin:
   periodic_y: true           # no side walls: the furrow sees an endless field across
   particle_material: clay
   walls_material: steel_65Mn
-  particle_scale: 3          # radii 15, 9, 3 mm (the study's 5/3/1 mm x 3); --set bin.particle_scale=1 for the real sizes
+  particle_scale: 4          # radii 20, 12, 4 mm (the study's 5/3/1 mm x 4); --set bin.particle_scale=1 for the real sizes
   settle_s: 0.3
 
 travel:
