@@ -23,6 +23,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 # DART 6.12: the multibody side, linked by mbd/ only.
 find_package(DART 6.12 REQUIRED COMPONENTS utils-urdf CONFIG)
+# cairo: draws the PNG plots, linked by io/ only (and the tests, which read the PNGs back).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Project-wide warnings, applied to our own targets only.
 add_library(furrow_warnings INTERFACE)

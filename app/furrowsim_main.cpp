@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   std::string compare_out = "out/comparison";
   compare->add_option("runs", run_dirs, "Output directories of furrow runs")->required();
   compare->add_option("--field", field_file, "Field measurement file (default: the study's)");
-  compare->add_option("--out", compare_out, "Where comparison.json and profiles.svg go");
+  compare->add_option("--out", compare_out, "Where comparison.json and profiles.svg/.png go");
 
   CLI11_PARSE(app, argc, argv);
   if (sweep.parsed()) return sweep.run();
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
       std::string table;
       furrow::scenarios::compare_furrow_runs({run_dirs.begin(), run_dirs.end()}, field_file,
                                              compare_out, table);
-      std::cout << table << "  (comparison.json and profiles.svg in " << compare_out << ")\n";
+      std::cout << table << "  (comparison.json and profiles.svg/.png in " << compare_out << ")\n";
       return 0;
     } catch (const furrow::scenarios::ConfigError& e) {
       std::cerr << "error: " << e.what() << "\n";
@@ -97,13 +97,13 @@ int main(int argc, char** argv) {
       const auto cfg = furrow::scenarios::load_furrow_config(scenario, sets);
       const auto summary = furrow::scenarios::run_furrow(cfg, out_dir, quiet);
       std::cout << summary.to_text() << "  outputs in " << out_dir
-                << " (run.h5, series.csv, particles/, meshes/, depth.svg, forces.svg, "
-                   "profile.svg, summary.json, config.yaml)\n";
+                << " (run.h5, series.csv, particles/, meshes/, depth, forces and "
+                   "profile .svg/.png, summary.json, config.yaml)\n";
     } else if (kind == "planter") {
       const auto cfg = furrow::scenarios::load_planter_config(scenario, sets);
       const auto summary = furrow::scenarios::run_planter(cfg, out_dir, quiet);
       std::cout << summary.to_text() << "  outputs in " << out_dir
-                << " (run.h5, series.csv, plot.svg, summary.json, config.yaml)\n";
+                << " (run.h5, series.csv, plot.svg/.png, summary.json, config.yaml)\n";
     } else {
       std::cerr << "error: " << scenario << ": key 'kind' = '" << kind
                 << "': unknown scenario kind (allowed: settle, planter, furrow)\n";

@@ -1,6 +1,7 @@
 // Line charts as standalone SVG files (no plotting dependency): one or more panels stacked
 // vertically over a shared x axis, each with its own y axis, title and unit labels, for
-// time series such as furrow depth and spring force against time or travel.
+// time series such as furrow depth and spring force against time or travel. The same plot
+// as PNG: io/png_plot.h; both at once: io/plot_files.h.
 #pragma once
 
 #include <filesystem>
@@ -12,7 +13,7 @@ namespace furrow::io {
 struct SvgSeries {
   std::string label;              ///< legend text
   std::vector<double> y;          ///< values, same length as the abscissa; non-finite skipped
-  std::string color = "#1f77b4";  ///< any SVG colour
+  std::string color = "#1f77b4";  ///< "#rgb", "#rrggbb" or a basic name (io/plot_color.h)
   /// The series' own abscissa (same unit as SvgPlot::x); empty: SvgPlot::x. Lets a panel
   /// mix a dense series with sparse samples, or curves on different grids.
   std::vector<double> x = {};
@@ -25,7 +26,7 @@ struct SvgSeries {
 struct SvgBand {
   double lo = 0.0;                ///< y, the panel's unit
   double hi = 0.0;                ///< y; lo and hi may come in either order
-  std::string color = "#2ca02c";  ///< fill colour, drawn translucent
+  std::string color = "#2ca02c";  ///< fill colour as SvgSeries::color, drawn translucent
   std::string label = {};         ///< legend text; empty: none
 };
 
@@ -47,7 +48,8 @@ struct SvgPlot {
 
 /// Writes `plot` to `path` (parent directories created); the x axis covers SvgPlot::x and
 /// every series' own x. Throws std::invalid_argument if a series' length differs from its
-/// abscissa, std::runtime_error if the file cannot be written.
+/// abscissa or a colour is not one io/plot_color.h reads, std::runtime_error if the file
+/// cannot be written.
 void write_svg_plot(const SvgPlot& plot, const std::filesystem::path& path);
 
 /// "Nice" tick positions (1, 2, 5 × 10ⁿ steps) covering [lo, hi], about `target` of them.

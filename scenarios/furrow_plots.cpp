@@ -1,6 +1,6 @@
 #include "scenarios/furrow_plots.h"
 
-#include "io/svg_plot.h"
+#include "io/plot_files.h"
 #include "scenarios/config_reader.h"
 
 #include <algorithm>
@@ -60,7 +60,7 @@ void write_depth_plot(std::span<const double> travel, std::span<const double> de
   panel.bands.push_back({t - tol, t + tol, "#2ca02c",
                          "qualified " + format_number(t) + " ± " + format_number(tol) + " mm"});
   plot.panels.push_back(std::move(panel));
-  io::write_svg_plot(plot, path);
+  io::write_plot(plot, path);
 }
 
 void write_force_plot(std::span<const double> time, std::span<const double> draft,
@@ -86,7 +86,7 @@ void write_force_plot(std::span<const double> time, std::span<const double> draf
     s.series.push_back({"spring", scaled(spring, 1.0), "#2ca02c"});
     plot.panels.push_back(std::move(s));
   }
-  io::write_svg_plot(plot, path);
+  io::write_plot(plot, path);
 }
 
 void write_profile_plot(std::span<const ProfileCurve> curves, const std::filesystem::path& path,
@@ -118,7 +118,7 @@ void write_profile_plot(std::span<const ProfileCurve> curves, const std::filesys
     panel.series.push_back(std::move(ground));
   }
   plot.panels.push_back(std::move(panel));
-  io::write_svg_plot(plot, path);
+  io::write_plot(plot, path);
 }
 
 }  // namespace furrow::scenarios

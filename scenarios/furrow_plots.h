@@ -1,7 +1,9 @@
-// The furrow run's plots as SVG (io/svg_plot.h): depth along travel with the target and its
-// qualified band, forces over time, and furrow cross-section profiles side by side (uphill
-// vs downhill). Inputs are SI (m, s, N), as the runner holds them; the plots show depths
-// and profile coordinates in mm, travel in m, forces in N.
+// The furrow run's plots, each as SVG and PNG (io/plot_files.h): depth along travel with the
+// target and its qualified band, forces over time, and furrow cross-section profiles side by
+// side (uphill vs downhill). Each writer takes the SVG's path ("out/depth.svg") and writes
+// the PNG beside it with the same stem ("out/depth.png"), as io::write_plot names them. Inputs are
+// SI (m, s, N), as the runner holds them; the plots show depths and profile coordinates in mm,
+// travel in m, forces in N.
 #pragma once
 
 #include "coupling/depth_statistics.h"
@@ -17,7 +19,7 @@ namespace furrow::scenarios {
 /// dashed line and target ± tolerance as a shaded band (from `settings`, m), and, when
 /// given, the regularly sampled depths (sample_travel m, sample_depth m, as
 /// coupling::sample_at_travel returns them) as markers. Throws std::invalid_argument on
-/// mismatched lengths, std::runtime_error if the file cannot be written.
+/// mismatched lengths, std::runtime_error if a file cannot be written.
 void write_depth_plot(std::span<const double> travel, std::span<const double> depth,
                       const coupling::DepthStatsSettings& settings,
                       const std::filesystem::path& path, std::span<const double> sample_travel = {},
@@ -35,7 +37,7 @@ void write_force_plot(std::span<const double> time, std::span<const double> draf
 struct ProfileCurve {
   std::string label;  ///< legend, e.g. "uphill 15°"
   const coupling::FurrowProfile* profile = nullptr;
-  std::string color = {};  ///< SVG colour; empty: a default palette
+  std::string color = {};  ///< io/plot_color.h colour ("#d62728"); empty: a default palette
 };
 
 /// The surfaces of two or more profiles across the furrow: height above each profile's

@@ -2,7 +2,7 @@
 // the DEM bin (coupling/co_simulator.h) and draws the opener from its start to the end of
 // the steady region. Writes into the output directory as it goes: run.h5 (time series with
 // units, particle snapshots, resolved config, summary), series.csv, particles/ and
-// meshes/opener.pvd (ParaView), depth.svg, forces.svg, profile.svg, profile.csv,
+// meshes/opener.pvd (ParaView), depth, forces and profile plots (.svg and .png), profile.csv,
 // depth_samples.csv, summary.json and config.yaml.
 #pragma once
 

@@ -18,7 +18,7 @@ struct PlanterOutputSpec {
   double series_interval = 0.001;  ///< s, between time-series rows
   bool hdf5 = true;
   bool csv = true;
-  bool plot = true;  ///< plot.svg: depth, spring force and towing force against time
+  bool plot = true;  ///< plot.svg, plot.png: depth, spring force and towing force against time
 };
 
 struct PlanterConfig {

@@ -3,7 +3,7 @@
 #include "furrow_version.h"
 #include "io/csv_series.h"
 #include "io/hdf5_output.h"
-#include "io/svg_plot.h"
+#include "io/plot_files.h"
 #include "mbd/planter_row_unit.h"
 #include "mbd/slope_gravity.h"
 #include "scenarios/progress.h"
@@ -234,7 +234,7 @@ PlanterSummary run_planter(const PlanterConfig& cfg, const std::filesystem::path
     plot.panels.push_back(
         {"spring force (N)", {{"down-force spring", plot_spring, "#d62728"}}, {}});
     plot.panels.push_back({"towing force (N)", {{"towing reaction", plot_tow, "#2ca02c"}}, {}});
-    io::write_svg_plot(plot, out_dir / "plot.svg");
+    io::write_plot(plot, out_dir / "plot.svg");  // and plot.png
   }
   return sum;
 }

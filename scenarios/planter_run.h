@@ -1,7 +1,7 @@
 // Runs the "planter" scenario: the row unit towed against the prescribed soil force, with
 // outputs written as it goes: run.h5 (time series with units, resolved config, summary),
-// series.csv, plot.svg (depth, spring force and towing force against time), summary.json
-// and config.yaml.
+// series.csv, plot.svg and plot.png (depth, spring force and towing force against time),
+// summary.json and config.yaml.
 #pragma once
 
 #include "scenarios/planter_config.h"

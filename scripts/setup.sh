@@ -11,6 +11,8 @@ PACKAGES=(
   libcli11-dev             # CLI11: the command line
   nlohmann-json3-dev       # nlohmann/json: JSON summaries
   catch2                   # Catch2 2.13: the test suite
+  libcairo2-dev            # cairo: the PNG plots (io/png_plot.cpp)
+  fonts-dejavu-core        # a sans-serif font for the PNG plots' text (cairo finds it via fontconfig)
   libdart-dev libdart-utils-urdf-dev libdart-external-ikfast-dev  # DART 6.12 (mbd/)
   libopenmpi-dev openmpi-bin  # OpenMPI: `furrowsim sweep` under mpirun (app/ only) and its test
   python3                  # bench/ scripts

@@ -1,8 +1,10 @@
 // The furrow plots: depth along travel with its band and samples, forces, profiles; each
-// written as a readable SVG with the expected elements, and refusing mismatched input.
+// written as a readable SVG with the expected elements and a PNG beside it, and refusing
+// mismatched input.
 #include <catch2/catch.hpp>
 
 #include "scenarios/furrow_plots.h"
+#include "support/png_size.h"
 #include "support/read_text.h"
 #include "support/temp_dir.h"
 
@@ -43,6 +45,9 @@ TEST_CASE("the depth plot shows depth in mm with the qualified band", "[scenario
   // Depths are drawn in mm: ticks around 50, none at 0.05.
   CHECK(svg.find(">50</text>") != std::string::npos);
   CHECK(svg.find(">0.05</text>") == std::string::npos);
+  // The PNG beside it, the SVG's size: 900 × (40 + 260) px.
+  CHECK(furrow::test::png_size(dir.path() / "depth.png") ==
+        std::pair<std::uint32_t, std::uint32_t>{900, 300});
   d.pop_back();
   CHECK_THROWS_AS(write_depth_plot(x, d, {}, path), std::invalid_argument);
 }
@@ -58,6 +63,11 @@ TEST_CASE("the force plot has a spring panel only when given", "[scenarios][plot
   const std::string b = furrow::test::read_text(dir.path() / "g.svg");
   CHECK(count(b, "<polyline") == 3);
   CHECK(b.find("spring force (N)") != std::string::npos);
+  // Two panels in g.png, one in f.png.
+  CHECK(furrow::test::png_size(dir.path() / "f.png") ==
+        std::pair<std::uint32_t, std::uint32_t>{900, 300});
+  CHECK(furrow::test::png_size(dir.path() / "g.png") ==
+        std::pair<std::uint32_t, std::uint32_t>{900, 560});
   CHECK_THROWS_AS(write_force_plot(t, fx, std::vector<double>{1.0}, {}, dir.path() / "h.svg"),
                   std::invalid_argument);
 }
@@ -86,6 +96,7 @@ TEST_CASE("the profile plot overlays profiles about their furrow centres", "[sce
   CHECK(svg.find(">-20</text>") != std::string::npos);
   // Across from the furrow centre in mm: −10 … 10.
   CHECK(svg.find(">-10</text>") != std::string::npos);
+  CHECK(furrow::test::png_size(dir.path() / "profile.png"));
   const std::vector<ProfileCurve> bad{{"none", nullptr}};
   CHECK_THROWS_AS(write_profile_plot(bad, path), std::invalid_argument);
   CHECK_THROWS_AS(write_profile_plot({}, path), std::invalid_argument);

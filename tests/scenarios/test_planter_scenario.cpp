@@ -9,6 +9,7 @@
 #include "scenarios/config_test_util.h"
 #include "scenarios/planter_config.h"
 #include "scenarios/planter_run.h"
+#include "support/png_size.h"
 #include "support/read_text.h"
 
 #include <fstream>
@@ -42,6 +43,9 @@ TEST_CASE("a short planter run writes HDF5, CSV, plot, summary and config", "[sc
   CHECK(svg.find("opener depth (mm)") != std::string::npos);
   CHECK(svg.find("spring force (N)") != std::string::npos);
   CHECK(svg.find("</svg>") != std::string::npos);
+  // The same plot as PNG, the SVG's size: three 260 px panels under the 40 px title.
+  CHECK(furrow::test::png_size(dir.path() / "plot.png") ==
+        std::pair<std::uint32_t, std::uint32_t>{900, 820});
 
   const hid_t f = H5Fopen((dir.path() / "run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   REQUIRE(f >= 0);
