@@ -51,7 +51,8 @@ struct ParticleState {
   /// Returns its index. The stable id is the next unused one.
   std::size_t add_sphere(const Vec3& x, double radius, double density, std::uint16_t material);
 
-  /// Applies a permutation: new index k takes the particle that was at order[k].
+  /// Applies a permutation: new index k takes the particle that was at order[k]. `order`
+  /// may also be a selection (fewer, distinct indices): the particles not in it are dropped.
   void permute(const std::vector<std::uint32_t>& order);
 
   std::uint32_t next_id_ = 0;  ///< next stable id to hand out; setup

@@ -102,18 +102,7 @@ FurrowConfig load_furrow_config(const std::string& path,
                 "a material whose pairs with itself, the walls and the opener are listed");
   b.particle_scale = bin.number("particle_scale", Range::open_closed(0.0, 100.0), 3.0);
   if (bin.has("size_classes")) {
-    double sum = 0.0;
-    for (const auto& c : bin.list("size_classes", 1)) {
-      const ConfigMap m = c.map({"radius_mm", "mass_fraction"});
-      SizeClass sc;
-      sc.radius = m.number("radius_mm", Range::open_closed(0.0, 1000.0)) * kMm;
-      sc.mass_fraction = m.number("mass_fraction", Range::open_closed(0.0, 1.0));
-      sum += sc.mass_fraction;
-      b.size_classes.push_back(sc);
-    }
-    if (std::abs(sum - 1.0) > 1e-6)
-      bin.at("size_classes", "")
-          .fail("mass fractions sum to " + format_number(sum), "mass_fraction values summing to 1");
+    b.size_classes = read_size_classes(bin);
   } else {
     b.size_classes = study_size_classes();
   }

@@ -371,12 +371,11 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
 
   // --- statistics over the steady region
   const coupling::DepthStatsSettings ds{cfg.target_depth, cfg.depth_tolerance};
-  std::vector<double> sample_x;
-  for (double x = cfg.steady_start; x <= cfg.steady_end + 1e-12; x += cfg.sample_spacing)
-    sample_x.push_back(x);
   const std::vector<double> samples = coupling::sample_at_travel(
       track.travel, track.depth, cfg.steady_start, cfg.steady_end, cfg.sample_spacing);
-  sample_x.resize(samples.size());
+  std::vector<double> sample_x(samples.size());  // where sample_at_travel took them
+  for (std::size_t k = 0; k < samples.size(); ++k)
+    sample_x[k] = cfg.steady_start + static_cast<double>(k) * cfg.sample_spacing;
   const coupling::DepthStats d = coupling::depth_statistics(samples, ds);
   sum.depth_samples = d.samples;
   sum.depth_mean_mm = d.mean * 1e3;

@@ -169,6 +169,25 @@ MaterialSetSpec load_material_set(const std::string& path,
   return load_material_set_impl(path, overrides, nullptr);
 }
 
+std::vector<SizeClass> read_size_classes(const ConfigMap& map) {
+  std::vector<SizeClass> out;
+  double sum = 0.0;
+  for (const auto& c : map.list("size_classes", 1)) {
+    const ConfigMap m = c.map({"radius_mm", "mass_fraction"});
+    SizeClass sc;
+    sc.radius = m.number("radius_mm", Range::open_closed(0.0, 1000.0)) / 1000.0;
+    sc.mass_fraction = m.number("mass_fraction", Range::open_closed(0.0, 1.0));
+    sum += sc.mass_fraction;
+    out.push_back(sc);
+  }
+  if (std::fabs(sum - 1.0) > kMassFractionTolerance) {
+    map.at("size_classes", "")
+        .fail("mass fractions sum to " + format_number(sum),
+              "mass_fraction values summing to 1 within " + format_number(kMassFractionTolerance));
+  }
+  return out;
+}
+
 MaterialSetSpec resolve_material_set(const ConfigMap& root, const std::string& path,
                                      std::string& materials_path,
                                      const std::vector<std::string>& overrides) {
@@ -289,21 +308,7 @@ SettleConfig load_settle_config(const std::string& path,
   }
   cfg.count = particles.integer("count", 1, 50'000'000);
   cfg.radius_scale = particles.number("radius_scale", Range::open_closed(0.0, 100.0), 1.0);
-  const auto classes = particles.list("size_classes", 1);
-  double sum = 0.0;
-  for (const auto& c : classes) {
-    const ConfigMap m = c.map({"radius_mm", "mass_fraction"});
-    SizeClass sc;
-    sc.radius = m.number("radius_mm", Range::open_closed(0.0, 1000.0)) / 1000.0;
-    sc.mass_fraction = m.number("mass_fraction", Range::open_closed(0.0, 1.0));
-    sum += sc.mass_fraction;
-    cfg.size_classes.push_back(sc);
-  }
-  if (std::fabs(sum - 1.0) > kMassFractionTolerance) {
-    particles.at("size_classes", "")
-        .fail("mass fractions sum to " + format_number(sum),
-              "mass_fraction values summing to 1 within " + format_number(kMassFractionTolerance));
-  }
+  cfg.size_classes = read_size_classes(particles);
   cfg.insert_min = particles.numbers<3>("insert_min_m", Range::any(), cfg.domain_min);
   cfg.insert_max = particles.numbers<3>("insert_max_m", Range::any(), cfg.domain_max);
   // Defaults are the domain bounds, which pass these checks; so a failing bound was

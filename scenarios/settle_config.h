@@ -161,6 +161,10 @@ MaterialSetSpec resolve_material_set(const ConfigMap& root, const std::string& p
                                      std::string& materials_path,
                                      const std::vector<std::string>& overrides = {});
 
+/// The `size_classes` list of `map`: {radius_mm, mass_fraction} entries, at least one, the
+/// fractions summing to 1 (ConfigError otherwise). Radii in m, as written (unscaled).
+std::vector<SizeClass> read_size_classes(const ConfigMap& map);
+
 /// Reads a material set from an already-opened map: {materials: ..., interactions: ...}.
 MaterialSetSpec read_material_set(const ConfigValue& value);
 

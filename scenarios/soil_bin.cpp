@@ -49,24 +49,11 @@ double mean_particle_volume(const std::vector<SizeClass>& classes, double scale)
 // A copy of the particles that lie wholly below z = 0 (top z + r <= 0): nothing sticks out
 // of the levelled surface, so an opener placed just above it touches nothing.
 dem::ParticleState level(const dem::ParticleState& s, std::size_t& removed) {
-  dem::ParticleState out;
-  out.reserve(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s.position[i].z() + s.radius[i] > 0.0) continue;
-    out.position.push_back(s.position[i]);
-    out.velocity.push_back(s.velocity[i]);
-    out.angular_velocity.push_back(s.angular_velocity[i]);
-    out.force.push_back(dem::Vec3::Zero());
-    out.torque.push_back(dem::Vec3::Zero());
-    out.radius.push_back(s.radius[i]);
-    out.inv_mass.push_back(s.inv_mass[i]);
-    out.inv_inertia.push_back(s.inv_inertia[i]);
-    out.orientation.push_back(s.orientation[i]);
-    out.mass.push_back(s.mass[i]);
-    out.material.push_back(s.material[i]);
-    out.id.push_back(s.id[i]);
-  }
-  out.next_id_ = s.next_id_;
+  std::vector<std::uint32_t> keep;
+  for (std::uint32_t i = 0; i < s.size(); ++i)
+    if (s.position[i].z() + s.radius[i] <= 0.0) keep.push_back(i);
+  dem::ParticleState out = s;
+  out.permute(keep);
   removed = s.size() - out.size();
   return out;
 }
