@@ -668,6 +668,10 @@ ConfigMap ConfigValue::map(std::initializer_list<std::string_view> allowed) cons
   return ConfigMap(*this, std::vector<std::string>(allowed.begin(), allowed.end()), false);
 }
 
+ConfigMap ConfigValue::map(std::span<const std::string_view> allowed) const {
+  return ConfigMap(*this, std::vector<std::string>(allowed.begin(), allowed.end()), false);
+}
+
 ConfigMap ConfigValue::free_map() const { return ConfigMap(*this, {}, true); }
 
 std::vector<ConfigValue> ConfigValue::list(std::size_t min_size, std::size_t max_size) const {
@@ -929,6 +933,10 @@ ConfigValue ConfigReader::document() const {
 }
 
 ConfigMap ConfigReader::root(std::initializer_list<std::string_view> allowed) const {
+  return document().map(allowed);
+}
+
+ConfigMap ConfigReader::root(std::span<const std::string_view> allowed) const {
   return document().map(allowed);
 }
 

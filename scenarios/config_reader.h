@@ -170,6 +170,8 @@ class ConfigValue {
 
   /// A map whose keys must be in `allowed` (unknown keys rejected now, with a suggestion).
   ConfigMap map(std::initializer_list<std::string_view> allowed) const;
+  /// The same, for a key list built at run time (e.g. shared keys plus a kind's own).
+  ConfigMap map(std::span<const std::string_view> allowed) const;
   /// A map with free-form keys (e.g. material names); see ConfigMap::entries().
   ConfigMap free_map() const;
   /// A list with at least `min_size` (and at most `max_size`) elements.
@@ -282,6 +284,8 @@ class ConfigReader {
 
   /// The top-level map; the document must be a map (an empty file is an empty map).
   [[nodiscard]] ConfigMap root(std::initializer_list<std::string_view> allowed) const;
+  /// The same, for a key list built at run time (kLabSoilKeys plus a lab kind's own keys).
+  [[nodiscard]] ConfigMap root(std::span<const std::string_view> allowed) const;
   /// The whole document as a value (for schemas shared between files and sections).
   [[nodiscard]] ConfigValue document() const;
   [[nodiscard]] const ConfigSource& source() const { return source_; }

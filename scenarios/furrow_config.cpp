@@ -1,6 +1,7 @@
 #include "scenarios/furrow_config.h"
 
 #include "scenarios/config_reader.h"
+#include "scenarios/contact_section.h"
 #include "scenarios/planter_config.h"
 
 #include <cmath>
@@ -13,11 +14,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kMm = 1e-3;
-
-// The study's size distribution by mass (clay-furrow-study.md, "Soil and steel").
-std::vector<SizeClass> study_size_classes() {
-  return {{0.005, 0.2442}, {0.003, 0.3929}, {0.001, 0.3629}};
-}
 
 }  // namespace
 
@@ -159,18 +155,12 @@ FurrowConfig load_furrow_config(const std::string& path,
   const ConfigMap coupling = root.map("coupling", {"step_s"});
   cfg.coupling_step = coupling.number("step_s", Range::open_closed(0.0, 1e-2), 1e-4);
 
-  const ConfigMap contact =
-      root.map("contact", {"rolling_model", "epsd_viscous_damping", "cohesion"});
-  const std::string rolling =
-      contact.choice("rolling_model", {"none", "standard", "epsd"}, "standard");
-  cfg.rolling_model = rolling == "none"       ? RollingModel::kNone
-                      : rolling == "standard" ? RollingModel::kStandard
-                                              : RollingModel::kEpsd;
-  cfg.epsd_viscous_damping = contact.number("epsd_viscous_damping", Range::closed(0.0, 1.0), 0.3);
-  cfg.normal_model = contact.choice("cohesion", {"none", "jkr"}, "jkr") == "jkr"
-                         ? dem::NormalModel::kJkr
-                         : dem::NormalModel::kHertz;
-
+  {
+    const ContactSection c = read_contact_section(root, "jkr");
+    cfg.rolling_model = c.rolling_model;
+    cfg.epsd_viscous_damping = c.epsd_viscous_damping;
+    cfg.normal_model = c.normal_model;
+  }
   {
     const InteractionSpec* self =
         cfg.material_set.interaction(b.particle_material, b.particle_material);
@@ -179,16 +169,8 @@ FurrowConfig load_furrow_config(const std::string& path,
         "bonds",
         {"enabled", "disk_radius_ratio", "contact_radius_ratio", "base_contact_while_bonded"});
     if (bonds.boolean("enabled", available)) {
-      if (!available)
-        bonds.at("enabled", "")
-            .fail("bonds requested, but the material set gives no bond parameters for [" +
-                      b.particle_material + ", " + b.particle_material + "]",
-                  "false, or bond parameters for that pair");
-      SettleConfig::Bonds bd;
-      bd.disk_radius_ratio = bonds.number("disk_radius_ratio", Range::open_closed(0.0, 10.0), 1.1);
-      bd.contact_radius_ratio = bonds.number("contact_radius_ratio", Range::closed(1.0, 2.0), 1.0);
-      bd.base_contact_while_bonded = bonds.boolean("base_contact_while_bonded", true);
-      cfg.bonds = bd;
+      require_bond_parameters(bonds, cfg.material_set, b.particle_material);
+      cfg.bonds = read_bond_options(bonds);
     }
   }
   cfg.skin_fraction = root.map("neighbor", {"skin_fraction"})

@@ -1,5 +1,7 @@
 #include "scenarios/settle_config.h"
 
+#include "scenarios/contact_section.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -167,6 +169,10 @@ fs::path material_sets_dir() {
 MaterialSetSpec load_material_set(const std::string& path,
                                   const std::vector<std::string>& overrides) {
   return load_material_set_impl(path, overrides, nullptr);
+}
+
+std::vector<SizeClass> study_size_classes() {
+  return {{0.005, 0.2442}, {0.003, 0.3929}, {0.001, 0.3629}};
 }
 
 std::vector<SizeClass> read_size_classes(const ConfigMap& map) {
@@ -339,39 +345,20 @@ SettleConfig load_settle_config(const std::string& path,
       particles.numbers<3>("initial_velocity_mps", Range::any(), std::array<double, 3>{0, 0, 0});
 
   // --- contact
-  const ConfigMap contact =
-      root.map("contact", {"rolling_model", "epsd_viscous_damping", "cohesion"});
-  const std::string model =
-      contact.choice("rolling_model", {"none", "standard", "epsd"}, "standard");
-  cfg.rolling_model = model == "none"       ? RollingModel::kNone
-                      : model == "standard" ? RollingModel::kStandard
-                                            : RollingModel::kEpsd;
-  cfg.epsd_viscous_damping = contact.number("epsd_viscous_damping", Range::closed(0.0, 1.0), 0.3);
   {
-    bool any_gamma = false;
-    for (const InteractionSpec& in : cfg.material_set.interactions)
-      any_gamma = any_gamma || in.surface_energy > 0.0;
-    const std::string cohesion =
-        contact.choice("cohesion", {"none", "jkr"}, any_gamma ? "jkr" : "none");
-    cfg.normal_model = cohesion == "jkr" ? dem::NormalModel::kJkr : dem::NormalModel::kHertz;
+    const ContactSection c = read_contact_section(root, cohesion_implied_by(cfg.material_set));
+    cfg.rolling_model = c.rolling_model;
+    cfg.epsd_viscous_damping = c.epsd_viscous_damping;
+    cfg.normal_model = c.normal_model;
   }
 
   // --- bonds
   if (root.has("bonds")) {
     const ConfigMap b = root.map("bonds", {"form_at_s", "disk_radius_ratio", "contact_radius_ratio",
                                            "base_contact_while_bonded"});
-    SettleConfig::Bonds bonds;
+    SettleConfig::Bonds bonds = read_bond_options(b);
     bonds.form_at = b.number("form_at_s", Range::closed(0.0, cfg.duration), 0.0);
-    bonds.disk_radius_ratio = b.number("disk_radius_ratio", Range::open_closed(0.0, 10.0), 1.1);
-    bonds.contact_radius_ratio = b.number("contact_radius_ratio", Range::closed(1.0, 2.0), 1.0);
-    bonds.base_contact_while_bonded = b.boolean("base_contact_while_bonded", true);
-    const InteractionSpec* self =
-        cfg.material_set.interaction(cfg.particle_material, cfg.particle_material);
-    if (self == nullptr || !self->bond)
-      b.fail("bonds requested, but the material set gives no bond parameters for the pair [" +
-                 cfg.particle_material + ", " + cfg.particle_material + "]",
-             "interactions[...].bond {normal_stiffness_npm3, shear_stiffness_npm3, "
-             "normal_strength_pa, shear_strength_pa} for that pair, or no bonds section");
+    require_bond_parameters(b, cfg.material_set, cfg.particle_material);
     cfg.bonds = bonds;
   }
 

@@ -27,7 +27,8 @@ dem::Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
 }  // namespace
 
-SettleScene build_settle_scene(const SettleConfig& cfg) {
+SettleScene build_settle_scene(const SettleConfig& cfg,
+                               std::vector<dem::MeshBodySettings> extra_meshes) {
   dem::MaterialTable materials = make_material_table(cfg.material_set, cfg.epsd_viscous_damping);
   const auto particle_mat = materials.index_of(cfg.particle_material);
 
@@ -63,6 +64,7 @@ SettleScene build_settle_scene(const SettleConfig& cfg) {
   }
   std::vector<std::string> warnings;
   st.meshes = build_mesh_bodies(cfg.meshes, materials, cfg.source_path, warnings);
+  for (dem::MeshBodySettings& m : extra_meshes) st.meshes.push_back(std::move(m));
   st.gravity = vec(cfg.gravity);
   double bond_step = std::numeric_limits<double>::infinity();
   if (cfg.bonds) {

@@ -21,7 +21,9 @@ struct SettleScene {
 /// Generates the particles (seeded) and sets up the solver. Throws ConfigError naming
 /// the key for a time step above the stable limit, an insertion box that cannot hold the
 /// particles, and the like.
-SettleScene build_settle_scene(const SettleConfig& cfg);
+/// `extra_meshes` (built in code: the calibration rigs) are added after cfg.meshes.
+SettleScene build_settle_scene(const SettleConfig& cfg,
+                               std::vector<dem::MeshBodySettings> extra_meshes = {});
 
 struct SettleSummary {
   std::size_t particles = 0;

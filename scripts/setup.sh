@@ -15,6 +15,7 @@ PACKAGES=(
   fonts-dejavu-core        # a sans-serif font for the PNG plots' text (cairo finds it via fontconfig)
   libdart-dev libdart-utils-urdf-dev libdart-external-ikfast-dev  # DART 6.12 (mbd/)
   libopenmpi-dev openmpi-bin  # OpenMPI: `furrowsim sweep` under mpirun (app/ only) and its test
+  libboost-dev             # Boost.Math (header-only): F and t distributions of the DOE ANOVA (doe/)
   python3                  # bench/ scripts
 )
 
