@@ -36,17 +36,15 @@ std::string override_text(const YAML::Node& n) {
   return out.c_str();
 }
 
-// The key path of an override: dotted keys, each with optional list indices (the syntax
-// apply_overrides parses; whether the scenario has the key is the scenario's check).
-void check_key_path(const ConfigValue& key_value, const std::string& key) {
+}  // namespace
+
+void check_override_key(const ConfigValue& key_value, const std::string& key) {
   static const std::regex kPath(R"([^.\[\]=\s]+(\[[0-9]+\])*(\.[^.\[\]=\s]+(\[[0-9]+\])*)*)");
   if (!std::regex_match(key, kPath))
     key_value.fail("malformed key",
                    "a dotted scenario key path, e.g. towing.speed_kmh or "
                    "particles.size_classes[0].radius_mm");
 }
-
-}  // namespace
 
 SweepConfig load_sweep_config(const std::string& path, int default_jobs) {
   const ConfigReader reader(load_config_file(path));
@@ -79,7 +77,7 @@ SweepConfig load_sweep_config(const std::string& path, int default_jobs) {
       const ConfigMap m = item.map({"key", "values", "name", "template"});
       const ConfigValue key_value = m.at("key", "a dotted scenario key path");
       const std::string key = m.string("key");
-      check_key_path(key_value, key);
+      check_override_key(key_value, key);
       for (const SweepVariable& other : cfg.variables)
         if (other.key == key)
           key_value.fail("duplicate variable key", "each key swept by one variable only");
@@ -123,7 +121,7 @@ SweepConfig load_sweep_config(const std::string& path, int default_jobs) {
       const std::size_t eq = arg.find('=');
       if (eq == std::string::npos || eq == 0)
         v.fail("malformed override", "key.path=value, e.g. time.duration_s=1.0");
-      check_key_path(v, arg.substr(0, eq));
+      check_override_key(v, arg.substr(0, eq));
       for (const SweepVariable& var : cfg.variables)
         if (var.key == arg.substr(0, eq))
           v.fail("key is also a swept variable",

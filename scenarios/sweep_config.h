@@ -31,11 +31,19 @@ struct SweepConfig {
   std::string source_path;               ///< the sweep file as given
   std::vector<SweepScenario> scenarios;  ///< a factor of its own, outermost in case order
   std::vector<SweepVariable> variables;  ///< full factorial, last one varies fastest
+  /// A designed set of points instead of the full factorial (the calibration's design): per
+  /// case, the index into each variable's values. Empty: every combination.
+  std::vector<std::vector<std::size_t>> rows;
   std::vector<std::string> set;          ///< `key=value` overrides applied to every case first
   std::vector<std::string> metrics;      ///< summary.json keys to tabulate; empty: all numeric
   int jobs = 1;                          ///< local child processes at once
   int threads_per_job = 1;               ///< OpenMP threads of each child run
 };
+
+/// Throws ConfigError at `key_value` unless `key` is an override key path: dotted keys, each
+/// with optional list indices (the syntax apply_overrides parses; whether the scenario has
+/// the key is the scenario's own check).
+void check_override_key(const ConfigValue& key_value, const std::string& key);
 
 /// Loads and checks a sweep file: unknown keys, empty or duplicate lists, duplicate variable
 /// keys, a variable key also in `set`, malformed keys and missing scenario files (relative

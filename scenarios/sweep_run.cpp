@@ -131,6 +131,19 @@ std::vector<SweepCase> enumerate_cases(const SweepConfig& cfg) {
   std::vector<SweepCase> cases;
   const std::size_t nv = cfg.variables.size();
   for (std::size_t s = 0; s < cfg.scenarios.size(); ++s) {
+    if (!cfg.rows.empty()) {  // a designed set: its rows in order
+      for (const std::vector<std::size_t>& row : cfg.rows) {
+        SweepCase c;
+        c.index = cases.size();
+        c.scenario = s;
+        c.value_index = row;
+        c.sets = cfg.set;
+        for (std::size_t v = 0; v < nv; ++v)
+          c.sets.push_back(cfg.variables[v].key + "=" + cfg.variables[v].set_values.at(row.at(v)));
+        cases.push_back(std::move(c));
+      }
+      continue;
+    }
     std::vector<std::size_t> idx(nv, 0);
     while (true) {
       SweepCase c;
@@ -156,6 +169,7 @@ std::vector<SweepCase> enumerate_cases(const SweepConfig& cfg) {
 
 std::size_t case_count(const SweepConfig& cfg) {
   std::size_t n = cfg.scenarios.size();
+  if (!cfg.rows.empty()) return n * cfg.rows.size();
   for (const SweepVariable& v : cfg.variables) n *= v.values.size();
   return n;
 }

@@ -25,9 +25,11 @@ struct SweepCase {
 
 /// Every case, in the documented order: scenarios outermost (file order), then the variables
 /// in file order, the last varying fastest (nested loops). Count = scenarios × Π values.
+/// With cfg.rows (a designed set), scenarios outermost, then the rows in order.
 std::vector<SweepCase> enumerate_cases(const SweepConfig& cfg);
 
-/// scenarios × Π values (enumerate_cases(cfg).size() without building them).
+/// scenarios × Π values, or scenarios × rows (enumerate_cases(cfg).size() without building
+/// them).
 std::size_t case_count(const SweepConfig& cfg);
 
 /// "0007": the case directory's name under OUT/cases/ (4 digits, more if count needs them).
