@@ -21,6 +21,8 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# Boost.Math, header-only: the F and t distributions of the DOE ANOVA (doe/ only).
+find_package(Boost 1.74 REQUIRED)
 # DART 6.12: the multibody side, linked by mbd/ only.
 find_package(DART 6.12 REQUIRED COMPONENTS utils-urdf CONFIG)
 # cairo: draws the PNG plots, linked by io/ only (and the tests, which read the PNGs back).
@@ -50,6 +52,7 @@ add_subdirectory(mbd)
 add_subdirectory(io)
 add_subdirectory(coupling)
 add_subdirectory(scenarios)
+add_subdirectory(doe)
 add_subdirectory(app)
 add_subdirectory(tools)
 if(FURROW_BUILD_TESTS)

@@ -1,7 +1,9 @@
 // furrowsim command line: `furrowsim run SCENARIO.yaml [--out DIR] [--set key=value]...
 // [--threads N] [--quiet]`. The scenario's `kind` selects the runner: settle (DEM),
 // planter (the row unit alone against a prescribed soil force), furrow (the co-simulation).
-// `furrowsim sweep SWEEP.yaml …` runs many cases (app/sweep_command.h).
+// `furrowsim sweep SWEEP.yaml …` runs many cases (app/sweep_command.h); `furrowsim doe …`
+// designs, fits and optimises experiments (app/doe_command.h).
+#include "app/doe_command.h"
 #include "app/sweep_command.h"
 #include "dem/solver.h"
 #include "furrow_version.h"
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "No progress line");
 
   const auto sweep = furrow::app::add_sweep_command(app);  // furrowsim sweep: docs/sweeps.md
+  const auto doe = furrow::app::add_doe_command(app);      // furrowsim doe: docs/doe.md
   auto* compare = app.add_subcommand(
       "compare", "Compare furrow runs with field measurements (the study's table, profiles)");
   std::vector<std::string> run_dirs;
@@ -67,6 +70,7 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   if (sweep.parsed()) return sweep.run();
+  if (doe.parsed()) return doe.run();
 
   if (compare->parsed()) {
     try {
