@@ -1,4 +1,5 @@
-add_executable(furrowsim furrowsim_main.cpp sweep_command.cpp doe_command.cpp mpi_ranks.cpp)
+add_executable(furrowsim furrowsim_main.cpp sweep_command.cpp doe_command.cpp calibrate_command.cpp
+                         mpi_ranks.cpp)
 add_dependencies(furrowsim furrow_version)
 # MPI (OpenMPI from Debian) for `furrowsim sweep` under mpirun: the app only, never the libraries.
 find_package(MPI REQUIRED COMPONENTS C)

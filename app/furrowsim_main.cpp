@@ -2,7 +2,9 @@
 // [--threads N] [--quiet]`. The scenario's `kind` selects the runner: settle (DEM),
 // planter (the row unit alone against a prescribed soil force), furrow (the co-simulation).
 // `furrowsim sweep SWEEP.yaml …` runs many cases (app/sweep_command.h); `furrowsim doe …`
-// designs, fits and optimises experiments (app/doe_command.h).
+// designs, fits and optimises experiments (app/doe_command.h); `furrowsim calibrate CALIB.yaml`
+// calibrates a virtual test with them (app/calibrate_command.h).
+#include "app/calibrate_command.h"
 #include "app/doe_command.h"
 #include "app/sweep_command.h"
 #include "dem/solver.h"
@@ -59,6 +61,7 @@ int main(int argc, char** argv) {
 
   const auto sweep = furrow::app::add_sweep_command(app);  // furrowsim sweep: docs/sweeps.md
   const auto doe = furrow::app::add_doe_command(app);      // furrowsim doe: docs/doe.md
+  const auto calibrate = furrow::app::add_calibrate_command(app);  // docs/calibration.md
   auto* compare = app.add_subcommand(
       "compare", "Compare furrow runs with field measurements (the study's table, profiles)");
   std::vector<std::string> run_dirs;
@@ -71,6 +74,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (sweep.parsed()) return sweep.run();
   if (doe.parsed()) return doe.run();
+  if (calibrate.parsed()) return calibrate.run();
 
   if (compare->parsed()) {
     try {

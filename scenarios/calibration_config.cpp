@@ -116,8 +116,8 @@ CalibrationConfig load_calibration_config(const std::string& path, int default_j
   if (cfg.factors.size() > 20)
     root.at("factors", "").fail(std::to_string(cfg.factors.size()) + " factors", "1 to 20");
 
-  const ConfigMap d =
-      root.map("design", {"type", "center_points", "runs", "generators", "randomize", "seed"});
+  const ConfigMap d = root.map("design", {"type", "center_points", "runs", "generators",
+                                          "randomize", "seed", "seed_per_run"});
   {
     const std::string type = d.choice("type", {"pb", "full", "fractional", "ccf", "ccd", "bbd"},
                                       cfg.factors.size() >= 3 ? "bbd" : "ccf");
@@ -130,6 +130,13 @@ CalibrationConfig load_calibration_config(const std::string& path, int default_j
   if (d.has("generators")) cfg.design.generators = doe::split_generators(d.string("generators"));
   cfg.design.randomise = d.boolean("randomize", true);
   cfg.design.seed = d.uint64("seed", 1);
+  if (d.has("seed_per_run")) {
+    cfg.seed_key = d.string("seed_per_run");
+    check_override_key(d.at("seed_per_run", ""), cfg.seed_key);
+    for (const CalibrationFactor& f : cfg.factors)
+      if (f.key == cfg.seed_key)
+        d.at("seed_per_run", "").fail("also a factor's key", "a key no factor varies");
+  }
 
   const std::string model =
       root.choice("model", {"linear", "interaction", "quadratic"},
@@ -145,9 +152,8 @@ CalibrationConfig load_calibration_config(const std::string& path, int default_j
     d.at("type", "").fail(e.what(), "a design these factors allow (docs/doe.md)");
   }
   {
-    const std::size_t terms = doe::model_terms(cfg.model, std::vector<std::string>(
-                                                              cfg.factors.size(), "x"))
-                                  .size();
+    const std::size_t terms =
+        doe::model_terms(cfg.model, std::vector<std::string>(cfg.factors.size(), "x")).size();
     Eigen::VectorXd probe(static_cast<Eigen::Index>(design.runs()));
     for (Eigen::Index i = 0; i < probe.size(); ++i) probe[i] = std::sin(1.0 + 3.7 * double(i));
     try {
@@ -158,10 +164,11 @@ CalibrationConfig load_calibration_config(const std::string& path, int default_j
       opts.coded = true;
       (void)doe::fit_response_surface(design.coded, probe, names, "probe", opts);
     } catch (const std::exception& e) {
-      root.at("model", "").fail(std::string("the design cannot estimate it: ") + e.what(),
-                                "a model with at most as many terms (" + std::to_string(terms) +
-                                    " asked) as the design has distinct points, not aliased: "
-                                    "linear for two-level designs, quadratic for ccf/ccd/bbd");
+      root.at("model", "")
+          .fail(std::string("the design cannot estimate it: ") + e.what(),
+                "a model with at most as many terms (" + std::to_string(terms) +
+                    " asked) as the design has distinct points, not aliased: "
+                    "linear for two-level designs, quadratic for ccf/ccd/bbd");
     }
   }
 
@@ -228,10 +235,24 @@ SweepConfig design_sweep(const CalibrationConfig& cfg, const doe::Design& design
       add_value(s.variables[j], cfg.factors[j], x);
     }
   }
-  for (const std::size_t r : design.run_order) {
+  if (!cfg.seed_key.empty()) {  // run r: seed r + 1
+    SweepVariable seed;
+    seed.key = cfg.seed_key;
+    seed.name = "seed";
+    seed.numeric = true;
+    for (std::size_t r = 0; r < design.runs(); ++r) {
+      seed.values.push_back(std::to_string(r + 1));
+      seed.set_values.push_back(std::to_string(r + 1));
+      seed.numbers.push_back(static_cast<double>(r + 1));
+    }
+    s.variables.push_back(std::move(seed));
+  }
+  for (std::size_t run = 0; run < design.runs(); ++run) {
+    const auto r = static_cast<Eigen::Index>(design.run_order[run]);
     std::vector<std::size_t> row;
     for (std::size_t j = 0; j < cfg.factors.size(); ++j)
-      row.push_back(levels[j].at(natural(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(j))));
+      row.push_back(levels[j].at(natural(r, static_cast<Eigen::Index>(j))));
+    if (!cfg.seed_key.empty()) row.push_back(run);
     s.rows.push_back(std::move(row));
   }
   return s;

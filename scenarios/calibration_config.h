@@ -29,17 +29,22 @@ struct CalibrationFactor {
 enum class CalibrationGoal { target, minimize, maximize };
 
 struct CalibrationConfig {
-  std::string source_path;                 ///< the calibration file as given
-  SweepScenario scenario;                  ///< the virtual test (absolute path)
-  std::vector<std::string> set;            ///< `key=value` applied to every case first
-  std::string response;                    ///< summary.json key of the result ("a.b" nested)
+  std::string source_path;       ///< the calibration file as given
+  SweepScenario scenario;        ///< the virtual test (absolute path)
+  std::vector<std::string> set;  ///< `key=value` applied to every case first
+  std::string response;          ///< summary.json key of the result ("a.b" nested)
   CalibrationGoal goal = CalibrationGoal::target;
   double target = 0.0;                     ///< the measured value, in the response's unit
   std::vector<CalibrationFactor> factors;  ///< 1 to 20, distinct names and keys
   doe::DesignSpec design;                  ///< factors = factors.size()
   doe::ModelOrder model = doe::ModelOrder::Quadratic;
-  bool verify = true;   ///< rerun the test at the optimum and report its error
-  int jobs = 1;         ///< cases at once (local processes)
+  /// Scenario key of the run's random seed (e.g. "seed"): when set, run r of the design gets
+  /// seed r + 1, so replicated points differ by their particle packing as repeated lab
+  /// tests differ by their sample, and the pure error measures that scatter. Empty: every
+  /// run uses the scenario's seed (replicates of a deterministic test then agree exactly).
+  std::string seed_key;
+  bool verify = true;  ///< rerun the test at the optimum and report its error
+  int jobs = 1;        ///< cases at once (local processes)
   int threads_per_job = 1;
   /// Entries the scenario file's own `materials_set` list has: material factors append
   /// after them (materials_set[n0 + j]).

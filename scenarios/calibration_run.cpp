@@ -42,8 +42,8 @@ ordered_json json_number(double x) {
 }
 
 ordered_json anova_json(const doe::AnovaRow& r) {
-  return {{"term", r.term}, {"ss", json_number(r.ss)}, {"df", r.df}, {"ms", json_number(r.ms)},
-          {"f", json_number(r.f)}, {"p", json_number(r.p)}};
+  return {{"term", r.term},          {"ss", json_number(r.ss)}, {"df", r.df},
+          {"ms", json_number(r.ms)}, {"f", json_number(r.f)},   {"p", json_number(r.p)}};
 }
 
 // The design's coded matrix in run order.
@@ -57,8 +57,8 @@ Eigen::MatrixXd coded_in_run_order(const doe::Design& d) {
 std::string design_tsv(const CalibrationConfig& cfg, const doe::Design& d) {
   const std::vector<doe::Factor> factors = design_factors(cfg);
   std::ostringstream os;
-  os << "# " << doe::to_string(d.type) << " design, " << d.runs() << " runs ("
-     << cfg.source_path << "); case NNNN = run NNNN\nrun\tstd_order\tpoint_type";
+  os << "# " << doe::to_string(d.type) << " design, " << d.runs() << " runs (" << cfg.source_path
+     << "); case NNNN = run NNNN\nrun\tstd_order\tpoint_type";
   for (const doe::Factor& f : factors) os << "\t" << f.name;
   for (const doe::Factor& f : factors) os << "\t" << f.name << "_coded";
   os << "\n";
@@ -139,7 +139,8 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
     table << r;
     const auto s = static_cast<Eigen::Index>(design.run_order[r]);
     for (std::size_t j = 0; j < factors.size(); ++j)
-      table << "\t" << value_text(doe::decode(design.coded(s, static_cast<Eigen::Index>(j)), factors[j]));
+      table << "\t"
+            << value_text(doe::decode(design.coded(s, static_cast<Eigen::Index>(j)), factors[j]));
     table << "\t" << value_text(*y) << "\n";
   }
   write_text(opts.out_dir / "responses.tsv", table.str());
@@ -192,7 +193,7 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
     report << "  the target is outside what the fitted surface reaches in the design box ["
            << num(res.optimum->reachable_min) << ", " << num(res.optimum->reachable_max)
            << "]: the closest setting is reported\n";
-  if (!res.optimum->unique) report << "  not unique: " << res.optimum->note << "\n";
+  if (!res.optimum->unique) report << "  " << res.optimum->note << "\n";
 
   // --- verification at the optimum
   if (cfg.verify) {
@@ -238,25 +239,28 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
                   {"low", f.low},
                   {"high", f.high}});
   j["factors"] = fj;
-  j["design"] = {{"type", doe::to_string(design.type)},
-                 {"runs", design.runs()},
-                 {"center_points", cfg.design.centre_points},
-                 {"seed", cfg.design.seed},
-                 {"randomized", cfg.design.randomise}};
+  j["design"] = {
+      {"type", doe::to_string(design.type)},
+      {"runs", design.runs()},
+      {"center_points", cfg.design.centre_points},
+      {"seed", cfg.design.seed},
+      {"seed_per_run", cfg.seed_key.empty() ? ordered_json(nullptr) : ordered_json(cfg.seed_key)},
+      {"randomized", cfg.design.randomise}};
   ordered_json coefs = ordered_json::array();
   for (const doe::Coefficient& c : fit.coefficients)
     coefs.push_back({{"term", c.term}, {"coded", c.coded}, {"p", json_number(c.p)}});
   ordered_json anova = ordered_json::array();
   for (const doe::AnovaRow& r : fit.anova) anova.push_back(anova_json(r));
-  j["fit"] = {{"model", doe::to_string(fit.model)},
-              {"coefficients", coefs},
-              {"r2", json_number(fit.r2)},
-              {"r2_adj", json_number(fit.r2_adj)},
-              {"r2_pred", json_number(fit.r2_pred)},
-              {"anova", anova},
-              {"residual", anova_json(fit.residual)},
-              {"lack_of_fit", fit.has_lack_of_fit ? anova_json(fit.lack_of_fit) : ordered_json(nullptr)},
-              {"pure_error", fit.has_lack_of_fit ? anova_json(fit.pure_error) : ordered_json(nullptr)}};
+  j["fit"] = {
+      {"model", doe::to_string(fit.model)},
+      {"coefficients", coefs},
+      {"r2", json_number(fit.r2)},
+      {"r2_adj", json_number(fit.r2_adj)},
+      {"r2_pred", json_number(fit.r2_pred)},
+      {"anova", anova},
+      {"residual", anova_json(fit.residual)},
+      {"lack_of_fit", fit.has_lack_of_fit ? anova_json(fit.lack_of_fit) : ordered_json(nullptr)},
+      {"pure_error", fit.has_lack_of_fit ? anova_json(fit.pure_error) : ordered_json(nullptr)}};
   ordered_json opt;
   ordered_json nat = ordered_json::object(), cod = ordered_json::object();
   for (std::size_t k = 0; k < factors.size(); ++k) {
@@ -285,8 +289,9 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   j["verified"] = res.verified ? ordered_json(*res.verified) : ordered_json(nullptr);
   if (res.verified && oo.goal == doe::Goal::Target) {
     j["error"] = *res.verified - cfg.target;
-    j["relative_error"] =
-        cfg.target != 0.0 ? ordered_json((*res.verified - cfg.target) / cfg.target) : ordered_json(nullptr);
+    j["relative_error"] = cfg.target != 0.0
+                              ? ordered_json((*res.verified - cfg.target) / cfg.target)
+                              : ordered_json(nullptr);
   }
   write_text(opts.out_dir / "calibration.json", j.dump(2) + "\n");
   write_text(opts.out_dir / "calibration.txt", res.report);
@@ -302,8 +307,8 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   panel.series.push_back(runs);
   panel.series.push_back({"1:1", {*lo, *hi}, "#7f7f7f", {*lo, *hi}, true, false});
   if (res.verified)
-    panel.series.push_back({"at the optimum", {*res.verified}, "#d62728",
-                            {res.optimum->best.predicted}, false, true});
+    panel.series.push_back(
+        {"at the optimum", {*res.verified}, "#d62728", {res.optimum->best.predicted}, false, true});
   if (oo.goal == doe::Goal::Target) panel.reference_lines.push_back(cfg.target);
   plot.panels.push_back(panel);
   (void)io::write_plot(plot, opts.out_dir / "plots" / "parity");

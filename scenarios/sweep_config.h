@@ -4,6 +4,8 @@
 // composes `furrowsim run` cases: it knows nothing of the scenario kinds it runs.
 #pragma once
 
+#include "scenarios/config_reader.h"
+
 #include <string>
 #include <vector>
 
@@ -34,10 +36,10 @@ struct SweepConfig {
   /// A designed set of points instead of the full factorial (the calibration's design): per
   /// case, the index into each variable's values. Empty: every combination.
   std::vector<std::vector<std::size_t>> rows;
-  std::vector<std::string> set;          ///< `key=value` overrides applied to every case first
-  std::vector<std::string> metrics;      ///< summary.json keys to tabulate; empty: all numeric
-  int jobs = 1;                          ///< local child processes at once
-  int threads_per_job = 1;               ///< OpenMP threads of each child run
+  std::vector<std::string> set;      ///< `key=value` overrides applied to every case first
+  std::vector<std::string> metrics;  ///< summary.json keys to tabulate; empty: all numeric
+  int jobs = 1;                      ///< local child processes at once
+  int threads_per_job = 1;           ///< OpenMP threads of each child run
 };
 
 /// Throws ConfigError at `key_value` unless `key` is an override key path: dotted keys, each

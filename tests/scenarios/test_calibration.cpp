@@ -109,7 +109,8 @@ TEST_CASE("calibration file errors name the key and what is allowed", "[calibrat
     return std::string(
         config_error_of([&] { (void)furrow::scenarios::load_calibration_config(p, 2); }).what());
   };
-  const std::string one = "  - {name: a, key: planter.spring_precompression_mm, low: 20, high: 40}\n";
+  const std::string one =
+      "  - {name: a, key: planter.spring_precompression_mm, low: 20, high: 40}\n";
   CHECK_THAT(error(calibration(
                  "  - {name: a, key: planter.spring_precompression_mm, low: 40, high: 20}\n")),
              Catch::Contains("factors[0].high") && Catch::Contains("high > low"));
@@ -132,12 +133,36 @@ TEST_CASE("calibration file errors name the key and what is allowed", "[calibrat
 
 TEST_CASE("the response is read from a summary by a dotted key", "[calibration]") {
   TempDir dir;
-  const auto p = dir.write("summary.json",
-                           R"({"a": 1.5, "nested": {"b": -2}, "text": "x", "none": null})");
+  const auto p =
+      dir.write("summary.json", R"({"a": 1.5, "nested": {"b": -2}, "text": "x", "none": null})");
   CHECK(furrow::scenarios::summary_number(p, "a") == 1.5);
   CHECK(furrow::scenarios::summary_number(p, "nested.b") == -2.0);
   CHECK_FALSE(furrow::scenarios::summary_number(p, "text"));
   CHECK_FALSE(furrow::scenarios::summary_number(p, "none"));
   CHECK_FALSE(furrow::scenarios::summary_number(p, "nested.c"));
   CHECK_FALSE(furrow::scenarios::summary_number(dir.path() / "absent.json", "a"));
+}
+
+TEST_CASE("seed_per_run gives run r the seed r + 1, so replicates differ by their sample",
+          "[calibration]") {
+  TempDir dir;
+  const CalibrationConfig cfg = furrow::scenarios::load_calibration_config(
+      dir.write("c.yaml", calibration(kThree,
+                                      "design: {type: bbd, center_points: 2, "
+                                      "seed_per_run: seed}\n")),
+      2);
+  const auto design = furrow::doe::make_design(cfg.design);
+  const auto cases =
+      furrow::scenarios::enumerate_cases(furrow::scenarios::design_sweep(cfg, design));
+  REQUIRE(cases.size() == 14);
+  for (std::size_t r = 0; r < cases.size(); ++r)
+    CHECK(cases[r].sets.back() == "seed=" + std::to_string(r + 1));
+  CHECK_THAT(config_error_of([&] {
+               (void)furrow::scenarios::load_calibration_config(
+                   dir.write("bad.yaml", calibration(kThree,
+                                                     "design: {seed_per_run: "
+                                                     "planter.spring_precompression_mm}\n")),
+                   2);
+             }).what(),
+             Catch::Contains("design.seed_per_run") && Catch::Contains("factor"));
 }
