@@ -106,7 +106,10 @@ DataTable parse_data_table(std::string_view text, const std::string& source) {
       }
       have_header = true;
     } else {
-      std::vector<std::string> fields = split(t, sep);
+      // Split the untrimmed line: a trailing tab is an empty last cell, not padding.
+      std::string_view raw = line;
+      if (!raw.empty() && raw.back() == '\r') raw.remove_suffix(1);
+      std::vector<std::string> fields = split(raw, sep);
       if (fields.size() != columns.size())
         throw DataTableError(source + ":" + std::to_string(line_no) + ": " +
                              std::to_string(fields.size()) + " fields, expected " +

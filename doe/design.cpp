@@ -173,7 +173,8 @@ Eigen::MatrixXd decode(const Eigen::MatrixXd& coded, const std::vector<Factor>& 
 }
 
 std::string factor_letter(std::size_t j) {
-  if (j >= 25) throw DesignError("at most 25 factors have letters (A–Z without I)");
+  // Beyond Z (large screening designs): F26, F27, …
+  if (j >= 25) return "F" + std::to_string(j + 1);
   const char c = static_cast<char>('A' + j + (j >= 8 ? 1 : 0));
   return std::string(1, c);
 }

@@ -91,7 +91,7 @@ struct Design {
   [[nodiscard]] std::size_t factors() const { return static_cast<std::size_t>(coded.cols()); }
 };
 
-/// Factor letter of column j (0-based): A, B, …, H, J, K, … (no I); up to 25 factors.
+/// Factor letter of column j (0-based): A, B, …, H, J, K, … Z (no I), then F26, F27, ….
 std::string factor_letter(std::size_t j);
 
 /// Plackett–Burman screening design of `runs` runs for `factors` factors (the first
