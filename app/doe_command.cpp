@@ -228,7 +228,7 @@ std::string fit_text(const ResponseSurfaceFit& f) {
                      : "coded linearly from each column's min and max to [-1, 1]")
     << "\n";
   std::size_t w = 10;
-  for (const Coefficient& c : f.coefficients) w = std::max(w, c.term.size() + 2);
+  for (const Coefficient& c : f.coefficients) w = std::max(w, c.term.size() + 4);
   if (!f.data_coded)
     for (const FactorCoding& c : f.factors)
       s << "  " << pad(c.name, w) << "-1 = " << num(c.low) << ", +1 = " << num(c.high) << "\n";
@@ -326,7 +326,7 @@ int run_optimize(const DoeOptions& o) {
     << num(r.best.desirability, 4) << " (" << r.desirability_form << ")\n"
     << "reachable within the box: [" << num(r.reachable_min) << ", " << num(r.reachable_max)
     << "]\n"
-    << (r.unique ? "unique" : "NOT unique") << ": " << r.note << "\n"
+    << r.note << "\n"
     << "pick rule: " << r.pick_rule << "\n";
   if (!r.alternatives.empty()) {
     s << "alternatives (natural units):\n";
