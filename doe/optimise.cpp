@@ -237,11 +237,13 @@ OptimiseResult optimise(const ResponseSurfaceFit& fit, const OptimiseOptions& o)
     cands = lows;
     min_like = true;
     v_star = res.reachable_min;
-  } else if (o.target > res.reachable_max + tol) {
+  } else if (o.target > res.reachable_max - tol) {
+    // At or above the largest ŷ: the maximiser searches converge far better than (ŷ − T)²,
+    // which is flat to fourth order at an extremum.
     cands = highs;
     max_like = true;
     v_star = res.reachable_max;
-  } else if (o.target < res.reachable_min - tol) {
+  } else if (o.target < res.reachable_min + tol) {
     cands = lows;
     min_like = true;
     v_star = res.reachable_min;
@@ -283,8 +285,7 @@ OptimiseResult optimise(const ResponseSurfaceFit& fit, const OptimiseOptions& o)
   }
 
   Candidate best = clusters.front();
-  const bool target_reached =
-      o.goal == Goal::Target && !max_like && !min_like && std::abs(best.y - o.target) <= tol;
+  const bool target_reached = o.goal == Goal::Target && std::abs(best.y - o.target) <= tol;
   res.reached = o.goal != Goal::Target || target_reached;
 
   // Is it a set? Several clusters, or (a reached target) the level set continues in the box.
@@ -292,8 +293,8 @@ OptimiseResult optimise(const ResponseSurfaceFit& fit, const OptimiseOptions& o)
   const VectorXd grad = gradient_coded(fit, best.x);
   const bool gradient_nonzero =
       grad.norm() > 1e-8 * std::max(1.0, std::abs(range)) && std::isfinite(grad.norm());
-  const bool level_set =
-      target_reached && gradient_nonzero && level_set_continues(best.x, grad, o.box, free_count);
+  const bool level_set = target_reached && !max_like && !min_like && gradient_nonzero &&
+                         level_set_continues(best.x, grad, o.box, free_count);
   res.unique = clusters.size() == 1 && !level_set;
 
   if (!res.unique) {

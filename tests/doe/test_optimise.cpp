@@ -56,6 +56,15 @@ TEST_CASE("doe: a concave quadratic's interior maximum is found, unique", "[doe]
   CHECK(r.reachable_max == Approx(10.0).epsilon(1e-10));
   CHECK(r.best.desirability == 1.0);  // above the largest observed value
   CHECK(r.alternatives.empty());
+  // A target equal to the maximum value is reached at that one point only.
+  OptimiseOptions at_max;
+  at_max.target = 10.0;
+  const OptimiseResult t = optimise(fit, at_max);
+  CHECK(t.reached);
+  CHECK(t.unique);
+  CHECK(t.best.coded[0] == Approx(0.3).margin(1e-6));
+  CHECK(t.best.coded[1] == Approx(-0.4).margin(1e-6));
+  CHECK(t.note.find("outside the range") == std::string::npos);
   // The same surface's minimum in the box is on the boundary; check it against a fine grid.
   o.goal = Goal::Minimise;
   const OptimiseResult m = optimise(fit, o);
