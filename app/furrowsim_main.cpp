@@ -12,6 +12,10 @@
 #include "scenarios/furrow_run.h"
 #include "scenarios/planter_config.h"
 #include "scenarios/planter_run.h"
+#include "scenarios/repose_config.h"
+#include "scenarios/repose_run.h"
+#include "scenarios/rolling_config.h"
+#include "scenarios/rolling_run.h"
 #include "scenarios/settle_config.h"
 #include "scenarios/settle_scene.h"
 
@@ -29,8 +33,8 @@ std::string scenario_kind(const std::string& path) {
   auto src = furrow::scenarios::load_config_file(path);
   if (!src.root.IsMap() || !src.root["kind"])
     throw furrow::scenarios::ConfigError(
-        path + ": missing required key 'kind' (allowed: settle, planter, furrow)", path, 1, 1,
-        "kind");
+        path + ": missing required key 'kind' (allowed: settle, planter, furrow, repose, rolling)",
+        path, 1, 1, "kind");
   return src.root["kind"].as<std::string>();
 }
 
@@ -104,9 +108,21 @@ int main(int argc, char** argv) {
       const auto summary = furrow::scenarios::run_planter(cfg, out_dir, quiet);
       std::cout << summary.to_text() << "  outputs in " << out_dir
                 << " (run.h5, series.csv, plot.svg/.png, summary.json, config.yaml)\n";
+    } else if (kind == "repose") {
+      const auto cfg = furrow::scenarios::load_repose_config(scenario, sets);
+      const auto summary = furrow::scenarios::run_repose(cfg, out_dir, quiet);
+      std::cout << summary.to_text() << "  outputs in " << out_dir
+                << " (pile.svg/.png, profile.csv, series.csv, run.h5, particles/, meshes/, "
+                   "summary.json, config.yaml)\n";
+    } else if (kind == "rolling") {
+      const auto cfg = furrow::scenarios::load_rolling_config(scenario, sets);
+      const auto summary = furrow::scenarios::run_rolling(cfg, out_dir, quiet);
+      std::cout << summary.to_text() << "  outputs in " << out_dir
+                << " (trajectory.csv, path.svg/.png, series.csv, run.h5, particles/, "
+                   "summary.json, config.yaml)\n";
     } else {
       std::cerr << "error: " << scenario << ": key 'kind' = '" << kind
-                << "': unknown scenario kind (allowed: settle, planter, furrow)\n";
+                << "': unknown scenario kind (allowed: settle, planter, furrow, repose, rolling)\n";
       return 2;
     }
   } catch (const furrow::scenarios::ConfigError& e) {

@@ -73,5 +73,9 @@ using HertzMindlinEpsdRolling = ContactLaw<HertzNormal, MindlinTangential, Rolli
 using JkrNoRolling = ContactLaw<JkrNormal, MindlinTangential, RollingNone>;
 using JkrStandardRolling = ContactLaw<JkrNormal, MindlinTangential, RollingStandard>;
 using JkrEpsdRolling = ContactLaw<JkrNormal, MindlinTangential, RollingEpsd>;
+// The same with friction and rolling limited by the net normal force (JkrFrictionLoad::kNet).
+using JkrNetNoRolling = ContactLaw<JkrNormalNetLoad, MindlinTangential, RollingNone>;
+using JkrNetStandardRolling = ContactLaw<JkrNormalNetLoad, MindlinTangential, RollingStandard>;
+using JkrNetEpsdRolling = ContactLaw<JkrNormalNetLoad, MindlinTangential, RollingEpsd>;
 
 }  // namespace furrow::dem

@@ -29,7 +29,10 @@
 // force, F_H = 4E*a³/(3R*) plus the damping, clamped at 0 — EDEM's description. The
 // alternative, Thornton's |F + 2·3πγR*|, lets friction grow with the adhesion itself; we keep
 // EDEM's so that friction coefficients calibrated in EDEM (the study's) mean the same here.
-// With γ = 0 every term reduces exactly to Hertz–Mindlin.
+// A run may instead limit them by the net normal force (elastic + adhesive + damping,
+// clamped at 0; JkrFrictionLoad::kNet): a ball resting on a plate then resists rolling with
+// μ_r m g R as without cohesion, which is what the study's rolling runs on 65Mn imply
+// (docs/dem-physics.md#jkr). With γ = 0 every term reduces exactly to Hertz–Mindlin.
 #pragma once
 
 #include "dem/contact_geometry.h"
@@ -37,6 +40,7 @@
 #include "dem/material.h"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace furrow::dem {
@@ -65,6 +69,13 @@ inline double jkr_elastic_force(double a, double r_eff, double e_star, double ga
          4.0 * std::sqrt(std::numbers::pi * gamma * e_star * a * a * a);
 }
 
+/// Which normal force limits Coulomb friction and rolling resistance of a JKR contact
+/// (chosen once per run: SolverSettings::jkr_friction_load).
+enum class JkrFrictionLoad : std::uint8_t {
+  kRepulsive,  ///< the repulsive (Hertzian) part 4E*a³/(3R*) + damping, ≥ 0 (default)
+  kNet,        ///< the net normal force, elastic + adhesive + damping, ≥ 0
+};
+
 /// JKR normal force with EDEM's damping. History: whether the pair is touching (V2), and
 /// the contact's JKR scale and last contact radius, for a warm-started solve.
 ///
@@ -73,7 +84,8 @@ inline double jkr_elastic_force(double a, double r_eff, double e_star, double ga
 /// iterations; the closed form takes over where Newton would be slow (near tear-off, where
 /// the root is double) or has not converged. In these units the force needs no root at all:
 /// with a₀³ = 4πγR*²/E*, F = πγR* (16/3 y⁶ − 8 y³), and S_n = 2E*a₀y².
-struct JkrNormal {
+template <JkrFrictionLoad Load>
+struct JkrNormalPart {
   static constexpr bool kAdhesive = true;
   struct History {
     double a0 = 0.0;        ///< a₀ = (4πγR*²/E*)^{1/3}, m; set at first touch (R* is fixed)
@@ -84,7 +96,7 @@ struct JkrNormal {
     double force;           ///< total normal force on i along n, N (> 0 repulsive)
     double stiffness;       ///< S_n = 2E*a, N/m
     double contact_radius;  ///< a, m
-    double limit_force;     ///< repulsive part 4E*a³/(3R*) + damping, ≥ 0, N (friction, rolling)
+    double limit_force;     ///< per Load: repulsive part or net force, + damping, ≥ 0, N
     bool touching;          ///< false: no contact, every output is 0
   };
   /// How far beyond touch (|δ_c|, m) a pair of R* = r_eff can still be in contact.
@@ -147,8 +159,14 @@ struct JkrNormal {
     }
     const double sn = 2.0 * p.e_star * a;
     const double damping = kTwoSqrtFiveSixths * p.beta * std::sqrt(sn * g.m_eff) * vn;
-    return {elastic + damping, sn, a, std::max(hertz + damping, 0.0), true};
+    const double load = Load == JkrFrictionLoad::kNet ? elastic : hertz;
+    return {elastic + damping, sn, a, std::max(load + damping, 0.0), true};
   }
 };
+
+/// EDEM's composition: friction and rolling limited by the repulsive part.
+using JkrNormal = JkrNormalPart<JkrFrictionLoad::kRepulsive>;
+/// Friction and rolling limited by the net normal force.
+using JkrNormalNetLoad = JkrNormalPart<JkrFrictionLoad::kNet>;
 
 }  // namespace furrow::dem

@@ -39,21 +39,28 @@ Solver::Solver(SolverSettings settings, MaterialTable materials, ParticleState s
   if (!(settings_.dt > 0.0)) throw std::invalid_argument("Solver: time step must be > 0");
   if (!(settings_.skin > 0.0)) throw std::invalid_argument("Solver: Verlet skin must be > 0");
   const bool jkr = settings_.normal == NormalModel::kJkr;
+  const bool net = settings_.jkr_friction_load == JkrFrictionLoad::kNet;
   switch (settings_.rolling) {
     case RollingModel::kNone:
-      if (jkr)
+      if (jkr && net)
+        engine_.emplace<Engine<JkrNetNoRolling>>();
+      else if (jkr)
         engine_.emplace<Engine<JkrNoRolling>>();
       else
         engine_.emplace<Engine<HertzMindlinNoRolling>>();
       break;
     case RollingModel::kStandard:
-      if (jkr)
+      if (jkr && net)
+        engine_.emplace<Engine<JkrNetStandardRolling>>();
+      else if (jkr)
         engine_.emplace<Engine<JkrStandardRolling>>();
       else
         engine_.emplace<Engine<HertzMindlinStandardRolling>>();
       break;
     case RollingModel::kEpsd:
-      if (jkr)
+      if (jkr && net)
+        engine_.emplace<Engine<JkrNetEpsdRolling>>();
+      else if (jkr)
         engine_.emplace<Engine<JkrEpsdRolling>>();
       else
         engine_.emplace<Engine<HertzMindlinEpsdRolling>>();

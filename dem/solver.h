@@ -36,7 +36,10 @@ struct SolverSettings {
   double skin = 0.0;                 ///< Verlet skin, m, > 0
   RollingModel rolling = RollingModel::kStandard;
   NormalModel normal = NormalModel::kHertz;  ///< kJkr: cohesion with each pair's γ (jkr.h)
-  std::vector<MeshBodySettings> meshes;      ///< rigid triangulated bodies (mesh_body.h)
+  /// With kJkr: which normal force limits friction and rolling (jkr.h). kRepulsive: EDEM's
+  /// description, the default; kNet: the net normal force. Ignored for kHertz.
+  JkrFrictionLoad jkr_friction_load = JkrFrictionLoad::kRepulsive;
+  std::vector<MeshBodySettings> meshes;  ///< rigid triangulated bodies (mesh_body.h)
   /// Bonds between particles (bond_set.h, EDEM Bonding V2); none without a value.
   std::optional<BondSettings> bonds;
   /// When the bonds form, s: at the start of the first step at or after this time; ≤ 0 forms
@@ -154,7 +157,8 @@ class Solver {
   using EngineVariant =
       std::variant<Engine<HertzMindlinNoRolling>, Engine<HertzMindlinStandardRolling>,
                    Engine<HertzMindlinEpsdRolling>, Engine<JkrNoRolling>,
-                   Engine<JkrStandardRolling>, Engine<JkrEpsdRolling>>;
+                   Engine<JkrStandardRolling>, Engine<JkrEpsdRolling>, Engine<JkrNetNoRolling>,
+                   Engine<JkrNetStandardRolling>, Engine<JkrNetEpsdRolling>>;
 
   template <class E>
   void step_with(E& e);

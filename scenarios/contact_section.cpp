@@ -9,8 +9,8 @@ std::string_view cohesion_implied_by(const MaterialSetSpec& set) {
 }
 
 ContactSection read_contact_section(const ConfigMap& root, std::string_view default_cohesion) {
-  const ConfigMap contact =
-      root.map("contact", {"rolling_model", "epsd_viscous_damping", "cohesion"});
+  const ConfigMap contact = root.map(
+      "contact", {"rolling_model", "epsd_viscous_damping", "cohesion", "jkr_friction_load"});
   ContactSection c;
   const std::string rolling =
       contact.choice("rolling_model", {"none", "standard", "epsd"}, "standard");
@@ -22,6 +22,10 @@ ContactSection read_contact_section(const ConfigMap& root, std::string_view defa
       contact.choice("cohesion", {"none", "jkr"}, std::string(default_cohesion)) == "jkr"
           ? dem::NormalModel::kJkr
           : dem::NormalModel::kHertz;
+  c.jkr_friction_load =
+      contact.choice("jkr_friction_load", {"repulsive", "net"}, "repulsive") == "net"
+          ? dem::JkrFrictionLoad::kNet
+          : dem::JkrFrictionLoad::kRepulsive;
   return c;
 }
 

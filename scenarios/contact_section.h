@@ -18,13 +18,16 @@ struct ContactSection {
   RollingModel rolling_model = RollingModel::kStandard;  ///< none | standard | epsd
   double epsd_viscous_damping = 0.3;                     ///< η_r of the type-C model, 1, [0, 1]
   dem::NormalModel normal_model = dem::NormalModel::kHertz;  ///< cohesion: none | jkr
+  /// jkr_friction_load: repulsive (EDEM's description, default) | net (dem/jkr.h)
+  dem::JkrFrictionLoad jkr_friction_load = dem::JkrFrictionLoad::kRepulsive;
 };
 
 /// "jkr" when any interaction of `set` has a surface energy > 0, else "none": the cohesion a
 /// scenario gets when its `contact.cohesion` is absent and the kind has no opinion.
 std::string_view cohesion_implied_by(const MaterialSetSpec& set);
 
-/// Reads `root.contact` {rolling_model, epsd_viscous_damping, cohesion}; `default_cohesion`
+/// Reads `root.contact` {rolling_model, epsd_viscous_damping, cohesion, jkr_friction_load};
+/// `default_cohesion`
 /// ("none" | "jkr") applies when `cohesion` is absent. Throws ConfigError.
 ContactSection read_contact_section(const ConfigMap& root, std::string_view default_cohesion);
 

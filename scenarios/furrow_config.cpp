@@ -160,6 +160,7 @@ FurrowConfig load_furrow_config(const std::string& path,
     cfg.rolling_model = c.rolling_model;
     cfg.epsd_viscous_damping = c.epsd_viscous_damping;
     cfg.normal_model = c.normal_model;
+    cfg.jkr_friction_load = c.jkr_friction_load;
   }
   {
     const InteractionSpec* self =

@@ -77,6 +77,8 @@ struct FurrowConfig {
   double coupling_step = 1e-4;  ///< s, the co-simulation step (= the multibody step)
   RollingModel rolling_model = RollingModel::kStandard;
   dem::NormalModel normal_model = dem::NormalModel::kJkr;
+  /// contact.jkr_friction_load (dem/jkr.h): repulsive (default) | net
+  dem::JkrFrictionLoad jkr_friction_load = dem::JkrFrictionLoad::kRepulsive;
   std::optional<SettleConfig::Bonds> bonds;  ///< formed at the run's start; absent: none
   double skin_fraction = 0.3;
   double epsd_viscous_damping = 0.3;

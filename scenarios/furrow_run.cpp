@@ -200,6 +200,7 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
   st.meshes = meshes;
   st.rolling = cfg.rolling_model;
   st.normal = cfg.normal_model;
+  st.jkr_friction_load = cfg.jkr_friction_load;
   const double rayleigh = dem::rayleigh_time_step(bed.state, materials);
   double bond_step = std::numeric_limits<double>::infinity();
   if (cfg.bonds) {

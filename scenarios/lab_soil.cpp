@@ -74,6 +74,7 @@ SettleConfig lab_settle_base(const LabSoilSpec& soil, const std::string& source_
   c.rolling_model = soil.contact.rolling_model;
   c.epsd_viscous_damping = soil.contact.epsd_viscous_damping;
   c.normal_model = soil.contact.normal_model;
+  c.jkr_friction_load = soil.contact.jkr_friction_load;
   c.skin_fraction = soil.skin_fraction;
   c.source_path = source_path;
   return c;

@@ -115,6 +115,8 @@ struct SettleConfig {
   /// Normal part: Hertz, or JKR with each pair's surface energy. contact.cohesion: none | jkr;
   /// absent, JKR when any interaction of the material set has a surface energy > 0.
   dem::NormalModel normal_model = dem::NormalModel::kHertz;
+  /// contact.jkr_friction_load: which JKR normal force limits friction and rolling (jkr.h).
+  dem::JkrFrictionLoad jkr_friction_load = dem::JkrFrictionLoad::kRepulsive;
 
   /// The scenario's `bonds` section: when and how bonds form between the particles whose
   /// material pair has bond parameters. Absent: no bonds.

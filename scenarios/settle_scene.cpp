@@ -83,6 +83,7 @@ SettleScene build_settle_scene(const SettleConfig& cfg,
   st.skin = cfg.skin_fraction * rmin;
   st.rolling = cfg.rolling_model;
   st.normal = cfg.normal_model;
+  st.jkr_friction_load = cfg.jkr_friction_load;
   return SettleScene{dem::Solver(std::move(st), std::move(materials), std::move(state)), rayleigh,
                      std::move(names), std::move(warnings)};
 }

@@ -151,6 +151,45 @@ TEST_CASE("JKR friction is limited by the repulsive part of the normal force", "
   }
 }
 
+TEST_CASE("JKR with the net-load option limits friction and rolling by the net normal force",
+          "[dem][jkr]") {
+  const MaterialTable t = jkr_table(6.52, 2.798, 1.0, 0.5);
+  PairParams p = t.pair(0, 0);
+  p.rolling_friction = 0.1;
+  ContactGeometry g{};
+  g.normal = Vec3::UnitZ();
+  g.r_eff = 5e-4;
+  g.m_eff = 3e-6;
+  g.v_rel = Vec3(1.0, 0, 0);  // fast sliding: the spring saturates at once
+  g.omega_i = Vec3(0, 10.0, 0);
+  g.omega_j = Vec3::Zero();
+  g.arm_i = g.arm_j = 1e-3;
+  g.inertia_i = g.inertia_j = 1e-12;
+  g.dt = 1e-3;
+  const double e = p.e_star, gamma = p.surface_energy;
+  // At δ ≤ 0 the adhesion exceeds the elastic part (net < 0): no friction and no rolling
+  // torque, where the repulsive law still has both; at δ > 0 here the net force is > 0.
+  for (double delta : {-0.5e-6, 0.0, 2e-6, 2e-5}) {
+    JkrNetStandardRolling::History h{};
+    JkrStandardRolling::History hr{};
+    h.normal.touching = hr.normal.touching = true;
+    g.overlap = delta;
+    const ContactResult res = JkrNetStandardRolling::compute(p, g, h);
+    const ContactResult rep = JkrStandardRolling::compute(p, g, hr);
+    const double a = a_of_delta(delta, g.r_eff, e, gamma);
+    const double net = force_of_a(a, g.r_eff, e, gamma);
+    INFO("delta " << delta << " net " << net);
+    CHECK(res.normal_force == Approx(net).epsilon(1e-8));
+    CHECK(res.normal_force == rep.normal_force);  // the normal force itself is unchanged
+    const Vec3 ft = res.force - res.normal_force * g.normal;
+    CHECK(ft.norm() == Approx(0.5 * std::max(net, 0.0)).margin(1e-12));
+    // Rolling torque on i: the tangential lever plus −μ_r F R ω̂ (standard model).
+    const Vec3 lever = -g.arm_i * g.normal.cross(ft);
+    const Vec3 rolling = res.torque_i - lever;
+    CHECK(rolling.norm() == Approx(0.1 * std::max(net, 0.0) * g.arm_i).margin(1e-15));
+  }
+}
+
 namespace {
 
 // One slow collision without damping (e = 1): a particle meets a partner (another particle,
