@@ -1,6 +1,7 @@
 // furrowsim command line: `furrowsim run SCENARIO.yaml [--out DIR] [--set key=value]...
 // [--threads N] [--quiet]`. The scenario's `kind` selects the runner: settle (DEM),
-// planter (the row unit alone against a prescribed soil force), furrow (the co-simulation).
+// planter (the row unit alone against a prescribed soil force), furrow (the co-simulation),
+// penetrometer (the calibration lab's cone penetrometer).
 // `furrowsim sweep SWEEP.yaml …` runs many cases (app/sweep_command.h).
 #include "app/sweep_command.h"
 #include "dem/solver.h"
@@ -10,6 +11,8 @@
 #include "scenarios/furrow_compare.h"
 #include "scenarios/furrow_config.h"
 #include "scenarios/furrow_run.h"
+#include "scenarios/penetrometer_config.h"
+#include "scenarios/penetrometer_run.h"
 #include "scenarios/planter_config.h"
 #include "scenarios/planter_run.h"
 #include "scenarios/settle_config.h"
@@ -29,8 +32,8 @@ std::string scenario_kind(const std::string& path) {
   auto src = furrow::scenarios::load_config_file(path);
   if (!src.root.IsMap() || !src.root["kind"])
     throw furrow::scenarios::ConfigError(
-        path + ": missing required key 'kind' (allowed: settle, planter, furrow)", path, 1, 1,
-        "kind");
+        path + ": missing required key 'kind' (allowed: settle, planter, furrow, penetrometer)",
+        path, 1, 1, "kind");
   return src.root["kind"].as<std::string>();
 }
 
@@ -104,9 +107,15 @@ int main(int argc, char** argv) {
       const auto summary = furrow::scenarios::run_planter(cfg, out_dir, quiet);
       std::cout << summary.to_text() << "  outputs in " << out_dir
                 << " (run.h5, series.csv, plot.svg/.png, summary.json, config.yaml)\n";
+    } else if (kind == "penetrometer") {
+      const auto cfg = furrow::scenarios::load_penetrometer_config(scenario, sets);
+      const auto summary = furrow::scenarios::run_penetrometer(cfg, out_dir, quiet);
+      std::cout << summary.to_text() << "  outputs in " << out_dir
+                << " (summary.json, config.yaml, series.csv, force_depth.csv, force_depth and "
+                   "pressure_depth .svg/.png, run.h5, particles/, meshes/)\n";
     } else {
       std::cerr << "error: " << scenario << ": key 'kind' = '" << kind
-                << "': unknown scenario kind (allowed: settle, planter, furrow)\n";
+                << "': unknown scenario kind (allowed: settle, planter, furrow, penetrometer)\n";
       return 2;
     }
   } catch (const furrow::scenarios::ConfigError& e) {
