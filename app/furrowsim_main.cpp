@@ -1,6 +1,7 @@
 // furrowsim command line: `furrowsim run SCENARIO.yaml [--out DIR] [--set key=value]...
 // [--threads N] [--quiet]`. The scenario's `kind` selects the runner: settle (DEM),
-// planter (the row unit alone against a prescribed soil force), furrow (the co-simulation).
+// planter (the row unit alone against a prescribed soil force), furrow (the co-simulation),
+// and the calibration lab's repose, rolling, penetrometer and direct_shear (kKinds below).
 // `furrowsim sweep SWEEP.yaml …` runs many cases (app/sweep_command.h); `furrowsim doe …`
 // designs, fits and optimises experiments (app/doe_command.h); `furrowsim calibrate CALIB.yaml`
 // calibrates a virtual test with them (app/calibrate_command.h).
@@ -14,6 +15,8 @@
 #include "scenarios/furrow_compare.h"
 #include "scenarios/furrow_config.h"
 #include "scenarios/furrow_run.h"
+#include "scenarios/penetrometer_config.h"
+#include "scenarios/penetrometer_run.h"
 #include "scenarios/planter_config.h"
 #include "scenarios/planter_run.h"
 #include "scenarios/repose_config.h"
@@ -32,12 +35,70 @@
 
 namespace {
 
+namespace sc = furrow::scenarios;
+using Sets = std::vector<std::string>;
+
+// A runnable scenario kind: loads its configuration (checking it against its schema), runs
+// it into `out`, returns its summary text; `outputs` lists what it writes.
+struct Kind {
+  const char* name;
+  const char* outputs;
+  std::string (*run)(const std::string& scenario, const Sets& sets, const std::string& out,
+                     bool quiet);
+};
+
+const Kind kKinds[] = {
+    {"settle", "run.h5, series.csv, particles/particles.pvd, summary.json, config.yaml",
+     [](const std::string& f, const Sets& s, const std::string& o, bool q) {
+       return sc::run_settle(sc::load_settle_config(f, s), o, q).to_text();
+     }},
+    {"planter", "run.h5, series.csv, plot.svg/.png, summary.json, config.yaml",
+     [](const std::string& f, const Sets& s, const std::string& o, bool q) {
+       return sc::run_planter(sc::load_planter_config(f, s), o, q).to_text();
+     }},
+    {"furrow",
+     "run.h5, series.csv, particles/, meshes/, depth, forces and profile .svg/.png, "
+     "summary.json, config.yaml",
+     [](const std::string& f, const Sets& s, const std::string& o, bool q) {
+       return sc::run_furrow(sc::load_furrow_config(f, s), o, q).to_text();
+     }},
+    {"repose",
+     "pile.svg/.png, profile.csv, series.csv, run.h5, particles/, meshes/, summary.json, "
+     "config.yaml",
+     [](const std::string& f, const Sets& s, const std::string& o, bool q) {
+       return sc::run_repose(sc::load_repose_config(f, s), o, q).to_text();
+     }},
+    {"rolling",
+     "trajectory.csv, path.svg/.png, series.csv, run.h5, particles/, summary.json, config.yaml",
+     [](const std::string& f, const Sets& s, const std::string& o, bool q) {
+       return sc::run_rolling(sc::load_rolling_config(f, s), o, q).to_text();
+     }},
+    {"penetrometer",
+     "summary.json, config.yaml, series.csv, force_depth.csv, force_depth and pressure_depth "
+     ".svg/.png, run.h5, particles/, meshes/",
+     [](const std::string& f, const Sets& s, const std::string& o, bool q) {
+       return sc::run_penetrometer(sc::load_penetrometer_config(f, s), o, q).to_text();
+     }},
+};
+
+const Kind* find_kind(const std::string& name) {
+  for (const Kind& k : kKinds)
+    if (name == k.name) return &k;
+  return nullptr;
+}
+
+std::string allowed_kinds() {
+  std::string s;
+  for (const Kind& k : kKinds) s += (s.empty() ? "" : ", ") + std::string(k.name);
+  return s;
+}
+
 // The scenario's kind, read before the full schema check so the right schema applies.
 std::string scenario_kind(const std::string& path) {
   auto src = furrow::scenarios::load_config_file(path);
   if (!src.root.IsMap() || !src.root["kind"])
     throw furrow::scenarios::ConfigError(
-        path + ": missing required key 'kind' (allowed: settle, planter, furrow, repose, rolling)",
+        path + ": missing required key 'kind' (allowed: " + allowed_kinds() + ")",
         path, 1, 1, "kind");
   return src.root["kind"].as<std::string>();
 }
@@ -100,39 +161,14 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(scenario).stem().string();
     const std::string kind = scenario_kind(scenario);
-    if (kind == "settle") {
-      const auto cfg = furrow::scenarios::load_settle_config(scenario, sets);
-      const auto summary = furrow::scenarios::run_settle(cfg, out_dir, quiet);
-      std::cout << summary.to_text() << "  outputs in " << out_dir
-                << " (run.h5, series.csv, particles/particles.pvd, summary.json, config.yaml)\n";
-    } else if (kind == "furrow") {
-      const auto cfg = furrow::scenarios::load_furrow_config(scenario, sets);
-      const auto summary = furrow::scenarios::run_furrow(cfg, out_dir, quiet);
-      std::cout << summary.to_text() << "  outputs in " << out_dir
-                << " (run.h5, series.csv, particles/, meshes/, depth, forces and "
-                   "profile .svg/.png, summary.json, config.yaml)\n";
-    } else if (kind == "planter") {
-      const auto cfg = furrow::scenarios::load_planter_config(scenario, sets);
-      const auto summary = furrow::scenarios::run_planter(cfg, out_dir, quiet);
-      std::cout << summary.to_text() << "  outputs in " << out_dir
-                << " (run.h5, series.csv, plot.svg/.png, summary.json, config.yaml)\n";
-    } else if (kind == "repose") {
-      const auto cfg = furrow::scenarios::load_repose_config(scenario, sets);
-      const auto summary = furrow::scenarios::run_repose(cfg, out_dir, quiet);
-      std::cout << summary.to_text() << "  outputs in " << out_dir
-                << " (pile.svg/.png, profile.csv, series.csv, run.h5, particles/, meshes/, "
-                   "summary.json, config.yaml)\n";
-    } else if (kind == "rolling") {
-      const auto cfg = furrow::scenarios::load_rolling_config(scenario, sets);
-      const auto summary = furrow::scenarios::run_rolling(cfg, out_dir, quiet);
-      std::cout << summary.to_text() << "  outputs in " << out_dir
-                << " (trajectory.csv, path.svg/.png, series.csv, run.h5, particles/, "
-                   "summary.json, config.yaml)\n";
-    } else {
+    const Kind* k = find_kind(kind);
+    if (k == nullptr) {
       std::cerr << "error: " << scenario << ": key 'kind' = '" << kind
-                << "': unknown scenario kind (allowed: settle, planter, furrow, repose, rolling)\n";
+                << "': unknown scenario kind (allowed: " << allowed_kinds() << ")\n";
       return 2;
     }
+    std::cout << k->run(scenario, sets, out_dir, quiet) << "  outputs in " << out_dir << " ("
+              << k->outputs << ")\n";
   } catch (const furrow::scenarios::ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
