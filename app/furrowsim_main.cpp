@@ -6,6 +6,8 @@
 #include "dem/solver.h"
 #include "furrow_version.h"
 #include "scenarios/config_reader.h"
+#include "scenarios/direct_shear_config.h"
+#include "scenarios/direct_shear_run.h"
 #include "scenarios/field_comparison.h"
 #include "scenarios/furrow_compare.h"
 #include "scenarios/furrow_config.h"
@@ -29,8 +31,8 @@ std::string scenario_kind(const std::string& path) {
   auto src = furrow::scenarios::load_config_file(path);
   if (!src.root.IsMap() || !src.root["kind"])
     throw furrow::scenarios::ConfigError(
-        path + ": missing required key 'kind' (allowed: settle, planter, furrow)", path, 1, 1,
-        "kind");
+        path + ": missing required key 'kind' (allowed: settle, planter, furrow, direct_shear)",
+        path, 1, 1, "kind");
   return src.root["kind"].as<std::string>();
 }
 
@@ -104,9 +106,18 @@ int main(int argc, char** argv) {
       const auto summary = furrow::scenarios::run_planter(cfg, out_dir, quiet);
       std::cout << summary.to_text() << "  outputs in " << out_dir
                 << " (run.h5, series.csv, plot.svg/.png, summary.json, config.yaml)\n";
+    } else if (kind == "direct_shear") {
+      const auto cfg = furrow::scenarios::load_direct_shear_config(scenario, sets);
+      const auto summary = furrow::scenarios::run_direct_shear(cfg, out_dir, quiet);
+      std::cout << summary.to_text()
+                << furrow::scenarios::measurement_line(cfg.measured, "peak_shear_stress_kPa", "kPa",
+                                                       summary.peak_shear_stress / 1e3)
+                << "\n  outputs in " << out_dir
+                << " (shear_curve.csv/.svg/.png, consolidation.svg/.png, series.csv, particles/, "
+                   "meshes/, summary.json, config.yaml)\n";
     } else {
       std::cerr << "error: " << scenario << ": key 'kind' = '" << kind
-                << "': unknown scenario kind (allowed: settle, planter, furrow)\n";
+                << "': unknown scenario kind (allowed: settle, planter, furrow, direct_shear)\n";
       return 2;
     }
   } catch (const furrow::scenarios::ConfigError& e) {
