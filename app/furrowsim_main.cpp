@@ -11,6 +11,8 @@
 #include "dem/solver.h"
 #include "furrow_version.h"
 #include "scenarios/config_reader.h"
+#include "scenarios/direct_shear_config.h"
+#include "scenarios/direct_shear_run.h"
 #include "scenarios/field_comparison.h"
 #include "scenarios/furrow_compare.h"
 #include "scenarios/furrow_config.h"
@@ -79,6 +81,17 @@ const Kind kKinds[] = {
      [](const std::string& f, const Sets& s, const std::string& o, bool q) {
        return sc::run_penetrometer(sc::load_penetrometer_config(f, s), o, q).to_text();
      }},
+    {"direct_shear",
+     "shear_curve.csv/.svg/.png, consolidation.svg/.png, series.csv, particles/, meshes/, "
+     "summary.json, config.yaml",
+     [](const std::string& f, const Sets& s, const std::string& o, bool q) {
+       const auto cfg = sc::load_direct_shear_config(f, s);
+       const auto summary = sc::run_direct_shear(cfg, o, q);
+       return summary.to_text() +
+              sc::measurement_line(cfg.measured, "peak_shear_stress_kPa", "kPa",
+                                   summary.peak_shear_stress / 1e3) +
+              "\n";
+     }},
 };
 
 const Kind* find_kind(const std::string& name) {
@@ -98,8 +111,8 @@ std::string scenario_kind(const std::string& path) {
   auto src = furrow::scenarios::load_config_file(path);
   if (!src.root.IsMap() || !src.root["kind"])
     throw furrow::scenarios::ConfigError(
-        path + ": missing required key 'kind' (allowed: " + allowed_kinds() + ")",
-        path, 1, 1, "kind");
+        path + ": missing required key 'kind' (allowed: " + allowed_kinds() + ")", path, 1, 1,
+        "kind");
   return src.root["kind"].as<std::string>();
 }
 
