@@ -3,6 +3,7 @@
 #include <boost/math/distributions/fisher_f.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -343,6 +344,15 @@ ResponseSurfaceFit fit_response_surface(const Eigen::MatrixXd& x, const Eigen::V
     fit.notes.push_back("no replicated factor settings: no pure error, no lack-of-fit test");
   else if (df_lof == 0)
     fit.notes.push_back("as many terms as distinct settings: no lack-of-fit test");
+  // Replicates that agree exactly (a deterministic simulation run twice with one seed) give
+  // no scale to test the lack of fit against: F would be infinite and p 0 for any model.
+  if (fit.has_lack_of_fit && !(fit.pure_error.ms > 1e-14 * std::max(fit.total.ms, 1e-300))) {
+    fit.lack_of_fit.f = kNaN;
+    fit.lack_of_fit.p = kNaN;
+    fit.notes.push_back(
+        "the replicated settings agree exactly (zero pure error): no lack-of-fit test; "
+        "replicates need independent samples (calibrate: design.seed_per_run)");
+  }
 
   fit.r2 = 1.0 - sse / sst;
   fit.r2_adj = df_res > 0 ? 1.0 - (sse / df_res) / (sst / static_cast<double>(n - 1)) : kNaN;

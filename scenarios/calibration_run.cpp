@@ -179,7 +179,9 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   const doe::ResponseSurfaceFit& fit = *res.fit;
   report << "  model " << doe::to_string(fit.model) << ": R2 " << num(fit.r2) << ", adjusted "
          << num(fit.r2_adj) << ", predicted " << num(fit.r2_pred);
-  if (fit.has_lack_of_fit) report << ", lack of fit p " << num(fit.lack_of_fit.p);
+  if (fit.has_lack_of_fit && std::isfinite(fit.lack_of_fit.p))
+    report << ", lack of fit p " << num(fit.lack_of_fit.p);
+  for (const std::string& n : fit.notes) report << "\n  note: " << n;
   report << "\n  coded coefficients:";
   for (const doe::Coefficient& c : fit.coefficients)
     report << " " << c.term << " " << num(c.coded) << " (p " << num(c.p) << ");";

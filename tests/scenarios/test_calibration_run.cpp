@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -70,6 +71,7 @@ TEST_CASE("calibrate: design runs, fit, optimum, verification; a new target reru
     CHECK(fs::file_size(out / f) > 0);
   // The two centre replicates of a deterministic run agree exactly: no pure error.
   CHECK(first.fit->pure_error.ss == Approx(0.0).margin(1e-20));
+  CHECK(std::isnan(first.fit->lack_of_fit.p));  // so no lack-of-fit test is claimed
 
   // Deeper with a softer soil: the fitted lift effect is negative, and it dominates.
   const auto& coefs = first.fit->coefficients;
