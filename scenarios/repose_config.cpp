@@ -56,7 +56,7 @@ ReposeConfig load_repose_config(const std::string& path,
   c.plate_cell = plate.number("cell_mm", Range::open_closed(0.0, 1e3), 10.0) / 1e3;
   c.plate_material = rig_material(plate);
 
-  const ConfigMap fill = root.map("fill", {"height_mm", "packing", "settle_s"});
+  const ConfigMap fill = root.map("fill", {"height_mm", "packing", "settle_s", "cohesion"});
   c.fill_height = fill.number("height_mm", Range::open_closed(0.0, 1e4), 70.0) / 1e3;
   if (!(c.fill_height < 0.45 * c.tube.height))
     fill.at("height_mm", "")
@@ -68,6 +68,7 @@ ReposeConfig load_repose_config(const std::string& path,
               "height_mm > 4 × the largest scaled radius");
   c.fill_packing = fill.number("packing", Range::closed(0.3, 0.74), 0.58);
   c.fill_settle = fill.number("settle_s", Range::open_closed(0.0, 100.0), 0.5);
+  c.fill_cohesion = fill.boolean("cohesion", false);
 
   const ConfigMap lift = root.map("lift", {"speed_mmps", "distance_mm"});
   c.lift_speed = lift.number("speed_mmps", Range::open_closed(0.0, 1e4), 8.33) / 1e3;

@@ -26,6 +26,9 @@ struct ReposeConfig {
   double fill_height = 0.070;  ///< m, target height of the settled fill in the tube
   double fill_packing = 0.58;  ///< solid fraction assumed to size the particle count, 1
   double fill_settle = 0.5;    ///< s, settling time of the fill before the lift
+  /// fill.cohesion: whether the fill is rained in with the run's JKR cohesion (true) or
+  /// without it, cohesion switched on for the lift (false, the default: docs).
+  bool fill_cohesion = false;
   // lift
   double lift_speed = 0.00833;          ///< m/s (lift.speed_mmps; study 8.33 mm/s)
   std::optional<double> lift_distance;  ///< m; nullopt = auto: fill top + 6 largest radii

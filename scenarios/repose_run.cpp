@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -150,6 +151,26 @@ ReposeSummary run_repose(const ReposeConfig& cfg, const std::filesystem::path& o
   tube.material = tube_mat;
   st.meshes = {plate, tube};
   const std::size_t tube_body = 1;
+  // The fill without cohesion (fill.cohesion: false): rained in and settled by a Hertz–Mindlin
+  // solver of its own, whose state the run's solver then takes over (contact histories start
+  // afresh; the run's time, and its time series, start at the lift).
+  const auto clock_start = std::chrono::steady_clock::now();
+  const bool split = !cfg.fill_cohesion && st.normal == dem::NormalModel::kJkr;
+  if (split) {
+    dem::SolverSettings fs = st;
+    fs.normal = dem::NormalModel::kHertz;
+    dem::Solver fill(fs, materials, state);
+    Progress fp(cfg.fill_settle, quiet);
+    while (fill.time() < cfg.fill_settle - 0.5 * fill.settings().dt) {
+      fill.step();
+      if (fill.step_count() % 200 == 0) {
+        (void)fill.check_health();
+        fp.update(fill.time(), fill.step_count());
+      }
+    }
+    fp.finish();
+    state = fill.state();
+  }
   dem::Solver solver(std::move(st), std::move(materials), std::move(state));
   const double dt = solver.settings().dt;
 
@@ -204,13 +225,14 @@ ReposeSummary run_repose(const ReposeConfig& cfg, const std::filesystem::path& o
   };
 
   // Progress over the expected total (the lift distance is known only after the fill).
-  const double expected = cfg.fill_settle + lift_reserve / cfg.lift_speed + cfg.max_settle;
+  const double expected =
+      (split ? 0.0 : cfg.fill_settle) + lift_reserve / cfg.lift_speed + cfg.max_settle;
   Progress progress(expected, quiet);
   {
     const std::array<double, 2> extra{0.0, 0.0};
     recorder.record(solver, extra);
   }
-  advance(cfg.fill_settle, progress);
+  if (!split) advance(cfg.fill_settle, progress);
   {
     std::vector<double> tops;
     const auto& s = solver.state();
@@ -246,7 +268,8 @@ ReposeSummary run_repose(const ReposeConfig& cfg, const std::filesystem::path& o
     }
   }
   progress.finish();
-  sum.wall_seconds = progress.elapsed();
+  sum.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   sum.time = solver.time();
   sum.final_rms_speed = rms_on_plate();
 
@@ -340,6 +363,7 @@ ReposeSummary run_repose(const ReposeConfig& cfg, const std::filesystem::path& o
   j["time_s"] = sum.time;
   j["fill_height_mm"] = cfg.fill_height * 1e3;
   j["fill_top_mm"] = sum.fill_top * 1e3;
+  j["fill_cohesion"] = cfg.fill_cohesion;
   j["lift_speed_mmps"] = cfg.lift_speed * 1e3;
   j["lift_distance_mm"] = sum.lift_distance * 1e3;
   j["cohesion"] = soil.contact.normal_model == dem::NormalModel::kJkr ? "jkr" : "none";

@@ -149,8 +149,8 @@ TEST_CASE("repose: a reduced lifted-cylinder run leaves a pile and accounts for 
   omp_set_num_threads(1);
   const ReposeConfig cfg = load_repose_config(
       std::string(FURROW_SOURCE_DIR) + "/scenarios/repose_cylinder.yaml",
-      {"fill.height_mm=30", "fill.settle_s=0.3", "lift.speed_mmps=50", "stop.max_settle_s=1",
-       "output.hdf5=false", "output.vtk=false", "output.plots=false"});
+      {"contact.cohesion=none", "fill.height_mm=30", "fill.settle_s=0.3", "lift.speed_mmps=50",
+       "stop.max_settle_s=1", "output.hdf5=false", "output.vtk=false", "output.plots=false"});
   const TempDir dir;
   const ReposeSummary s = run_repose(cfg, dir.path(), true);
   omp_set_num_threads(threads);
