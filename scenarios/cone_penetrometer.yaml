@@ -14,10 +14,17 @@ materials_set: []
 particles:
   material: clay
   particle_scale: 1
-  # One class, the study's middle one (3 mm radius, its largest share by mass): the study's
-  # three classes (5, 3, 1 mm) at a feasible coarse-graining (scale 3: 15, 9, 3 mm) give a bed
-  # that does not come to rest once bonded; see docs/calibration-lab-penetrometer.md.
-  size_classes: [{radius_mm: 3, mass_fraction: 1}]
+  # One class of 4 mm radius (between the study's 3 and 5 mm classes), for a run of minutes at
+  # the small step below; the study's three classes (5, 3, 1 mm) at a feasible coarse-graining
+  # (scale 3: 15, 9, 3 mm) gave a bed not at rest once bonded. A 3 mm class is
+  # --set 'particles.size_classes=[{radius_mm: 3, mass_fraction: 1}]' (about 4 x the time).
+  # See docs/calibration-lab-penetrometer.md (resolution).
+  size_classes: [{radius_mm: 4, mass_fraction: 1}]
+
+time:
+  # A quarter of the usual 0.2: at 0.2 the bonded JKR bed goes numerically unstable once the
+  # cone touches it (it rings, bonds break all through the tank); at 0.05 it stays at rest.
+  rayleigh_fraction: 0.05
 
 contact:
   rolling_model: standard
@@ -28,7 +35,7 @@ bonds:
   disk_radius_ratio: 1.1
 
 tank:                          # the study's is 400 x 400 x 300 mm; reduced (docs: tank study)
-  width_mm: 80
+  width_mm: 60
   depth_mm: 160
   walls_material: steel_65Mn
   settle_s: 0.3
