@@ -316,6 +316,7 @@ DirectShearSummary run_direct_shear(const DirectShearConfig& cfg, const fs::path
   servo_on = true;
   std::vector<double> cons_t, cons_sigma, cons_lid;
   const double t_cons = solver.time();
+  ShearSample rest;  // the last interval of consolidation: the sample at rest under the lid
   double in_band_since = -1.0;
   std::uint64_t every = std::max<std::uint64_t>(
       1, static_cast<std::uint64_t>(std::llround(cfg.output.series_interval / dt)));
@@ -323,15 +324,20 @@ DirectShearSummary run_direct_shear(const DirectShearConfig& cfg, const fs::path
     Progress progress(cfg.max_consolidation, quiet);
     // The band is judged on means over output intervals (as during shearing): single-step
     // forces carry the contact noise of the few particles touching the lid.
-    double force_sum = 0.0;
+    double force_sum = 0.0, shear_sum = 0.0;
     std::uint64_t force_n = 0;
     for (;;) {
       advance();
       const double now = solver.time();
       force_sum += solver.wall_force(lid).z();
+      shear_sum += shear_force();
       if (++force_n == every) {
         const double sigma = force_sum / static_cast<double>(force_n) / cfg.area();
+        rest.time = now;
+        rest.normal_stress = sigma;
+        rest.shear_force = shear_sum / static_cast<double>(force_n);
         force_sum = 0.0;
+        shear_sum = 0.0;
         force_n = 0;
         if (std::abs(sigma - cfg.normal_stress) <= cfg.band * cfg.normal_stress) {
           if (in_band_since < 0) in_band_since = now;
@@ -378,6 +384,11 @@ DirectShearSummary run_direct_shear(const DirectShearConfig& cfg, const fs::path
   phase = 2.0;
   const double t_shear = solver.time();
   const double lid0 = lid_height();
+  // The curve starts at rest: displacement 0, the forces of the last consolidation interval.
+  rest.shear_stress = rest.shear_stress_corrected = rest.shear_force / cfg.area();
+  rest.lid_height = lid0;
+  rest.bonds_intact = solver.bonds() ? solver.bonds()->intact_count() : 0;
+  sum.curve.push_back(rest);
   solver.set_mesh_state(kLower, solver.meshes().pose(kLower),
                         dem::Twist{dem::Vec3(cfg.shear_speed, 0, 0), dem::Vec3::Zero()});
   const auto shear_steps =
@@ -475,6 +486,7 @@ DirectShearSummary run_direct_shear(const DirectShearConfig& cfg, const fs::path
   j["peak_displacement_mm"] = sum.peak_displacement / kMm;
   j["past_peak"] = sum.past_peak;
   j["final_shear_stress_kPa"] = sum.final_shear_stress / kKpa;
+  j["shear_stress_at_rest_kPa"] = rest.shear_stress / kKpa;
   j["stress_ratio_at_peak"] = sum.stress_ratio_at_peak;
   j["smoothing_window_mm"] = window_mm;
   j["normal_stress_target_kPa"] = cfg.normal_stress / kKpa;

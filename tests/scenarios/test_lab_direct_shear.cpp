@@ -229,8 +229,10 @@ TEST_CASE("a reduced direct shear run holds the normal stress and shears physica
   CHECK(sum.normal_stress_max_deviation <= cfg.band);
   // Quasi-static: the lower half's reaction balances the force the held parts carry.
   CHECK(sum.equilibrium_error < 0.1);
-  // The shear stress rises from (nearly) zero: the sample was at rest under the lid.
-  CHECK(std::abs(sum.curve.front().shear_stress) < 0.25 * sum.peak_shear_stress);
+  // The shear stress rises from (nearly) zero: the curve's first sample is the sample at
+  // rest under the lid, before the lower half moves.
+  CHECK(sum.curve.front().displacement == 0.0);
+  CHECK(std::abs(sum.curve.front().shear_stress) < 0.1 * sum.peak_shear_stress);
   CHECK(sum.peak_shear_stress > 0.0);
   // μ-based plausibility bounds on the peak stress ratio of a sphere assembly with
   // interparticle friction μ = 0.742 (not rigorous: DEM and laboratory peak ratios of such
@@ -239,8 +241,9 @@ TEST_CASE("a reduced direct shear run holds the normal stress and shears physica
   const double mu = 0.742;
   CHECK(sum.stress_ratio_at_peak < 2.0 * mu);
   CHECK(sum.stress_ratio_at_peak > 0.1);
-  // A dense consolidated sample dilates when sheared.
-  CHECK(sum.dilation_final > 0.0);
+  // No dilation-sign check: at the solid fraction these frictional spheres reach under
+  // 200 kPa (≈ 0.51–0.55) the sample is not dense, and it contracts before it dilates
+  // (docs/calibration-lab-direct_shear.md).
   // Overlaps at 200 kPa with the study's modulus are small.
   CHECK(sum.mean_overlap < 0.05);
 
