@@ -204,6 +204,18 @@ TEST_CASE("direct_shear configuration errors name the key, the value and what is
   CHECK(cfg.measured->value == Approx(104.26));
   CHECK(cfg.servo.target_force == Approx(2e5 * 0.06 * 0.06));
   CHECK(cfg.soil.bonds.has_value());
+  // The study's modulus, not the set's reduced one (docs: the reduced one cannot carry 200 kPa).
+  CHECK(cfg.soil.material_set.materials.at(0).shear_modulus == Approx(3.571e8));
+
+  // The resolved configuration loads back as the same configuration.
+  TempDir dir;
+  const auto again = load_direct_shear_config(dir.write("resolved.yaml", cfg.resolved_yaml));
+  CHECK(again.servo.gain == cfg.servo.gain);
+  CHECK(again.shear_speed == cfg.shear_speed);
+  CHECK(again.soil.material_set.materials.at(0).shear_modulus ==
+        cfg.soil.material_set.materials.at(0).shear_modulus);
+  CHECK(again.soil.bonds.has_value());
+  CHECK(again.soil.contact.normal_model == cfg.soil.contact.normal_model);
 }
 
 TEST_CASE("a reduced direct shear run holds the normal stress and shears physically",
