@@ -204,6 +204,18 @@ TEST_CASE("direct_shear configuration errors name the key, the value and what is
   CHECK(cfg.measured->value == Approx(104.26));
   CHECK(cfg.servo.target_force == Approx(2e5 * 0.06 * 0.06));
   CHECK(cfg.soil.bonds.has_value());
+  // The study's modulus, not the set's reduced one (docs: the reduced one cannot carry 200 kPa).
+  CHECK(cfg.soil.material_set.materials.at(0).shear_modulus == Approx(3.571e8));
+
+  // The resolved configuration loads back as the same configuration.
+  TempDir dir;
+  const auto again = load_direct_shear_config(dir.write("resolved.yaml", cfg.resolved_yaml));
+  CHECK(again.servo.gain == cfg.servo.gain);
+  CHECK(again.shear_speed == cfg.shear_speed);
+  CHECK(again.soil.material_set.materials.at(0).shear_modulus ==
+        cfg.soil.material_set.materials.at(0).shear_modulus);
+  CHECK(again.soil.bonds.has_value());
+  CHECK(again.soil.contact.normal_model == cfg.soil.contact.normal_model);
 }
 
 TEST_CASE("a reduced direct shear run holds the normal stress and shears physically",
@@ -229,8 +241,10 @@ TEST_CASE("a reduced direct shear run holds the normal stress and shears physica
   CHECK(sum.normal_stress_max_deviation <= cfg.band);
   // Quasi-static: the lower half's reaction balances the force the held parts carry.
   CHECK(sum.equilibrium_error < 0.1);
-  // The shear stress rises from (nearly) zero: the sample was at rest under the lid.
-  CHECK(std::abs(sum.curve.front().shear_stress) < 0.25 * sum.peak_shear_stress);
+  // The shear stress rises from (nearly) zero: the curve's first sample is the sample at
+  // rest under the lid, before the lower half moves.
+  CHECK(sum.curve.front().displacement == 0.0);
+  CHECK(std::abs(sum.curve.front().shear_stress) < 0.1 * sum.peak_shear_stress);
   CHECK(sum.peak_shear_stress > 0.0);
   // μ-based plausibility bounds on the peak stress ratio of a sphere assembly with
   // interparticle friction μ = 0.742 (not rigorous: DEM and laboratory peak ratios of such
@@ -239,8 +253,9 @@ TEST_CASE("a reduced direct shear run holds the normal stress and shears physica
   const double mu = 0.742;
   CHECK(sum.stress_ratio_at_peak < 2.0 * mu);
   CHECK(sum.stress_ratio_at_peak > 0.1);
-  // A dense consolidated sample dilates when sheared.
-  CHECK(sum.dilation_final > 0.0);
+  // No dilation-sign check: at the solid fraction these frictional spheres reach under
+  // 200 kPa (≈ 0.51–0.55) the sample is not dense, and it contracts before it dilates
+  // (docs/calibration-lab-direct_shear.md).
   // Overlaps at 200 kPa with the study's modulus are small.
   CHECK(sum.mean_overlap < 0.05);
 
