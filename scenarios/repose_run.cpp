@@ -61,8 +61,9 @@ std::string ReposeSummary::to_text() const {
   os << "repose: angle of repose " << profile.angle_deg << " deg (left " << profile.left.angle_deg
      << ", right " << profile.right.angle_deg << ", R^2 " << profile.left.r2 << " / "
      << profile.right.r2 << "; orthogonal slab " << profile_y.angle_deg << " deg)\n"
-     << "  pile height " << profile.height * 1e3 << " mm, " << status << " after " << time
-     << " s; particles " << inserted << ": " << on_plate << " on the plate, " << fallen
+     << "  " << (standing_column ? "standing column" : "pile") << ", height "
+     << profile.height * 1e3 << " mm, radius " << spread * 1e3 << " mm, " << status << " after "
+     << time << " s; particles " << inserted << ": " << on_plate << " on the plate, " << fallen
      << " fallen off, " << carried << " carried by the tube\n"
      << "  dt " << dt << " s, " << wall_seconds << " s wall\n";
   return os.str();
@@ -310,6 +311,14 @@ ReposeSummary run_repose(const ReposeConfig& cfg, const std::filesystem::path& o
   } else {
     sum.profile.angle_deg = sum.profile_y.angle_deg = std::nan("");
   }
+  // A fill that did not spread beyond the tube's footprint by more than one grain diameter is
+  // a standing column, not a pile: its flank fit has no meaning, and the angle is reported null.
+  double spread = 0.0;
+  for (std::size_t i = 0; i < px.size(); ++i)
+    spread = std::max(spread, std::hypot(px[i], py[i]) + pr[i]);
+  sum.spread = spread;
+  sum.standing_column = !px.empty() && spread <= r_in + 2.0 * rmax;
+  if (sum.standing_column) sum.profile.angle_deg = std::nan("");
   const PileProfile& p = sum.profile;
 
   io::CsvSeries prof(out_dir / "profile.csv");
@@ -331,6 +340,8 @@ ReposeSummary run_repose(const ReposeConfig& cfg, const std::filesystem::path& o
   j["right"] = flank_json(p.right);
   j["angle_orthogonal_slab_deg"] = num(sum.profile_y.angle_deg);
   j["pile_height_mm"] = p.height * 1e3;
+  j["pile_shape"] = px.empty() ? "none" : sum.standing_column ? "standing_column" : "pile";
+  j["pile_radius_mm"] = sum.spread * 1e3;
   j["crest_x_mm"] = p.crest_x * 1e3;
   j["slab_particles"] = p.slab_particles;
   j["profile_settings"] = {{"slab_half_width_mm", ps.slab_half_width * 1e3},

@@ -16,9 +16,13 @@
 namespace furrow::scenarios {
 
 struct ReposeSummary {
-  PileProfile profile;       ///< the x slab (the study's left and right boundaries)
-  PileProfile profile_y;     ///< the same in the orthogonal (y) slab, a spread check
-  std::string status;        ///< "rest" | "time_limit" (still moving at max_settle_s)
+  PileProfile profile;    ///< the x slab (the study's left and right boundaries)
+  PileProfile profile_y;  ///< the same in the orthogonal (y) slab, a spread check
+  std::string status;     ///< "rest" | "time_limit" (still moving at max_settle_s)
+  /// The grains on the plate reach no further than the tube's inner radius + one largest
+  /// diameter: the fill stood as a column; profile.angle_deg is then NaN (null in the JSON).
+  bool standing_column = false;
+  double spread = 0.0;       ///< m, largest distance of a grain's edge from the axis
   std::size_t inserted = 0;  ///< particles in the tube at the start
   std::size_t on_plate = 0;  ///< at the end: on the plate
   std::size_t fallen = 0;    ///< below the plate surface (left it over its edge)

@@ -163,6 +163,9 @@ TEST_CASE("repose: a reduced lifted-cylinder run leaves a pile and accounts for 
   CHECK(s.on_plate > s.inserted / 2);
   // The tube went up by the lift distance, clear of the fill.
   CHECK(s.lift_distance > s.fill_top);
+  // Cohesionless grains spread beyond the tube's footprint: a pile, not a standing column.
+  CHECK_FALSE(s.standing_column);
+  CHECK(s.spread > 0.035 + 0.007);
   REQUIRE(s.profile.left.valid);
   REQUIRE(s.profile.right.valid);
   CHECK(s.profile.angle_deg > 0.0);
