@@ -248,7 +248,8 @@ TEST_CASE("reduced cone penetration: contact, rising force, local bond breakage"
 
   // Bonds formed throughout; any the cone breaks lie by it: none broke farther than one
   // particle diameter beyond its base radius. (At the usual step, 0.2 of the Rayleigh step,
-  // the bed rang once the cone touched it and bonds broke all through the tank: this fails.)
+  // beds like this one rang once the cone touched them and bonds broke all through the tank;
+  // docs/calibration-lab-penetrometer.md.)
   CHECK(sum.bonds_formed > 500);
   CHECK(sum.zones.near_bonds > 0);
   CHECK(sum.zones.far_bonds > 0);
