@@ -1,5 +1,5 @@
 # Calibration of the clay–clay contact by the angle of repose (study §1 and Table 2), with
-# the reduced lifted-cylinder test (30 mm fill, 50 mm/s lift: docs/calibration-lab-repose.md,
+# the reduced lifted-cylinder test (30 mm fill, 50 mm/s lift: docs/calibration-lab.md (angle of repose),
 # "Cost, and the reduced default"). Three of Table 2's four factors over its ranges; the
 # restitution (least influential on a pile at rest) stays at the study's calibrated 0.355.
 #   build/app/furrowsim calibrate scenarios/calibrate_repose.yaml

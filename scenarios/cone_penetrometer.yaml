@@ -2,7 +2,7 @@
 # literally: a 4.58 deg included tip angle, far more slender than the ASABE S313 30 deg cone)
 # driven down at 0.06 m/s into a levelled, bonded clay tank until it is fully embedded;
 # P = F / A, F the vertical force when the cone stops, A its section level with the surface.
-# Procedure and choices: docs/calibration-lab-penetrometer.md. Schema: docs/scenario-schema.md.
+# Procedure and choices: docs/calibration-lab.md (cone penetrometer). Schema: docs/scenario-schema.md.
 #   build/app/furrowsim run scenarios/cone_penetrometer.yaml --threads 2
 # Bond calibration (Table 4 ranges), e.g.:
 #   --set 'materials_set=["interactions[0].bond.normal_stiffness_npm3=3e7"]'
@@ -18,7 +18,7 @@ particles:
   # the small step below; the study's three classes (5, 3, 1 mm) at a feasible coarse-graining
   # (scale 3: 15, 9, 3 mm) gave a bed not at rest once bonded. A 3 mm class is
   # --set 'particles.size_classes=[{radius_mm: 3, mass_fraction: 1}]' (about 4 x the time).
-  # See docs/calibration-lab-penetrometer.md (resolution).
+  # See docs/calibration-lab.md (cone penetrometer) (resolution).
   size_classes: [{radius_mm: 4, mass_fraction: 1}]
 
 time:

@@ -1,4 +1,4 @@
-# Direct shear test of the study's §5 (docs/calibration-lab-direct_shear.md): the clay in a
+# Direct shear test of the study's §5 (docs/calibration-lab.md (direct shear)): the clay in a
 # 60 x 60 mm shear box, consolidated to 200 kPa by a servo-controlled lid, bonds formed
 # after consolidation, sheared by moving the lower half at 50 mm/s (the study: 0.2 mm/min;
 # docs show the peak does not depend on the rate at this speed) over 6 mm (10 % of the side).
@@ -11,7 +11,7 @@ seed: 1
 materials: clay_study          # Tables 7, 10, 16
 # The set's reduced clay modulus (G = 1e7 Pa) cannot carry 200 kPa: force chains through the
 # 5 mm particles pinch the 1 mm ones past the solver's 50 % overlap limit at ~30 kPa
-# (docs/calibration-lab-direct_shear.md). The study's E = 1e9 Pa (G = E / 2.8) is used.
+# (docs/calibration-lab.md (direct shear)). The study's E = 1e9 Pa (G = E / 2.8) is used.
 materials_set: ["materials.clay.shear_modulus_pa=3.571e8"]
 particles:
   material: clay

@@ -5,7 +5,7 @@ seed: 1
 materials: clay_study          # Tables 7, 10, 16
 # The set's reduced clay modulus (G = 1e7 Pa) cannot carry 200 kPa: force chains through the
 # 5 mm particles pinch the 1 mm ones past the solver's 50 % overlap limit at ~30 kPa
-# (docs/calibration-lab-direct_shear.md). The study's E = 1e9 Pa (G = E / 2.8) is used.
+# (docs/calibration-lab.md (direct shear)). The study's E = 1e9 Pa (G = E / 2.8) is used.
 materials_set: ["materials.clay.shear_modulus_pa=3.571e8"]
 particles:
   material: clay

@@ -2,7 +2,7 @@
 // shear box of two halves filled with the clay sample, consolidated under a servo-held
 // normal stress, then sheared by moving the lower half at a constant speed. Keys:
 // docs/scenario-schema.md#direct-shear; procedure and choices:
-// docs/calibration-lab-direct_shear.md. Every field is in SI units whatever the input used.
+// docs/calibration-lab.md (direct shear). Every field is in SI units whatever the input used.
 #pragma once
 
 #include "scenarios/lab_measurement.h"

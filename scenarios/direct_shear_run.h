@@ -5,7 +5,7 @@
 // held horizontally and the servo holds the normal stress. The shear force is the
 // horizontal force the sample exerts on everything held (the upper ring plus the lid's
 // friction share); the lower half's reaction is recorded as an equilibrium check.
-// Procedure, choices and results: docs/calibration-lab-direct_shear.md.
+// Procedure, choices and results: docs/calibration-lab.md (direct shear).
 #pragma once
 
 #include "scenarios/direct_shear_config.h"

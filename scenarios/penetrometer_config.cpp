@@ -44,7 +44,7 @@ PenetrometerConfig load_penetrometer_config(const std::string& path,
       lab_root_keys({"kind", "tank", "cone", "measured", "output"});
   const ConfigMap root = reader.root(keys);
   root.choice("kind", {"penetrometer"});
-  // Particle scale 3 by default: see docs/calibration-lab-penetrometer.md (resolution).
+  // Particle scale 3 by default: see docs/calibration-lab.md (cone penetrometer) (resolution).
   cfg.soil = read_lab_soil(root, path, 3.0, true);
   std::vector<std::string> names;
   for (const MaterialSpec& m : cfg.soil.material_set.materials) names.push_back(m.name);

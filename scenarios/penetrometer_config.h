@@ -2,7 +2,7 @@
 // at a constant speed into a levelled, bonded clay tank; the pressure P = F / A with F the
 // vertical force on the cone and A its cross-section level with the surface. Keys:
 // docs/scenario-schema.md#cone-penetrometer; procedure and choices:
-// docs/calibration-lab-penetrometer.md.
+// docs/calibration-lab.md (cone penetrometer).
 #pragma once
 
 #include "scenarios/lab_bed.h"

@@ -3,7 +3,7 @@
 // surface (a prescribed dem::MeshMotion) to its final depth, and records the vertical force
 // on it against the tip depth. The readings: P = F / A, F the force averaged over the last
 // force_window of travel up to a depth, A the cone's cross-section level with the surface
-// there. docs/calibration-lab-penetrometer.md gives the procedure and its choices.
+// there. docs/calibration-lab.md (cone penetrometer) gives the procedure and its choices.
 #pragma once
 
 #include "dem/bond_set.h"

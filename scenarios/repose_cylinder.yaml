@@ -4,7 +4,7 @@
 # angle_of_repose_deg).
 #   build/app/furrowsim run scenarios/repose_cylinder.yaml --out out/repose_cylinder
 # Reduced fill and size distribution so that it runs in minutes on 2 cores: why, and what
-# they change, in docs/calibration-lab-repose.md; keys: docs/scenario-schema.md
+# they change, in docs/calibration-lab.md (angle of repose); keys: docs/scenario-schema.md
 # ("kind: repose"). Calibration overrides, e.g. clay–clay γ:
 #   --set 'materials_set=["interactions[0].surface_energy_jm2=8"]'
 kind: repose

@@ -2,12 +2,12 @@
 # incline (200 mm long, top H = 29 mm) runs onto a flat 65Mn plate; the horizontal distance
 # it rolls on the flat is the result (summary.json: rolling_distance_mm).
 #   build/app/furrowsim run scenarios/rolling_65mn.yaml --out out/rolling_65mn
-# Procedure, choices and results: docs/calibration-lab-rolling.md; keys:
+# Procedure, choices and results: docs/calibration-lab.md (rolling); keys:
 # docs/scenario-schema.md ("kind: rolling").
 kind: rolling
 materials: clay_study          # the study's clay and clay–65Mn parameters (Tables 7, 10)
 # The study's clay modulus, E = 1e9 Pa (G = E/(2(1 + 0.4))), not the set's reduced 1e7 Pa:
-# one ball costs nothing, and the kink loss depends on it (docs/calibration-lab-rolling.md).
+# one ball costs nothing, and the kink loss depends on it (docs/calibration-lab.md (rolling)).
 # A calibration's --set materials_set=[...] replaces this list: repeat this entry in it.
 materials_set: ["materials.clay.shear_modulus_pa=3.5714e8"]
 particles:

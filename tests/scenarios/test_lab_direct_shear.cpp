@@ -255,7 +255,7 @@ TEST_CASE("a reduced direct shear run holds the normal stress and shears physica
   CHECK(sum.stress_ratio_at_peak > 0.1);
   // No dilation-sign check: at the solid fraction these frictional spheres reach under
   // 200 kPa (≈ 0.51–0.55) the sample is not dense, and it contracts before it dilates
-  // (docs/calibration-lab-direct_shear.md).
+  // (docs/calibration-lab.md (direct shear)).
   // Overlaps at 200 kPa with the study's modulus are small.
   CHECK(sum.mean_overlap < 0.05);
 

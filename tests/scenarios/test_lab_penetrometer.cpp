@@ -249,7 +249,7 @@ TEST_CASE("reduced cone penetration: contact, rising force, local bond breakage"
   // Bonds formed throughout; any the cone breaks lie by it: none broke farther than one
   // particle diameter beyond its base radius. (At the usual step, 0.2 of the Rayleigh step,
   // beds like this one rang once the cone touched them and bonds broke all through the tank;
-  // docs/calibration-lab-penetrometer.md.)
+  // docs/calibration-lab.md (cone penetrometer).)
   CHECK(sum.bonds_formed > 500);
   CHECK(sum.zones.near_bonds > 0);
   CHECK(sum.zones.far_bonds > 0);
