@@ -126,12 +126,14 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   table << "run";
   for (const doe::Factor& f : factors) table << "\t" << f.name;
   table << "\t" << cfg.response << "\n";
-  std::vector<std::size_t> missing;
+  std::vector<std::size_t> missing;   // no summary: failed or not finished
+  std::vector<std::size_t> no_value;  // finished, but the test could not measure it (null)
   for (std::size_t r = 0; r < res.cases; ++r) {
     const fs::path summary = opts.out_dir / "cases" / case_name(r, res.cases) / "summary.json";
     const std::optional<double> y = summary_number(summary, cfg.response);
     if (!y) {
-      missing.push_back(r);
+      std::error_code ec;
+      (fs::exists(summary, ec) ? no_value : missing).push_back(r);
       res.responses.push_back(std::nan(""));
       continue;
     }
@@ -145,11 +147,23 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   }
   write_text(opts.out_dir / "responses.tsv", table.str());
   res.failed = ran.failed;
-  if (!missing.empty()) {
-    std::string list;
-    for (std::size_t r : missing) list += " " + case_name(r, res.cases);
-    res.report = report.str() + "  no response '" + cfg.response + "' from case(s)" + list +
-                 " (failed or not finished: see their log.txt); rerun to resume\n";
+  if (!missing.empty() || !no_value.empty()) {
+    auto list = [&](const std::vector<std::size_t>& v) {
+      std::string l;
+      for (std::size_t r : v) {
+        l += ' ';
+        l += case_name(r, res.cases);
+      }
+      return l;
+    };
+    res.report = report.str();
+    if (!missing.empty())
+      res.report += std::string("  no summary from case(s)") + list(missing) +
+                    " (failed or not finished: see their log.txt); rerun to resume\n";
+    if (!no_value.empty())
+      res.report += std::string("  case(s)") + list(no_value) + " finished without a number for '" +
+                    cfg.response + "' (the test could not measure it there: see their " +
+                    "summary.json); no surface is fitted to a partial design\n";
     write_text(opts.out_dir / "calibration.txt", res.report);
     return res;
   }

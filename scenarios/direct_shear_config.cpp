@@ -79,14 +79,7 @@ DirectShearConfig load_direct_shear_config(const std::string& path,
   cfg.output.vtk = output.boolean("vtk", true);
   cfg.output.csv = output.boolean("csv", true);
 
-  std::vector<std::string> header = {
-      "furrowsim resolved direct_shear scenario: every key used, defaults filled in, materials "
-      "embedded",
-      "source: " + path};
-  if (!cfg.soil.materials_path.empty())
-    header.push_back("materials from: " + cfg.soil.materials_path);
-  for (const auto& arg : reader.source().overrides.arguments()) header.push_back("--set " + arg);
-  cfg.resolved_yaml = reader.resolved_yaml(header);
+  cfg.resolved_yaml = lab_resolved_yaml(reader, cfg.soil, "direct_shear", path);
   return cfg;
 }
 

@@ -34,6 +34,7 @@ LabSoilSpec read_lab_soil(const ConfigMap& root, const std::string& path, double
     ms->record(YAML::Node(YAML::NodeType::Sequence));
   }
   s.material_set = resolve_material_set(root, path, s.materials_path, overrides);
+  s.materials_set = overrides;
   std::vector<std::string> names;
   for (const MaterialSpec& m : s.material_set.materials) names.push_back(m.name);
 
@@ -60,6 +61,19 @@ LabSoilSpec read_lab_soil(const ConfigMap& root, const std::string& path, double
   s.skin_fraction = root.map("neighbor", {"skin_fraction"})
                         .number("skin_fraction", Range::open_closed(0.0, 2.0), 0.3);
   return s;
+}
+
+std::string lab_resolved_yaml(const ConfigReader& reader, const LabSoilSpec& soil,
+                              std::string_view kind, const std::string& path) {
+  std::vector<std::string> header = {"furrowsim resolved " + std::string(kind) +
+                                         " scenario: every key used, defaults filled in, "
+                                         "materials embedded",
+                                     "source: " + path};
+  if (!soil.materials_path.empty()) header.push_back("materials from: " + soil.materials_path);
+  for (const std::string& set : soil.materials_set)
+    header.push_back("materials_set " + set + " (applied above)");
+  for (const auto& arg : reader.source().overrides.arguments()) header.push_back("--set " + arg);
+  return reader.resolved_yaml(header);
 }
 
 SettleConfig lab_settle_base(const LabSoilSpec& soil, const std::string& source_path) {

@@ -25,6 +25,7 @@ namespace furrow::scenarios {
 struct LabSoilSpec {
   MaterialSetSpec material_set;              ///< with `materials_set` overrides applied
   std::string materials_path;                ///< the material-set file ("" if inline)
+  std::vector<std::string> materials_set;    ///< its overrides as given (already applied)
   std::string particle_material;             ///< a material of the set, default "clay"
   double particle_scale = 1.0;               ///< coarse-graining factor on every radius, (0, 100]
   std::vector<SizeClass> size_classes;       ///< unscaled; default the study's distribution
@@ -54,6 +55,12 @@ std::vector<std::string_view> lab_root_keys(std::initializer_list<std::string_vi
 /// bonds.enabled is absent (and the set has bond parameters). Throws ConfigError.
 LabSoilSpec read_lab_soil(const ConfigMap& root, const std::string& path, double default_scale,
                           bool default_bonds);
+
+/// The resolved configuration text of a lab scenario of kind `kind` read by `reader` from
+/// `path`: a header naming the kind, the source, the material-set file, its overrides and
+/// every --set, then every key used with its final value (ConfigReader::resolved_yaml).
+std::string lab_resolved_yaml(const ConfigReader& reader, const LabSoilSpec& soil,
+                              std::string_view kind, const std::string& path);
 
 /// A SettleConfig carrying the sample (materials, particles, contact, skin, seed, step
 /// fraction; no bonds: the lab test forms them when its procedure says). The caller sets

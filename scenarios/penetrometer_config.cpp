@@ -129,14 +129,7 @@ PenetrometerConfig load_penetrometer_config(const std::string& path,
   cfg.output.csv = output.boolean("csv", true);
   cfg.output.plots = output.boolean("plots", true);
 
-  std::vector<std::string> header = {
-      "furrowsim resolved penetrometer scenario: every key used, defaults filled in, materials "
-      "embedded",
-      "source: " + path};
-  if (!cfg.soil.materials_path.empty())
-    header.push_back("materials from: " + cfg.soil.materials_path);
-  for (const auto& arg : reader.source().overrides.arguments()) header.push_back("--set " + arg);
-  cfg.resolved_yaml = reader.resolved_yaml(header);
+  cfg.resolved_yaml = lab_resolved_yaml(reader, cfg.soil, "penetrometer", path);
   return cfg;
 }
 

@@ -104,13 +104,7 @@ ReposeConfig load_repose_config(const std::string& path,
   c.vtk = out.boolean("vtk", true);
   c.plots = out.boolean("plots", true);
 
-  std::vector<std::string> header = {
-      "furrowsim resolved repose scenario: every key used, defaults filled in, materials "
-      "embedded",
-      "source: " + path};
-  if (!c.soil.materials_path.empty()) header.push_back("materials from: " + c.soil.materials_path);
-  for (const auto& arg : reader.source().overrides.arguments()) header.push_back("--set " + arg);
-  c.resolved_yaml = reader.resolved_yaml(header);
+  c.resolved_yaml = lab_resolved_yaml(reader, c.soil, "repose", path);
   return c;
 }
 

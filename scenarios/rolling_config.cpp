@@ -86,13 +86,7 @@ RollingConfig load_rolling_config(const std::string& path,
   c.vtk = out.boolean("vtk", true);
   c.plots = out.boolean("plots", true);
 
-  std::vector<std::string> header = {
-      "furrowsim resolved rolling scenario: every key used, defaults filled in, materials "
-      "embedded",
-      "source: " + path};
-  if (!c.soil.materials_path.empty()) header.push_back("materials from: " + c.soil.materials_path);
-  for (const auto& arg : reader.source().overrides.arguments()) header.push_back("--set " + arg);
-  c.resolved_yaml = reader.resolved_yaml(header);
+  c.resolved_yaml = lab_resolved_yaml(reader, c.soil, "rolling", path);
   return c;
 }
 

@@ -107,3 +107,20 @@ TEST_CASE("calibrate: design runs, fit, optimum, verification; a new target reru
   CHECK(j["optimum"]["unique"] == false);
   CHECK_FALSE(j["optimum"]["note"].get<std::string>().empty());
 }
+
+TEST_CASE("calibrate: runs without a value for the response stop before the fit, saying so",
+          "[calibration]") {
+  TempDir dir;
+  const fs::path out = dir.path() / "out";
+  std::string text = calibration(0.05);
+  text.replace(text.find("response: mean_depth_m"), 22, "response: no_such_value");
+  const auto cfg = furrow::scenarios::load_calibration_config(dir.write("c.yaml", text), 2);
+  std::ostringstream progress;
+  const auto r = furrow::scenarios::run_calibration(cfg, options(out), progress);
+  INFO(progress.str());
+  CHECK(r.failed.empty());  // the runs themselves finished
+  CHECK_FALSE(r.fit);
+  CHECK_FALSE(r.verified);
+  CHECK_THAT(r.report, Catch::Contains("finished without a number for 'no_such_value'"));
+  CHECK_FALSE(fs::exists(out / "calibration.json"));
+}
