@@ -28,8 +28,10 @@ keys = ["angle_of_repose_deg", "rolling_distance_mm", "cone_pressure_kPa", "peak
 key = next((k for k in keys if k in j), "?")
 m = j.get("measured") or {}
 rel = j.get("relative_error")
-print("%-20s %8s %8.1f %10s %-26s %12.4g %10s %8s" % (
+v = j.get(key)
+print("%-20s %8s %8.1f %10s %-26s %12s %10s %8s" % (
     sys.argv[2], sys.argv[3], float(sys.argv[5]) - float(sys.argv[4]), j.get("particles", "?"), key,
-    j.get(key, float("nan")), m.get("value", "-"), "-" if rel is None else "%+.1f%%" % (100 * rel)))
+    "null" if v is None else "%.4g" % v, m.get("value", "-"),
+    "-" if rel is None else "%+.1f%%" % (100 * rel)))
 PY
 done

@@ -20,4 +20,5 @@ design:
   seed: 1
   seed_per_run: seed          # replicates differ by their packing, like lab repeats
 model: quadratic
+verify_replicates: 4        # the optimum rerun with 4 new seeds: a single run scatters by ~4°
 parallel: {jobs: 2, threads_per_job: 1}

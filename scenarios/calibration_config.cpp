@@ -42,8 +42,9 @@ CalibrationConfig load_calibration_config(const std::string& path, int default_j
   CalibrationConfig cfg;
   cfg.source_path = path;
   const fs::path base = fs::absolute(fs::path(path)).parent_path();
-  const ConfigMap root = reader.root({"kind", "scenario", "set", "response", "target", "goal",
-                                      "factors", "design", "model", "verify", "parallel"});
+  const ConfigMap root =
+      reader.root({"kind", "scenario", "set", "response", "target", "goal", "factors", "design",
+                   "model", "verify", "verify_replicates", "parallel"});
   root.choice("kind", {"calibration"});
 
   {
@@ -173,6 +174,11 @@ CalibrationConfig load_calibration_config(const std::string& path, int default_j
   }
 
   cfg.verify = root.boolean("verify", true);
+  cfg.verify_replicates = static_cast<int>(root.integer("verify_replicates", 1, 100, 1));
+  if (cfg.verify_replicates > 1 && cfg.seed_key.empty())
+    root.at("verify_replicates", "")
+        .fail("replicates of one seed agree exactly",
+              "1, or design.seed_per_run so that each replicate is another sample");
   const ConfigMap par = root.map("parallel", {"jobs", "threads_per_job"});
   cfg.jobs = static_cast<int>(par.integer("jobs", 1, 1024, std::max(1, default_jobs)));
   cfg.threads_per_job = static_cast<int>(par.integer("threads_per_job", 1, 1024, 1));
@@ -258,14 +264,30 @@ SweepConfig design_sweep(const CalibrationConfig& cfg, const doe::Design& design
   return s;
 }
 
-SweepConfig point_sweep(const CalibrationConfig& cfg, const std::vector<double>& natural) {
+SweepConfig point_sweep(const CalibrationConfig& cfg, const std::vector<double>& natural,
+                        std::size_t design_runs) {
   SweepConfig s = base_sweep(cfg);
-  std::vector<std::size_t> row;
-  for (std::size_t j = 0; j < cfg.factors.size(); ++j) {
+  for (std::size_t j = 0; j < cfg.factors.size(); ++j)
     add_value(s.variables[j], cfg.factors[j], natural.at(j));
-    row.push_back(0);
+  const auto n = static_cast<std::size_t>(cfg.verify_replicates);
+  if (!cfg.seed_key.empty()) {
+    SweepVariable seed;
+    seed.key = cfg.seed_key;
+    seed.name = "seed";
+    seed.numeric = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string text = std::to_string(design_runs + 1 + i);
+      seed.values.push_back(text);
+      seed.set_values.push_back(text);
+      seed.numbers.push_back(static_cast<double>(design_runs + 1 + i));
+    }
+    s.variables.push_back(std::move(seed));
   }
-  s.rows.push_back(std::move(row));
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<std::size_t> row(cfg.factors.size(), 0);
+    if (!cfg.seed_key.empty()) row.push_back(i);
+    s.rows.push_back(std::move(row));
+  }
   return s;
 }
 

@@ -44,7 +44,10 @@ struct CalibrationConfig {
   /// run uses the scenario's seed (replicates of a deterministic test then agree exactly).
   std::string seed_key;
   bool verify = true;  ///< rerun the test at the optimum and report its error
-  int jobs = 1;        ///< cases at once (local processes)
+  /// Runs at the optimum, with seeds after the design's (needs seed_key when > 1): their
+  /// mean is the verified value, their spread its uncertainty. ≥ 1.
+  int verify_replicates = 1;
+  int jobs = 1;  ///< cases at once (local processes)
   int threads_per_job = 1;
   /// Entries the scenario file's own `materials_set` list has: material factors append
   /// after them (materials_set[n0 + j]).
@@ -65,8 +68,10 @@ std::vector<doe::Factor> design_factors(const CalibrationConfig& cfg);
 /// the distinct natural levels the design uses, and each row's indices into them.
 SweepConfig design_sweep(const CalibrationConfig& cfg, const doe::Design& design);
 
-/// A one-case sweep that runs the test at `natural` (per factor), for the verification.
-SweepConfig point_sweep(const CalibrationConfig& cfg, const std::vector<double>& natural);
+/// The verification sweep: cfg.verify_replicates runs of the test at `natural` (per factor);
+/// with seed_key, replicate i gets seed design_runs + 1 + i (a sample no design run used).
+SweepConfig point_sweep(const CalibrationConfig& cfg, const std::vector<double>& natural,
+                        std::size_t design_runs = 0);
 
 /// The `--set` text of a natural value: the shortest decimal that reads back exactly.
 std::string value_text(double x);

@@ -176,9 +176,10 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   doe::FitOptions fo;
   fo.model = cfg.model;
   fo.coded = true;  // the design's own coding: exact also for a rotatable CCD's ±α
-  const Eigen::VectorXd y =
+  const Eigen::VectorXd observed =
       Eigen::Map<const Eigen::VectorXd>(res.responses.data(), static_cast<Eigen::Index>(res.cases));
-  res.fit = doe::fit_response_surface(coded_in_run_order(design), y, names, cfg.response, fo);
+  res.fit =
+      doe::fit_response_surface(coded_in_run_order(design), observed, names, cfg.response, fo);
   doe::OptimiseOptions oo;
   oo.goal = cfg.goal == CalibrationGoal::target     ? doe::Goal::Target
             : cfg.goal == CalibrationGoal::minimize ? doe::Goal::Minimise
@@ -213,21 +214,39 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
 
   // --- verification at the optimum
   if (cfg.verify) {
-    const SweepConfig point = point_sweep(cfg, natural);
+    const SweepConfig point = point_sweep(cfg, natural, res.cases);
+    const std::size_t n = enumerate_cases(point).size();
     SweepRunOptions vo = so;
     vo.out_dir = opts.out_dir / "verify";
-    vo.jobs = 1;
-    vo.threads = std::max(opts.threads, opts.jobs * opts.threads);  // the cores are free now
+    vo.jobs = std::min<int>(opts.jobs, static_cast<int>(n));
+    vo.threads = std::max(1, opts.jobs * opts.threads / vo.jobs);  // every core at work
     vo.force = true;  // a new optimum (more cases, another model) replaces the old check
     vo.prefix = "calibrate (verify): ";
-    const SweepRunResult v = run_sweep_cases(point, {0}, vo, progress);
-    res.verified = summary_number(vo.out_dir / "cases" / "0000" / "summary.json", cfg.response);
-    if (!res.verified)
-      res.verify_failure = v.failed.empty() ? "no response in its summary.json"
-                                            : "the run failed (verify/cases/0000/log.txt)";
+    std::vector<std::size_t> which(n);
+    for (std::size_t i = 0; i < n; ++i) which[i] = i;
+    const SweepRunResult v = run_sweep_cases(point, which, vo, progress);
+    for (std::size_t i = 0; i < n; ++i)
+      if (const auto y =
+              summary_number(vo.out_dir / "cases" / case_name(i, n) / "summary.json", cfg.response))
+        res.verified_runs.push_back(*y);
+    if (res.verified_runs.size() == n) {
+      double mean = 0.0;
+      for (double y : res.verified_runs) mean += y / static_cast<double>(n);
+      double ss = 0.0;
+      for (double y : res.verified_runs) ss += (y - mean) * (y - mean);
+      res.verified = mean;
+      res.verified_sd = n > 1 ? std::sqrt(ss / static_cast<double>(n - 1)) : 0.0;
+    } else {
+      res.verify_failure = v.failed.empty() ? "a run gave no number for the response"
+                                            : "a run failed (see verify/cases/*/log.txt)";
+    }
   }
   if (res.verified) {
     report << "  verified: the test at the optimum gives " << num(*res.verified);
+    if (res.verified_runs.size() > 1)
+      report << " (mean of " << res.verified_runs.size() << " runs of other seeds, sd "
+             << num(res.verified_sd) << ", standard error "
+             << num(res.verified_sd / std::sqrt(double(res.verified_runs.size()))) << ")";
     if (oo.goal == doe::Goal::Target) {
       const double err = *res.verified - cfg.target;
       report << " against the target " << num(cfg.target) << ": error " << num(err);
@@ -303,6 +322,8 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   opt["alternatives"] = alts;
   j["optimum"] = opt;
   j["verified"] = res.verified ? ordered_json(*res.verified) : ordered_json(nullptr);
+  j["verified_runs"] = res.verified_runs;
+  j["verified_sd"] = res.verified_sd;
   if (res.verified && oo.goal == doe::Goal::Target) {
     j["error"] = *res.verified - cfg.target;
     j["relative_error"] = cfg.target != 0.0

@@ -31,10 +31,13 @@ struct CalibrationResult {
   std::vector<double> responses;    ///< per case in run order, response units
   std::optional<doe::ResponseSurfaceFit> fit;
   std::optional<doe::OptimiseResult> optimum;
-  /// The response the test gave when rerun at the optimum (verify), response units.
+  /// The response the test gave when rerun at the optimum (verify; the mean of its
+  /// replicates), response units.
   std::optional<double> verified;
-  std::string verify_failure;  ///< why there is no verified value, if verification ran
-  std::string report;          ///< the readable report (also OUT/calibration.txt)
+  std::vector<double> verified_runs;  ///< each verification run's response
+  double verified_sd = 0.0;           ///< their sample standard deviation (0 for one run)
+  std::string verify_failure;         ///< why there is no verified value, if verification ran
+  std::string report;                 ///< the readable report (also OUT/calibration.txt)
 };
 
 /// The response `key` ("a.b" for nested objects) of a summary.json, if it is a number.

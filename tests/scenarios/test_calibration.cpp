@@ -157,6 +157,24 @@ TEST_CASE("seed_per_run gives run r the seed r + 1, so replicates differ by thei
   REQUIRE(cases.size() == 14);
   for (std::size_t r = 0; r < cases.size(); ++r)
     CHECK(cases[r].sets.back() == "seed=" + std::to_string(r + 1));
+  // The verification's replicates take seeds after the design's.
+  const CalibrationConfig three = furrow::scenarios::load_calibration_config(
+      dir.write("v.yaml", calibration(kThree,
+                                      "design: {type: bbd, center_points: 2, "
+                                      "seed_per_run: seed}\nverify_replicates: 3\n")),
+      2);
+  const auto verify = furrow::scenarios::enumerate_cases(
+      furrow::scenarios::point_sweep(three, {0.5, 7.0, 30.0}, cases.size()));
+  REQUIRE(verify.size() == 3);
+  for (std::size_t i = 0; i < 3; ++i) {
+    CHECK(verify[i].sets.back() == "seed=" + std::to_string(cases.size() + 1 + i));
+    CHECK(verify[i].sets[2] == "planter.spring_precompression_mm=30");
+  }
+  CHECK_THAT(config_error_of([&] {
+               (void)furrow::scenarios::load_calibration_config(
+                   dir.write("r.yaml", calibration(kThree, "verify_replicates: 3\n")), 2);
+             }).what(),
+             Catch::Contains("verify_replicates") && Catch::Contains("seed_per_run"));
   CHECK_THAT(config_error_of([&] {
                (void)furrow::scenarios::load_calibration_config(
                    dir.write("bad.yaml", calibration(kThree,
