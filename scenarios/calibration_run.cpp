@@ -19,17 +19,6 @@ using nlohmann::ordered_json;
 
 namespace {
 
-void write_text(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.good()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, p);
-}
-
 std::string num(double x) {
   if (!std::isfinite(x)) return "nan";
   char buf[32];
@@ -101,7 +90,7 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   CalibrationResult res;
   const doe::Design design = doe::make_design(cfg.design);
   const std::vector<doe::Factor> factors = design_factors(cfg);
-  write_text(opts.out_dir / "design.tsv", design_tsv(cfg, design));
+  write_text_atomic(opts.out_dir / "design.tsv", design_tsv(cfg, design));
 
   // --- the design's cases (resumable through the sweep machinery)
   const SweepConfig sweep = design_sweep(cfg, design);
@@ -145,7 +134,7 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
             << value_text(doe::decode(design.coded(s, static_cast<Eigen::Index>(j)), factors[j]));
     table << "\t" << value_text(*y) << "\n";
   }
-  write_text(opts.out_dir / "responses.tsv", table.str());
+  write_text_atomic(opts.out_dir / "responses.tsv", table.str());
   res.failed = ran.failed;
   if (!missing.empty() || !no_value.empty()) {
     auto list = [&](const std::vector<std::size_t>& v) {
@@ -164,7 +153,7 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
       res.report += std::string("  case(s)") + list(no_value) + " finished without a number for '" +
                     cfg.response + "' (the test could not measure it there: see their " +
                     "summary.json); no surface is fitted to a partial design\n";
-    write_text(opts.out_dir / "calibration.txt", res.report);
+    write_text_atomic(opts.out_dir / "calibration.txt", res.report);
     return res;
   }
 
@@ -330,8 +319,8 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
                               ? ordered_json((*res.verified - cfg.target) / cfg.target)
                               : ordered_json(nullptr);
   }
-  write_text(opts.out_dir / "calibration.json", j.dump(2) + "\n");
-  write_text(opts.out_dir / "calibration.txt", res.report);
+  write_text_atomic(opts.out_dir / "calibration.json", j.dump(2) + "\n");
+  write_text_atomic(opts.out_dir / "calibration.txt", res.report);
 
   // Parity plot: observed against predicted, the 1:1 line, the target and the check.
   io::SvgPlot plot;

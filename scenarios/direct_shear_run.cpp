@@ -33,16 +33,6 @@ constexpr double kMm = 1e-3;
 constexpr double kKpa = 1e3;
 constexpr double kGravity = 9.81;  // m/s², the lab's
 
-// Mean particle volume of the size distribution (m³): mass fractions over equal densities.
-double mean_particle_volume(const LabSoilSpec& soil) {
-  double per_volume = 0.0;  // Σ w_k / V_k
-  for (std::size_t k = 0; k < soil.size_classes.size(); ++k) {
-    const double r = soil.radius(k);
-    per_volume += soil.size_classes[k].mass_fraction / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-  }
-  return 1.0 / per_volume;
-}
-
 std::string model_name(bool bonds, bool jkr) {
   if (bonds && jkr) return "bonds+jkr";
   if (bonds) return "bonds";
@@ -162,7 +152,7 @@ DirectShearSummary run_direct_shear(const DirectShearConfig& cfg, const fs::path
   const double rmax = soil.max_radius(), rmin = soil.min_radius();
 
   // --- the scene: loose fill in the aligned halves, the lid (the domain's top plane) raised
-  const double v_mean = mean_particle_volume(soil);
+  const double v_mean = mean_particle_volume(soil.size_classes, soil.particle_scale);
   const auto count = static_cast<std::int64_t>(
       std::ceil(cfg.area() * cfg.sample_height * cfg.solid_fraction / v_mean));
   SettleConfig sc = lab_settle_base(soil, cfg.source_path);

@@ -16,16 +16,6 @@ namespace furrow::scenarios {
 
 namespace {
 
-// Mean particle volume of the distribution (m³): mass fractions over equal densities.
-double mean_particle_volume(const LabSoilSpec& soil) {
-  double per_volume = 0.0;  // Σ w_k / V_k
-  for (std::size_t k = 0; k < soil.size_classes.size(); ++k) {
-    const double r = soil.radius(k);
-    per_volume += soil.size_classes[k].mass_fraction / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-  }
-  return 1.0 / per_volume;
-}
-
 double levelled_volume(const BoxBedSpec& b) {
   return (b.hi[0] - b.lo[0]) * (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2]);
 }
@@ -37,7 +27,8 @@ constexpr double kInsertionFraction = 0.25;
 
 std::size_t box_bed_count(const LabSoilSpec& soil, const BoxBedSpec& box) {
   const double solid = levelled_volume(box) * box.overfill * box.packing;
-  return static_cast<std::size_t>(std::ceil(solid / mean_particle_volume(soil)));
+  return static_cast<std::size_t>(
+      std::ceil(solid / mean_particle_volume(soil.size_classes, soil.particle_scale)));
 }
 
 dem::ParticleState level_bed(const dem::ParticleState& s, double level, std::size_t& removed) {
@@ -138,6 +129,7 @@ dem::SolverSettings lab_bed_solver_settings(const LabSoilSpec& soil, const BoxBe
   st.meshes = std::move(meshes);
   st.rolling = soil.contact.rolling_model;
   st.normal = soil.contact.normal_model;
+  st.jkr_friction_load = soil.contact.jkr_friction_load;
   double bond_step = std::numeric_limits<double>::infinity();
   if (soil.bonds) {
     st.bonds = make_bond_settings(soil.material_set, soil.bonds->disk_radius_ratio,

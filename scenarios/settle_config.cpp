@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <numbers>
 #include <utility>
 
 namespace furrow::scenarios {
@@ -169,6 +170,15 @@ fs::path material_sets_dir() {
 MaterialSetSpec load_material_set(const std::string& path,
                                   const std::vector<std::string>& overrides) {
   return load_material_set_impl(path, overrides, nullptr);
+}
+
+double mean_particle_volume(const std::vector<SizeClass>& classes, double scale) {
+  double per_volume = 0.0;  // Σ w_k / V_k
+  for (const SizeClass& c : classes) {
+    const double r = c.radius * scale;
+    per_volume += c.mass_fraction / (4.0 / 3.0 * std::numbers::pi * r * r * r);
+  }
+  return 1.0 / per_volume;
 }
 
 std::vector<SizeClass> study_size_classes() {

@@ -167,6 +167,10 @@ MaterialSetSpec resolve_material_set(const ConfigMap& root, const std::string& p
 /// fractions summing to 1 (ConfigError otherwise). Radii in m, as written (unscaled).
 std::vector<SizeClass> read_size_classes(const ConfigMap& map);
 
+/// Mean particle volume of a size distribution (m³): the mass fractions over one density,
+/// every radius times `scale`. Used to size a fill from a solid volume.
+double mean_particle_volume(const std::vector<SizeClass>& classes, double scale);
+
 /// The study's size distribution by mass (clay-furrow-study.md, "Soil and steel"): radii 5,
 /// 3 and 1 mm with mass fractions 0.2442, 0.3929 and 0.3629. Radii in m, unscaled.
 std::vector<SizeClass> study_size_classes();

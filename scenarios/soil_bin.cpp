@@ -37,15 +37,6 @@ std::uint64_t fnv1a(const std::string& s) {
 }
 
 // Mean particle volume of the distribution (m³): mass fractions over equal densities.
-double mean_particle_volume(const std::vector<SizeClass>& classes, double scale) {
-  double per_volume = 0.0;  // Σ w_k / V_k
-  for (const SizeClass& c : classes) {
-    const double r = c.radius * scale;
-    per_volume += c.mass_fraction / (4.0 / 3.0 * std::numbers::pi * r * r * r);
-  }
-  return 1.0 / per_volume;
-}
-
 // A copy of the particles that lie wholly below z = 0 (top z + r <= 0): nothing sticks out
 // of the levelled surface, so an opener placed just above it touches nothing.
 dem::ParticleState level(const dem::ParticleState& s, std::size_t& removed) {

@@ -45,18 +45,6 @@ json read_json(const fs::path& p) {
   return json::parse(in, nullptr, false);
 }
 
-// Written to a temporary name and renamed: a reader never sees half a file.
-void write_text_atomic(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  const fs::path tmp = p.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out.good()) throw std::runtime_error("cannot write " + tmp.string());
-  }
-  fs::rename(tmp, p);
-}
-
 // The parts of case.json that identify a case; the rest is informational.
 json identity(const json& record) {
   json id;
@@ -126,6 +114,17 @@ const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#94
                                 "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
 
 }  // namespace
+
+void write_text_atomic(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  const fs::path tmp = p.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    if (!out.good()) throw std::runtime_error("cannot write " + tmp.string());
+  }
+  fs::rename(tmp, p);
+}
 
 std::vector<SweepCase> enumerate_cases(const SweepConfig& cfg) {
   std::vector<SweepCase> cases;
@@ -498,7 +497,28 @@ SweepMergeResult merge_sweep(const SweepConfig& cfg, const fs::path& out_dir) {
       io::SvgPanel panel;
       panel.y_label = m;
       std::size_t colour = 0;
+      if (!cfg.rows.empty()) {
+        // A designed set: the other variables do not form a grid, so every case is one
+        // point of a scatter (per scenario) at its value of this variable.
+        for (std::size_t sc = 0; sc < cfg.scenarios.size(); ++sc) {
+          io::SvgSeries pts;
+          pts.label = cfg.scenarios.size() > 1 ? cfg.scenarios[sc].name : m;
+          pts.color = kPalette[colour++ % std::size(kPalette)];
+          pts.line = false;
+          pts.markers = true;
+          for (const SweepCase& c : cases) {
+            if (c.scenario != sc) continue;
+            const auto it = values[c.index].find(m);
+            pts.x.push_back(var.numeric ? var.numbers[c.value_index[v]]
+                                        : static_cast<double>(c.value_index[v] + 1));
+            pts.y.push_back(it == values[c.index].end() ? std::numeric_limits<double>::quiet_NaN()
+                                                        : it->second);
+          }
+          panel.series.push_back(std::move(pts));
+        }
+      }
       for (const auto& key : group_order) {
+        if (!cfg.rows.empty()) break;  // plotted above
         io::SvgSeries s;
         const SweepCase& first = cases[groups[key][0]];
         if (cfg.scenarios.size() > 1) s.label = cfg.scenarios[first.scenario].name;

@@ -23,6 +23,11 @@ struct SweepCase {
   std::vector<std::string> sets;  ///< the child's `--set` arguments: sweep set, then variables
 };
 
+/// Writes `text` to `p` through a temporary name (with this process's id) and a rename, so
+/// that a reader never sees half a file; creates the parent directories. Throws
+/// std::runtime_error naming the file it cannot write.
+void write_text_atomic(const std::filesystem::path& p, const std::string& text);
+
 /// Every case, in the documented order: scenarios outermost (file order), then the variables
 /// in file order, the last varying fastest (nested loops). Count = scenarios × Π values.
 /// With cfg.rows (a designed set), scenarios outermost, then the rows in order.
