@@ -1,5 +1,7 @@
 #include "scenarios/direct_shear_run.h"
 
+#include "scenarios/lab_bed.h"
+
 #include "dem/mesh_body.h"
 #include "furrow_version.h"
 #include "io/plot_files.h"
@@ -220,14 +222,7 @@ DirectShearSummary run_direct_shear(const DirectShearConfig& cfg, const fs::path
   // --- 1: settle under gravity, lid raised
   {
     Progress progress(cfg.settle_time, quiet);
-    dem::Solver& f = fill.solver;
-    while (f.time() < cfg.settle_time - 0.5 * f.settings().dt) {
-      f.step();
-      if (f.step_count() % 200 == 0) {
-        (void)f.check_health();  // throws InstabilityError with a diagnosis
-        progress.update(f.time(), f.step_count());
-      }
-    }
+    run_solver_until(fill.solver, cfg.settle_time, &progress);
     progress.finish();
   }
   // Times in the outputs count from the start of consolidation.

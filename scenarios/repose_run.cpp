@@ -1,5 +1,7 @@
 #include "scenarios/repose_run.h"
 
+#include "scenarios/lab_bed.h"
+
 #include "dem/particle_generation.h"
 #include "dem/time_step.h"
 #include "furrow_version.h"
@@ -162,13 +164,7 @@ ReposeSummary run_repose(const ReposeConfig& cfg, const std::filesystem::path& o
     fs.normal = dem::NormalModel::kHertz;
     dem::Solver fill(fs, materials, state);
     Progress fp(cfg.fill_settle, quiet);
-    while (fill.time() < cfg.fill_settle - 0.5 * fill.settings().dt) {
-      fill.step();
-      if (fill.step_count() % 200 == 0) {
-        (void)fill.check_health();
-        fp.update(fill.time(), fill.step_count());
-      }
-    }
+    run_solver_until(fill, cfg.fill_settle, &fp);
     fp.finish();
     state = fill.state();
   }
