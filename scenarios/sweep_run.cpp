@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <deque>
 #include <fstream>
 #include <limits>
@@ -288,12 +289,15 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
         argv.push_back("--set");
         argv.push_back(s);
       }
-      // The child is a plain run: it must not think it is an MPI rank.
+      // The child is a plain run: it must not think it is an MPI rank. Children side by side
+      // wait passively at OpenMP barriers: spinning ones starve each other (several times
+      // slower on 2 cores; tests/CMakeLists.txt), unless the user chose a policy.
+      std::vector<std::string> env = {"OMP_NUM_THREADS=" + std::to_string(opts.threads)};
+      if (jobs > 1 && std::getenv("OMP_WAIT_POLICY") == nullptr)
+        env.push_back("OMP_WAIT_POLICY=PASSIVE");
       try {
         running.push_back({c.index,
-                           ChildProcess::spawn(argv, dir / kLogFile,
-                                               {"OMP_NUM_THREADS=" + std::to_string(opts.threads)},
-                                               {"OMPI_", "PMIX_"}),
+                           ChildProcess::spawn(argv, dir / kLogFile, env, {"OMPI_", "PMIX_"}),
                            std::chrono::steady_clock::now()});
       } catch (...) {  // cannot start a child (the binary is gone?): no orphans, then report
         for (Running& r : running) (void)r.child.wait();

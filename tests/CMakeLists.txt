@@ -11,6 +11,11 @@ target_compile_definitions(furrowsim_tests PRIVATE FURROW_SOURCE_DIR="${CMAKE_SO
 target_compile_definitions(furrowsim_tests PRIVATE FURROW_CLI_PATH="$<TARGET_FILE:furrowsim>")
 add_dependencies(furrowsim_tests furrowsim)
 # Default suite: everything not tagged [validation]. Slow validation runs: ctest -L validation.
-catch_discover_tests(furrowsim_tests TEST_SPEC "~[validation]" PROPERTIES LABELS unit)
+# ctest -j runs several OpenMP tests at once on few cores; libgomp's default spin-wait at its
+# barriers then burns the cores the other process needs (measured: two runs of 35 s and 65 s
+# took 276 s and 299 s side by side, 62 s for both with the passive policy; CI timed out).
+set(FURROW_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")
+catch_discover_tests(furrowsim_tests TEST_SPEC "~[validation]"
+                     PROPERTIES LABELS unit ENVIRONMENT "${FURROW_TEST_ENV}")
 catch_discover_tests(furrowsim_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
-                     PROPERTIES LABELS validation)
+                     PROPERTIES LABELS validation ENVIRONMENT "${FURROW_TEST_ENV}")
