@@ -47,6 +47,9 @@ struct Kind {
   const char* outputs;
   std::string (*run)(const std::string& scenario, const Sets& sets, const std::string& out,
                      bool quiet);
+  /// Continues a run in `out` from its newest checkpoint; nullptr: the kind has none.
+  std::string (*resume)(const std::string& scenario, const Sets& sets, const std::string& out,
+                        bool quiet) = nullptr;
 };
 
 const Kind kKinds[] = {
@@ -63,6 +66,9 @@ const Kind kKinds[] = {
      "summary.json, config.yaml",
      [](const std::string& f, const Sets& s, const std::string& o, bool q) {
        return sc::run_furrow(sc::load_furrow_config(f, s), o, q).to_text();
+     },
+     [](const std::string& f, const Sets& s, const std::string& o, bool q) {
+       return sc::run_furrow(sc::load_furrow_config(f, s), o, q, true).to_text();
      }},
     {"repose",
      "pile.svg/.png, profile.csv, series.csv, run.h5, particles/, meshes/, summary.json, "
@@ -136,6 +142,11 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   run->add_flag("--quiet", quiet, "No progress line");
+  std::string resume_dir;
+  run->add_option("--resume", resume_dir,
+                  "Continue the run in DIR (its --out) from its newest valid checkpoint; give "
+                  "the scenario and --set options it was started with (kind furrow)")
+      ->excludes(run->get_option("--out"));
 
   const auto sweep = furrow::app::add_sweep_command(app);  // furrowsim sweep: docs/sweeps.md
   const auto doe = furrow::app::add_doe_command(app);      // furrowsim doe: docs/doe.md
@@ -172,6 +183,7 @@ int main(int argc, char** argv) {
 
   try {
     if (threads > 0) omp_set_num_threads(threads);
+    if (!resume_dir.empty()) out_dir = resume_dir;
     if (out_dir.empty()) out_dir = "out/" + std::filesystem::path(scenario).stem().string();
     const std::string kind = scenario_kind(scenario);
     const Kind* k = find_kind(kind);
@@ -180,8 +192,15 @@ int main(int argc, char** argv) {
                 << "': unknown scenario kind (allowed: " << allowed_kinds() << ")\n";
       return 2;
     }
-    std::cout << k->run(scenario, sets, out_dir, quiet) << "  outputs in " << out_dir << " ("
-              << k->outputs << ")\n";
+    if (!resume_dir.empty() && k->resume == nullptr) {
+      std::cerr << "error: --resume: kind '" << kind
+                << "' writes no checkpoints (its runs take minutes; rerun it); kinds with "
+                   "checkpoints: furrow\n";
+      return 2;
+    }
+    const std::string text = resume_dir.empty() ? k->run(scenario, sets, out_dir, quiet)
+                                                : k->resume(scenario, sets, out_dir, quiet);
+    std::cout << text << "  outputs in " << out_dir << " (" << k->outputs << ")\n";
   } catch (const furrow::scenarios::ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -32,4 +32,47 @@ void CoSimulator::step() {
   ++steps_;
 }
 
+namespace {
+
+// The machine's state as blobs under "mbd/", one list for both directions.
+template <class Self, class V>
+void machine_fields(Self& st, V& v) {
+  v("time", st.time);
+  v("steps", st.steps);
+  v("positions", st.positions);
+  v("velocities", st.velocities);
+  v("lower_stop", st.lower_stop);
+  v("wrench", st.wrench);
+  v("has_wrench", st.has_wrench);
+  v("towing_force", st.towing_force);
+  v("gauge_force", st.gauge_force);
+}
+
+}  // namespace
+
+void CoSimulator::save_state(dem::StateArchive& archive) const {
+  dem::ArchiveWriter c(archive, "coupling/");
+  c("last_interval", last_);
+  c("applied", applied_);
+  c("energy", energy_);
+  c("steps", steps_);
+  const mbd::PlanterRowUnitState m = machine_.state();
+  dem::ArchiveWriter w(archive, "mbd/");
+  machine_fields(m, w);
+  soil_.save_state(archive);
+}
+
+void CoSimulator::restore_state(const dem::StateArchive& archive) {
+  const dem::ArchiveReader c(archive, "coupling/");
+  c("last_interval", last_);
+  c("applied", applied_);
+  c("energy", energy_);
+  c("steps", steps_);
+  mbd::PlanterRowUnitState m;
+  const dem::ArchiveReader r(archive, "mbd/");
+  machine_fields(m, r);
+  machine_.set_state(m);
+  soil_.restore_state(archive);
+}
+
 }  // namespace furrow::coupling

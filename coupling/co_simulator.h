@@ -54,6 +54,13 @@ class CoSimulator {
   [[nodiscard]] const mbd::Wrench& applied_wrench() const { return applied_; }
   [[nodiscard]] const InterfaceEnergy& energy() const { return energy_; }
 
+  /// Checkpoint of the whole coupled state: this layer's held wrenches, energy and count
+  /// ("coupling/"), the machine's state ("mbd/") and the soil's (SoilSide::save_state).
+  void save_state(dem::StateArchive& archive) const;
+  /// Continues from save_state()'s archive; the machine and soil must be built from the
+  /// same configuration. Throws dem::ArchiveError naming a missing or mismatched field.
+  void restore_state(const dem::StateArchive& archive);
+
   [[nodiscard]] mbd::PlanterRowUnit& machine() { return machine_; }
   [[nodiscard]] const mbd::PlanterRowUnit& machine() const { return machine_; }
 

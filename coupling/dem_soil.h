@@ -27,6 +27,10 @@ class DemSoil final : public SoilSide {
   [[nodiscard]] dem::Pose mesh_pose(const mbd::Pose& opener) const;
   [[nodiscard]] dem::Twist mesh_twist(const mbd::Pose& opener, const mbd::Twist& twist) const;
 
+  /// The DEM solver's whole state, under "dem/" (dem::Solver::save_state).
+  void save_state(dem::StateArchive& archive) const override { solver_.save_state(archive); }
+  void restore_state(const dem::StateArchive& archive) override { solver_.restore_state(archive); }
+
   [[nodiscard]] dem::Solver& solver() { return solver_; }
   [[nodiscard]] std::size_t body() const { return body_; }
 

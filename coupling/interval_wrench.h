@@ -17,6 +17,13 @@ struct IntervalWrench {
   double work = 0.0;      ///< J, work the soil did on the opener over the interval, Σ P_k δt_k
   double duration = 0.0;  ///< s, Δt
   int substeps = 0;       ///< soil-side steps taken
+  template <class Self, class V>
+  static void state_fields(Self& w, V& v) {  // checkpoints (dem/state_archive.h)
+    v("mean", w.mean);
+    v("work", w.work);
+    v("duration", w.duration);
+    v("substeps", w.substeps);
+  }
 };
 
 /// Sums substep wrenches, each about its own (moving) point, into one IntervalWrench

@@ -7,6 +7,7 @@
 
 #include "coupling/interval_wrench.h"
 #include "coupling/opener_path.h"
+#include "dem/state_archive.h"
 
 namespace furrow::coupling {
 
@@ -17,6 +18,10 @@ class SoilSide {
   /// `path`; returns the impulse-averaged wrench on the opener, torque about
   /// path.end.position (the opener frame's origin at the interval's end).
   virtual IntervalWrench advance(const OpenerPath& path) = 0;
+  /// Checkpoints (CoSimulator::save_state): what evolves in the soil. A soil without state
+  /// of its own (a pure function of the path, like the spring–damper) saves nothing.
+  virtual void save_state(dem::StateArchive& /*archive*/) const {}
+  virtual void restore_state(const dem::StateArchive& /*archive*/) {}
 };
 
 }  // namespace furrow::coupling

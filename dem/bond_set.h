@@ -65,6 +65,16 @@ struct BondBreak {
   BondBreakMode mode = BondBreakMode::kNone;  ///< which criterion was reached
   double normal_stress = 0.0;                 ///< σ at breakage, Pa
   double shear_stress = 0.0;                  ///< τ at breakage, Pa
+  template <class Self, class V>
+  static void state_fields(Self& b, V& v) {
+    v("time", b.time);
+    v("position", b.position);
+    v("id_i", b.id_i);
+    v("id_j", b.id_j);
+    v("mode", b.mode);
+    v("normal_stress", b.normal_stress);
+    v("shear_stress", b.shear_stress);
+  }
 };
 
 class BondSet {
@@ -123,6 +133,33 @@ class BondSet {
   /// Every breakage so far, in the order of the steps, within a step by bond index (the
   /// particles' memory order: deterministic, thread-count independent).
   [[nodiscard]] const std::vector<BondBreak>& breaks() const { return breaks_; }
+
+  /// Every bond and list, for checkpoints (dem/state_archive.h); the settings come from the
+  /// run's configuration.
+  template <class Self, class V>
+  static void state_fields(Self& s, V& v) {
+    v("i", s.i_);
+    v("j", s.j_);
+    v("id_i", s.id_i_);
+    v("id_j", s.id_j_);
+    v("params", s.params_);
+    v("created_at", s.created_at_);
+    v("history", s.history_);
+    v("state", s.state_);
+    v("broke_now", s.broke_now_);
+    v("mode", s.mode_);
+    v("force", s.force_);
+    v("torque_i", s.torque_i_);
+    v("torque_j", s.torque_j_);
+    v("incidence_start", s.incidence_start_);
+    v("incidence", s.incidence_);
+    v("owner_start", s.owner_start_);
+    v("partner_start", s.partner_start_);
+    v("partner_bonds", s.partner_bonds_);
+    v("particle_count", s.particle_count_);
+    v("intact_count", s.intact_count_);
+    v("breaks", s.breaks_);
+  }
 
   /// Whether particles i and j (current indices) share an intact bond. Walks i's bonds.
   [[nodiscard]] bool bonded(std::uint32_t i, std::uint32_t j) const;

@@ -37,6 +37,15 @@ class CellGrid {
   void bin(const std::vector<Vec3>& x, std::vector<std::uint32_t>& order,
            std::vector<std::uint32_t>& cell_start) const;
 
+  /// Every field, for checkpoints (dem/state_archive.h).
+  template <class Self, class V>
+  static void state_fields(Self& s, V& v) {
+    v("origin", s.origin_);
+    v("cell", s.cell_);
+    v("inv_cell", s.inv_cell_);
+    v("dims", s.dims_);
+  }
+
  private:
   Vec3 origin_ = Vec3::Zero();
   Vec3 cell_ = Vec3::Ones();

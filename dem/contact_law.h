@@ -35,6 +35,12 @@ struct ContactLaw {
     [[no_unique_address]] typename Normal::History normal;
     typename Tangential::History tangential;
     [[no_unique_address]] typename Rolling::History rolling;
+    template <class Self, class V>
+    static void state_fields(Self& h, V& v) {
+      v("normal", h.normal);
+      v("tangential", h.tangential);
+      v("rolling", h.rolling);
+    }
   };
 
   /// How far beyond touch a pair of R* = r_eff (m) can still be in contact, m (0 unless

@@ -70,6 +70,31 @@ class ContactRegister {
 
   [[nodiscard]] std::size_t pair_count() const { return partner.size(); }
 
+  /// Every field, lists and build state, for checkpoints (dem/state_archive.h): a restored
+  /// register rebuilds when and as the saved one would have.
+  template <class Self, class V>
+  static void state_fields(Self& s, V& v) {
+    v("row_start", s.row_start);
+    v("partner", s.partner);
+    v("history", s.history);
+    v("pair_force", s.pair_force);
+    v("pair_torque_j", s.pair_torque_j);
+    v("in_start", s.in_start);
+    v("incoming", s.incoming);
+    v("wall_start", s.wall_start);
+    v("wall_index", s.wall_index);
+    v("wall_history", s.wall_history);
+    v("wall_force", s.wall_force);
+    v("builds", s.builds);
+    auto g = v.nested("grid");
+    CellGrid::state_fields(s.grid_, g);
+    v("cell_start", s.cell_start_);
+    v("x_build", s.x_build_);
+    v("wall_build", s.wall_build_);
+    v("order", s.order_);
+    v("skin", s.skin_);
+  }
+
   /// Bytes held by every list, public and private, B.
   [[nodiscard]] std::size_t memory_bytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };

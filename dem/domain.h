@@ -62,6 +62,13 @@ struct Plane {
 
   /// Signed distance of x from the plane, m (> 0 on the particle side).
   [[nodiscard]] double distance(const Vec3& x) const { return normal.dot(x - point); }
+  template <class Self, class V>
+  static void state_fields(Self& p, V& v) {  // checkpoints (dem/state_archive.h)
+    v("point", p.point);
+    v("normal", p.normal);
+    v("velocity", p.velocity);
+    v("material", p.material);
+  }
 };
 
 /// The walls closing every non-periodic face of the domain (the top one omitted when

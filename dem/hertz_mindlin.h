@@ -38,7 +38,10 @@ inline constexpr double kTwoSqrtFiveSixths = 1.8257418583505538;  // 2√(5/6)
 /// Hertz normal force with EDEM damping. No history; called only with δ > 0.
 struct HertzNormal {
   static constexpr bool kAdhesive = false;
-  struct History {};
+  struct History {
+    template <class Self, class V>
+    static void state_fields(Self&, V&) {}  // nothing to save (dem/state_archive.h)
+  };
   struct Output {
     double force;           ///< total normal force on i along n, N (> 0 repulsive)
     double stiffness;       ///< S_n, N/m
@@ -63,6 +66,10 @@ struct HertzNormal {
 struct MindlinTangential {
   struct History {
     Vec3 displacement = Vec3::Zero();  ///< δ_t, m, in the current tangent plane
+    template <class Self, class V>
+    static void state_fields(Self& h, V& v) {
+      v("displacement", h.displacement);
+    }
   };
   /// Returns the tangential force on i. normal_limit_force: max(F_n, 0), N.
   static Vec3 compute(const PairParams& p, const ContactGeometry& g, double contact_radius,

@@ -91,6 +91,12 @@ struct JkrNormalPart {
     double a0 = 0.0;        ///< a₀ = (4πγR*²/E*)^{1/3}, m; set at first touch (R* is fixed)
     double y = 1.0;         ///< √(a/a₀) of the last step, 1
     bool touching = false;  ///< on the JKR curve since first touch, until tear-off
+    template <class Self, class V>
+    static void state_fields(Self& h, V& v) {
+      v("a0", h.a0);
+      v("y", h.y);
+      v("touching", h.touching);
+    }
   };
   struct Output {
     double force;           ///< total normal force on i along n, N (> 0 repulsive)

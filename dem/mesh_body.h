@@ -22,6 +22,11 @@ struct Pose {
   [[nodiscard]] Vec3 to_body(const Vec3& x_world) const {
     return orientation.conjugate() * (x_world - position);
   }
+  template <class Self, class V>
+  static void state_fields(Self& p, V& v) {  // checkpoints (dem/state_archive.h)
+    v("position", p.position);
+    v("orientation", p.orientation);
+  }
 };
 
 /// How a body moves: the velocity of its frame origin and its angular velocity, both in the

@@ -46,6 +46,17 @@ struct MeshContact {
   double overlap = 0.0;            ///< m
   std::uint32_t triangle = 0;      ///< global triangle id (MeshScene)
   std::uint16_t body = 0;
+  template <class Self, class V>
+  static void state_fields(Self& c, V& v) {
+    v("history", c.history);
+    v("point_body", c.point_body);
+    v("point", c.point);
+    v("force", c.force);
+    v("torque", c.torque);
+    v("overlap", c.overlap);
+    v("triangle", c.triangle);
+    v("body", c.body);
+  }
 };
 
 template <class History>
@@ -54,6 +65,13 @@ struct MeshContactBlock {
   std::uint32_t particle = 0;  ///< index of the particle it belongs to (set at rebuild)
   std::uint8_t count = 0;      ///< contacts in use
   std::uint8_t overflow = 0;   ///< contacts dropped in the last force stage (saturates at 255)
+  template <class Self, class V>
+  static void state_fields(Self& b, V& v) {
+    v("contact", b.contact);
+    v("particle", b.particle);
+    v("count", b.count);
+    v("overflow", b.overflow);
+  }
 };
 
 template <class History>
@@ -82,6 +100,26 @@ class MeshRegister {
 
   /// Marks the last build as done together with a particle rebuild (see needs_rebuild).
   void set_built_with_particles(bool b) { with_particles_ = b; }
+
+  /// Every field, for checkpoints (dem/state_archive.h).
+  template <class Self, class V>
+  static void state_fields(Self& s, V& v) {
+    v("cand_start", s.cand_start);
+    v("cand_tri", s.cand_tri);
+    v("block_of", s.block_of);
+    v("blocks", s.blocks);
+    v("builds", s.builds);
+    auto g = v.nested("grid");
+    CellGrid::state_fields(s.grid_, g);
+    v("cell_start", s.cell_start_);
+    v("cell_tri", s.cell_tri_);
+    v("x_build", s.x_build_);
+    v("v_build", s.v_build_);
+    v("skin", s.skin_);
+    v("triangle_count", s.triangle_count_);
+    v("with_particles", s.with_particles_);
+    v("version_build", s.version_build_);
+  }
 
   [[nodiscard]] std::size_t memory_bytes() const {
     auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };

@@ -64,6 +64,19 @@ class MeshScene {
   /// Largest speed any vertex of any body has now, m/s (for the energy bound).
   [[nodiscard]] double max_vertex_speed() const;
 
+  /// The bodies' motion state, for checkpoints (dem/state_archive.h); the geometry and the
+  /// prescribed motions come from the settings the scene is built with.
+  template <class Self, class V>
+  static void state_fields(Self& s, V& v) {
+    v("pose", s.pose_);
+    v("twist", s.twist_);
+    v("driven", s.driven_);
+    v("placed", s.placed_);
+    v("world_vertex", s.world_vertex_);
+    v("tri_normal", s.tri_normal_);
+    v("version", s.version_);
+  }
+
  private:
   void update_world(std::size_t b);
 

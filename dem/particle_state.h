@@ -56,6 +56,24 @@ struct ParticleState {
   void permute(const std::vector<std::uint32_t>& order);
 
   std::uint32_t next_id_ = 0;  ///< next stable id to hand out; setup
+
+  /// Every field, for checkpoints and the state hash (dem/state_archive.h).
+  template <class Self, class V>
+  static void state_fields(Self& s, V& v) {
+    v("position", s.position);
+    v("velocity", s.velocity);
+    v("angular_velocity", s.angular_velocity);
+    v("force", s.force);
+    v("torque", s.torque);
+    v("radius", s.radius);
+    v("inv_mass", s.inv_mass);
+    v("inv_inertia", s.inv_inertia);
+    v("orientation", s.orientation);
+    v("mass", s.mass);
+    v("material", s.material);
+    v("id", s.id);
+    v("next_id", s.next_id_);
+  }
 };
 
 }  // namespace furrow::dem

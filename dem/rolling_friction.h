@@ -18,7 +18,10 @@ enum class RollingModel : std::uint8_t {
 
 /// No rolling resistance.
 struct RollingNone {
-  struct History {};
+  struct History {
+    template <class Self, class V>
+    static void state_fields(Self&, V&) {}  // nothing to save (dem/state_archive.h)
+  };
   static void compute(const PairParams&, const ContactGeometry&, double, double, History&, Vec3&,
                       Vec3&) {}
 };
@@ -31,7 +34,10 @@ struct RollingNone {
 /// not vanish as ω → 0 (the model's known chatter: ω dithers around 0 with amplitude
 /// ~ τ dt / I, which is what EDEM does too).
 struct RollingStandard {
-  struct History {};
+  struct History {
+    template <class Self, class V>
+    static void state_fields(Self&, V&) {}  // nothing to save (dem/state_archive.h)
+  };
   static void compute(const PairParams& p, const ContactGeometry& g, double normal_limit_force,
                       double /*normal_stiffness*/, History&, Vec3& torque_i, Vec3& torque_j) {
     const double m = p.rolling_friction * normal_limit_force;
@@ -53,6 +59,10 @@ struct RollingStandard {
 struct RollingEpsd {
   struct History {
     Vec3 spring_torque = Vec3::Zero();  ///< M^k, N·m, in the current tangent plane
+    template <class Self, class V>
+    static void state_fields(Self& h, V& v) {
+      v("spring_torque", h.spring_torque);
+    }
   };
   static void compute(const PairParams& p, const ContactGeometry& g, double normal_limit_force,
                       double normal_stiffness, History& h, Vec3& torque_i, Vec3& torque_j) {

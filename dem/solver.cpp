@@ -363,6 +363,22 @@ Solver::Health Solver::check_health() const {
       throw InstabilityError(os.str());
     }
   }
+  // Through a wall: a particle more than its diameter behind one has left the domain (the
+  // wall's contact could not stop it within a step).
+  for (std::size_t w = 0; w < settings_.walls.size(); ++w) {
+    const Plane& p = settings_.walls[w];
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (p.distance(s.position[i]) < -2.0 * s.radius[i]) {
+        std::ostringstream os;
+        os << "particle id " << s.id[i] << " left the domain through wall " << w
+           << " at t = " << time_ << " s (step " << steps_ << "), at (" << s.position[i].transpose()
+           << ") m, " << -p.distance(s.position[i]) << " m behind it; likely cause: a time step "
+           << "above the stable one (it crossed the wall within a step) or a mesh pushing it "
+           << "through; remedy: reduce dt_s or the mesh's speed";
+        throw InstabilityError(os.str());
+      }
+    }
+  }
   const ContactStats cs = contact_stats();
   const double ov = cs.max_relative_overlap;
   if (ov > 0.5) {

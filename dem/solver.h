@@ -18,6 +18,7 @@
 #include "dem/mesh_register.h"
 #include "dem/mesh_scene.h"
 #include "dem/particle_state.h"
+#include "dem/state_archive.h"
 
 #include <cstdint>
 #include <optional>
@@ -134,9 +135,11 @@ class Solver {
   /// Candidate pairs in the neighbour list (contacts plus pairs within the skin).
   [[nodiscard]] std::size_t neighbor_pair_count() const;
   [[nodiscard]] std::uint64_t neighbor_builds() const;
-  /// Throws InstabilityError if any position or velocity is not finite, an overlap exceeds
-  /// half the smaller radius, or the kinetic energy exceeds what gravity and the initial
-  /// motion can supply (energy blow-up).
+  /// Throws InstabilityError if any position or velocity is not finite, a particle is more
+  /// than its diameter behind a wall (it left the domain), an overlap exceeds half the
+  /// smaller radius, or the kinetic energy exceeds what gravity and the initial motion can
+  /// supply (energy blow-up). Each message names the particle, the time and step, the likely
+  /// cause and the remedy.
   /// What check_health() measured, for callers that also record it.
   struct Health {
     double kinetic_energy = 0.0;  ///< J
@@ -146,6 +149,19 @@ class Solver {
 
   /// Bytes held by the state and the contact register (for the benchmarks).
   [[nodiscard]] std::size_t memory_bytes() const;
+
+  // --- checkpoints (dem/state_archive.h) ---
+  /// Everything that evolves: particles, contact and mesh-contact history and lists (with
+  /// their build state, so a restored run rebuilds when the saved one would), bonds intact
+  /// and broken, mesh poses and twists, wall motion, time and counters; under "<prefix>".
+  void save_state(StateArchive& archive, const std::string& prefix = "dem/") const;
+  /// Continues from a saved state: this solver must be built from the same settings,
+  /// materials and initial particle count (the run's configuration); then the run goes on
+  /// bit for bit as the saved one would have. Throws ArchiveError naming a missing or
+  /// mismatched field (another contact law, bonds on in one and not the other).
+  void restore_state(const StateArchive& archive, const std::string& prefix = "dem/");
+  /// Hash of save_state()'s blobs: equal hashes mean bit-identical states.
+  [[nodiscard]] std::uint64_t state_hash() const;
 
  private:
   template <class Law>

@@ -42,6 +42,38 @@ CsvSeries::CsvSeries(std::filesystem::path path) : path_(std::move(path)) {
 
 CsvSeries::~CsvSeries() { close_noexcept(); }
 
+CsvSeries::Cursor CsvSeries::cursor() {
+  flush();
+  const long at = std::ftell(file_.get());
+  if (at < 0)
+    throw std::runtime_error("CSV output '" + path_.string() + "': " + std::strerror(errno));
+  return {rows_, static_cast<std::uint64_t>(at)};
+}
+
+CsvSeries CsvSeries::resume(std::filesystem::path path, Cursor at) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size < at.bytes)
+    throw std::runtime_error("CSV output '" + path.string() + "': cannot resume at byte " +
+                             std::to_string(at.bytes) + " (" +
+                             (ec ? ec.message() : "the file has " + std::to_string(size)) +
+                             "): it was removed or changed after the checkpoint");
+  std::filesystem::resize_file(path, at.bytes, ec);
+  if (ec)
+    throw std::runtime_error("CSV output '" + path.string() +
+                             "': cannot cut to the checkpoint: " + ec.message());
+  CsvSeries s;
+  s.path_ = std::move(path);
+  s.file_.reset(std::fopen(s.path_.c_str(), "ab"));
+  if (s.file_ == nullptr)
+    throw std::runtime_error("CSV output '" + s.path_.string() +
+                             "': cannot open: " + std::strerror(errno));
+  s.header_written_ = at.bytes > 0;
+  s.resumed_ = true;
+  s.rows_ = at.rows;
+  return s;
+}
+
 CsvSeries& CsvSeries::operator=(CsvSeries&& other) noexcept {
   if (this != &other) {
     close_noexcept();  // the default would drop our buffered rows
@@ -50,6 +82,7 @@ CsvSeries& CsvSeries::operator=(CsvSeries&& other) noexcept {
     columns_ = std::move(other.columns_);
     buffer_ = std::exchange(other.buffer_, {});
     header_written_ = other.header_written_;
+    resumed_ = other.resumed_;
     rows_ = other.rows_;
     buffered_rows_ = std::exchange(other.buffered_rows_, 0);
     rows_per_flush_ = other.rows_per_flush_;
@@ -58,7 +91,7 @@ CsvSeries& CsvSeries::operator=(CsvSeries&& other) noexcept {
 }
 
 void CsvSeries::add_series(const std::string& name, const std::string& unit) {
-  if (rows_ > 0 || header_written_) {
+  if (!resumed_ && (rows_ > 0 || header_written_)) {
     throw std::logic_error("CsvSeries::add_series('" + name + "') after the header of '" +
                            path_.string() + "' was written");
   }

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -27,6 +28,19 @@ class CsvSeries {
   /// Creates (truncates) `path`, creating missing parent directories. Throws
   /// std::runtime_error naming the file if it cannot be opened.
   explicit CsvSeries(std::filesystem::path path);
+
+  /// Where the file stands: rows written and its size, B (after flush()), for checkpoints.
+  struct Cursor {
+    std::uint64_t rows = 0;
+    std::uint64_t bytes = 0;
+  };
+  /// Flushes, then the cursor.
+  [[nodiscard]] Cursor cursor();
+  /// Continues a file an earlier process wrote up to `at` (a checkpoint's cursor): what it
+  /// wrote after that is cut off, and rows append from there. Register the same columns with
+  /// add_series() as the first time; the header is not written again. Throws
+  /// std::runtime_error naming the file if it is missing or shorter than `at`.
+  static CsvSeries resume(std::filesystem::path path, Cursor at);
   ~CsvSeries();  ///< Writes buffered rows and closes; reports errors to stderr.
 
   CsvSeries(CsvSeries&&) noexcept = default;
@@ -60,6 +74,7 @@ class CsvSeries {
     void operator()(std::FILE* f) const { std::fclose(f); }
   };
 
+  CsvSeries() = default;
   void write_out();
   void close_noexcept() noexcept;
 
@@ -68,6 +83,7 @@ class CsvSeries {
   std::vector<std::string> columns_;  // "<name>_<unit>"
   std::string buffer_;                // complete lines not yet handed to the OS
   bool header_written_ = false;
+  bool resumed_ = false;  // add_series() re-registers the columns of a resumed file
   std::size_t rows_ = 0;
   std::size_t buffered_rows_ = 0;
   std::size_t rows_per_flush_ = kDefaultRowsPerFlush;

@@ -49,6 +49,8 @@ struct Hdf5Output::Impl {
   std::vector<std::vector<double>> pending;  // buffered rows, column-major like `series`
   hsize_t rows_on_disk = 0;
   std::size_t rows_appended = 0;
+  std::size_t rows_at_open = 0;  // rows already in a resumed file
+  bool resumed = false;          // add_series() reopens existing series
   std::size_t rows_per_flush = kDefaultRowsPerFlush;
 
   explicit Impl(std::filesystem::path p) : path(std::move(p)) {}
@@ -166,6 +168,23 @@ struct Hdf5Output::Impl {
     return dset;
   }
 
+  // A resumed file's series: reopened and cut to the rows of the checkpoint.
+  Handle open_series_dataset(const std::string& name) {
+    const std::string full = "/timeseries/" + name;
+    Handle dset(
+        check(H5Dopen2(file.get(), full.c_str(), H5P_DEFAULT), "reopening dataset '" + full + "'"),
+        H5Dclose);
+    Handle space(check(H5Dget_space(dset.get()), "reading '" + full + "'"), H5Sclose);
+    hsize_t dims = 0;
+    check_status(H5Sget_simple_extent_dims(space.get(), &dims, nullptr), "reading '" + full + "'");
+    if (dims < rows_on_disk)
+      throw std::runtime_error("HDF5 output '" + path.string() + "': cannot resume, " + full +
+                               " has " + std::to_string(dims) + " rows, the checkpoint " +
+                               std::to_string(rows_on_disk));
+    check_status(H5Dset_extent(dset.get(), &rows_on_disk), "cutting '" + full + "'");
+    return dset;
+  }
+
   // Appends the buffered rows to every series dataset. Does not flush.
   void write_pending_rows() {
     const hsize_t n = pending.empty() ? 0 : pending[0].size();
@@ -255,6 +274,53 @@ Hdf5Output::Hdf5Output(const std::filesystem::path& path, std::string_view resol
   im.flush();
 }
 
+Hdf5Output::Cursor Hdf5Output::cursor() {
+  flush();
+  return {static_cast<std::uint64_t>(live().rows_appended),
+          static_cast<std::uint64_t>(live().snapshots)};
+}
+
+Hdf5Output Hdf5Output::resume(const std::filesystem::path& path, Cursor at) {
+  Hdf5Output out;
+  out.impl_ = std::make_unique<Impl>(path);
+  const QuietHdf5Errors quiet;
+  Impl& im = *out.impl_;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error("HDF5 output '" + path.string() +
+                             "': cannot resume, the file is missing");
+  Handle fapl(im.check(H5Pcreate(H5P_FILE_ACCESS), "creating file access list"), H5Pclose);
+  im.check_status(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG), "setting close degree");
+  im.file = Handle(im.check(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()), "reopening the file"),
+                   H5Fclose);
+  im.string_type = Handle(im.check(H5Tcopy(H5T_C_S1), "creating string type"), H5Tclose);
+  im.check_status(H5Tset_size(im.string_type.get(), H5T_VARIABLE), "creating string type");
+  im.check_status(H5Tset_cset(im.string_type.get(), H5T_CSET_UTF8), "creating string type");
+  // Snapshots written after the checkpoint go; the ones before it must all be there.
+  auto snapshot_name = [](std::uint64_t k) {
+    std::array<char, 32> name{};
+    std::snprintf(name.data(), name.size(), "/snapshots/%06llu",
+                  static_cast<unsigned long long>(k));
+    return std::string(name.data());
+  };
+  for (std::uint64_t k = 0; k < at.snapshots; ++k)
+    if (H5Lexists(im.file.get(), snapshot_name(k).c_str(), H5P_DEFAULT) <= 0)
+      throw std::runtime_error("HDF5 output '" + path.string() + "': cannot resume, snapshot " +
+                               snapshot_name(k) + " of the checkpoint is missing");
+  for (std::uint64_t k = at.snapshots;
+       H5Lexists(im.file.get(), snapshot_name(k).c_str(), H5P_DEFAULT) > 0; ++k)
+    im.check_status(H5Ldelete(im.file.get(), snapshot_name(k).c_str(), H5P_DEFAULT),
+                    "removing " + snapshot_name(k));
+  im.snapshots = at.snapshots;
+  im.rows_on_disk = at.rows;
+  im.rows_appended = im.rows_at_open = at.rows;
+  im.resumed = true;
+  im.series.push_back(im.open_series_dataset("time"));
+  im.pending.emplace_back();
+  im.flush();
+  return out;
+}
+
 Hdf5Output::Impl& Hdf5Output::live() const {
   if (impl_ == nullptr) throw std::logic_error("furrow::io::Hdf5Output used after move");
   return *impl_;
@@ -318,7 +384,7 @@ void Hdf5Output::add_series(const std::string& name, const std::string& unit) {
   Impl& im = live();
   const QuietHdf5Errors quiet;
   im.require_open();
-  if (im.rows_appended > 0) {
+  if (im.rows_appended > im.rows_at_open) {
     throw std::logic_error("Hdf5Output::add_series('" + name + "') after the first row");
   }
   if (name.empty() || name == "time" || name == "." || name.find('/') != std::string::npos) {
@@ -329,7 +395,8 @@ void Hdf5Output::add_series(const std::string& name, const std::string& unit) {
       throw std::invalid_argument("Hdf5Output::add_series: duplicate series '" + name + "'");
     }
   }
-  im.series.push_back(im.create_series_dataset(name, unit));
+  im.series.push_back(im.resumed ? im.open_series_dataset(name)
+                                 : im.create_series_dataset(name, unit));
   im.series_names.push_back(name);
   im.pending.emplace_back();
   im.flush();  // cheap (setup only) and keeps "every change is flushed" true

@@ -47,6 +47,19 @@ class Hdf5Output {
              std::string_view code_version, std::uint64_t seed);
   ~Hdf5Output();  ///< Writes buffered rows, flushes, closes; reports errors to stderr.
 
+  /// Where the file stands (after flush()), for checkpoints.
+  struct Cursor {
+    std::uint64_t rows = 0;       ///< time-series rows
+    std::uint64_t snapshots = 0;  ///< snapshot groups
+  };
+  /// Flushes, then the cursor.
+  [[nodiscard]] Cursor cursor();
+  /// Continues a file an earlier process wrote up to `at`: rows and snapshots written after
+  /// it are removed, and writing goes on from there. Register the same series with
+  /// add_series() as the first time (they are reopened, not created). Throws
+  /// std::runtime_error naming the file if it is missing, not ours, or shorter than `at`.
+  static Hdf5Output resume(const std::filesystem::path& path, Cursor at);
+
   Hdf5Output(Hdf5Output&&) noexcept;
   Hdf5Output& operator=(Hdf5Output&&) noexcept;
   Hdf5Output(const Hdf5Output&) = delete;
@@ -94,6 +107,7 @@ class Hdf5Output {
   [[nodiscard]] std::size_t row_count() const;       ///< rows appended (buffered included)
 
  private:
+  Hdf5Output() = default;
   struct Impl;         // pimpl keeps <hdf5.h> out of this header and makes moves trivial
   Impl& live() const;  // throws std::logic_error on a moved-from object
   std::unique_ptr<Impl> impl_;

@@ -112,6 +112,26 @@ VtpSeries::VtpSeries(std::filesystem::path directory, std::string basename)
 
 std::filesystem::path VtpSeries::pvd_path() const { return directory_ / (basename_ + ".pvd"); }
 
+std::vector<double> VtpSeries::times() const {
+  std::vector<double> t;
+  for (const auto& e : entries_) t.push_back(e.first);
+  return t;
+}
+
+VtpSeries VtpSeries::resume(std::filesystem::path directory, std::string basename,
+                            const std::vector<double>& times) {
+  VtpSeries s(std::move(directory), std::move(basename));
+  for (double t : times) {
+    const std::string name = s.next_file_name();
+    if (!std::filesystem::exists(s.directory_ / name))
+      throw std::runtime_error("VTK output: cannot resume, '" + (s.directory_ / name).string() +
+                               "' of the checkpoint is missing");
+    s.entries_.emplace_back(t, name);
+  }
+  s.write_pvd();
+  return s;
+}
+
 std::filesystem::path VtpSeries::write(double time_s, const dem::ParticleState& state) {
   state.check_consistent();
   const std::size_t n = state.size();

@@ -63,6 +63,12 @@ class VtpSeries {
   [[nodiscard]] std::filesystem::path pvd_path() const;
   [[nodiscard]] const std::filesystem::path& directory() const { return directory_; }
   [[nodiscard]] std::size_t count() const { return entries_.size(); }  ///< files written
+  /// The times of the files written so far, s (for checkpoints).
+  [[nodiscard]] std::vector<double> times() const;
+  /// Continues a series an earlier process wrote: its first times.size() files stay (the
+  /// .pvd is rewritten to list exactly them), the next write() takes the following number.
+  static VtpSeries resume(std::filesystem::path directory, std::string basename,
+                          const std::vector<double>& times);
 
  private:
   void write_pvd() const;

@@ -289,6 +289,42 @@ double PlanterRowUnit::frame_position() const {
 double PlanterRowUnit::frame_speed() const { return impl_->tow->getVelocity(0); }
 Eigen::Vector3d PlanterRowUnit::gauge_wheel_force() const { return impl_->gauge_force; }
 
+PlanterRowUnitState PlanterRowUnit::state() const {
+  const Impl& m = *impl_;
+  PlanterRowUnitState st;
+  st.time = m.world->getTime();
+  st.steps = m.steps;
+  const Eigen::VectorXd q = m.skel->getPositions();
+  const Eigen::VectorXd v = m.skel->getVelocities();
+  st.positions.assign(q.data(), q.data() + q.size());
+  st.velocities.assign(v.data(), v.data() + v.size());
+  st.lower_stop = lower_stop();
+  st.wrench = m.wrench;
+  st.has_wrench = m.has_wrench;
+  st.towing_force = m.towing_force;
+  st.gauge_force = m.gauge_force;
+  return st;
+}
+
+void PlanterRowUnit::set_state(const PlanterRowUnitState& st) {
+  Impl& m = *impl_;
+  const auto n = static_cast<std::size_t>(m.skel->getNumDofs());
+  if (st.positions.size() != n || st.velocities.size() != n)
+    throw std::invalid_argument(
+        "PlanterRowUnit::set_state: " + std::to_string(st.positions.size()) + " positions and " +
+        std::to_string(st.velocities.size()) + " velocities for a skeleton of " +
+        std::to_string(n) + " DOFs");
+  m.world->setTime(st.time);
+  m.steps = st.steps;
+  m.skel->setPositions(Eigen::Map<const Eigen::VectorXd>(st.positions.data(), n));
+  m.skel->setVelocities(Eigen::Map<const Eigen::VectorXd>(st.velocities.data(), n));
+  m.lower_joint->setPositionUpperLimit(0, st.lower_stop);
+  m.wrench = st.wrench;
+  m.has_wrench = st.has_wrench;
+  m.towing_force = st.towing_force;
+  m.gauge_force = st.gauge_force;
+}
+
 const PlanterModel& PlanterRowUnit::model() const { return impl_->model; }
 const PlanterSimSettings& PlanterRowUnit::settings() const { return impl_->settings; }
 

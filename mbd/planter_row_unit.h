@@ -22,6 +22,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 namespace furrow::mbd {
 
@@ -30,6 +31,20 @@ struct PlanterSimSettings {
   Eigen::Vector3d gravity{0.0, 0.0, -9.80665};  ///< m/s², bin frame; see bin_gravity()
   TowingProfile towing;                         ///< frame speed along +x over time
   double start_x = 0.0;                         ///< m, frame origin's x at t = 0
+};
+
+/// Everything that evolves in a PlanterRowUnit, for checkpoints: with the same model and
+/// settings, a unit given this state goes on bit for bit as the one it was taken from.
+struct PlanterRowUnitState {
+  double time = 0.0;               ///< s, the DART world's time
+  std::uint64_t steps = 0;         ///< steps taken
+  std::vector<double> positions;   ///< generalized coordinates (DART order), m and rad
+  std::vector<double> velocities;  ///< their rates, m/s and rad/s
+  double lower_stop = 0.0;         ///< rad, the lower travel stop (set_lower_stop)
+  Wrench wrench;                   ///< the held opener wrench
+  bool has_wrench = false;         ///< whether one is held
+  double towing_force = 0.0;       ///< N, of the last step
+  Eigen::Vector3d gauge_force = Eigen::Vector3d::Zero();  ///< N, of the last step
 };
 
 class PlanterRowUnit {
@@ -96,6 +111,11 @@ class PlanterRowUnit {
   [[nodiscard]] double frame_speed() const;     ///< m/s along +x
   /// Contact force of the gauge wheel on the shank during the last step, N (zero if off).
   [[nodiscard]] Eigen::Vector3d gauge_wheel_force() const;
+
+  /// The evolving state, and a unit set to one (std::invalid_argument if its sizes do not
+  /// match this model's skeleton).
+  [[nodiscard]] PlanterRowUnitState state() const;
+  void set_state(const PlanterRowUnitState& state);
 
   [[nodiscard]] const PlanterModel& model() const;
   [[nodiscard]] const PlanterSimSettings& settings() const;

@@ -42,7 +42,7 @@ FurrowConfig load_furrow_config(const std::string& path,
   const ConfigMap root =
       reader.root({"kind", "seed", "materials", "materials_set", "slope_deg", "gravity_mps2",
                    "planter", "towing", "opener", "bin", "travel", "depth", "profile", "coupling",
-                   "contact", "bonds", "neighbor", "output"});
+                   "contact", "bonds", "neighbor", "output", "checkpoint"});
   root.choice("kind", {"furrow"});
   cfg.bin.seed = root.uint64("seed", 1);
   // materials_set: overrides of the material-set file (e.g. a stiffer clay for coarse
@@ -152,8 +152,13 @@ FurrowConfig load_furrow_config(const std::string& path,
   const ConfigMap profile = root.map("profile", {"cell_mm"});
   cfg.profile_cell = profile.number("cell_mm", Range::above(0.0), 10.0) * kMm;
 
-  const ConfigMap coupling = root.map("coupling", {"step_s"});
+  const ConfigMap coupling = root.map("coupling", {"step_s", "dem_dt_s", "allow_unstable_dem_dt"});
   cfg.coupling_step = coupling.number("step_s", Range::open_closed(0.0, 1e-2), 1e-4);
+  // A fixed DEM step instead of the automatic one (0): checked against the stable limit at
+  // the run's start; above it only with allow_unstable_dem_dt (stress tests of the
+  // instability diagnosis, as EDEM and LIGGGHTS let a user run a step they warn about).
+  cfg.dem_dt = coupling.number("dem_dt_s", Range::closed(0.0, 1e-2), 0.0);
+  cfg.allow_unstable_dem_dt = coupling.boolean("allow_unstable_dem_dt", false);
 
   {
     const ContactSection c = read_contact_section(root, "jkr");
@@ -185,6 +190,10 @@ FurrowConfig load_furrow_config(const std::string& path,
   cfg.output.vtk = output.boolean("vtk", true);
   cfg.output.csv = output.boolean("csv", true);
   cfg.output.plots = output.boolean("plots", true);
+  const ConfigMap checkpoint = root.map("checkpoint", {"interval_s", "wall_interval_s", "keep"});
+  cfg.checkpoint.interval = checkpoint.number("interval_s", Range::at_least(0.0), 0.05);
+  cfg.checkpoint.wall_interval = checkpoint.number("wall_interval_s", Range::at_least(0.0), 600.0);
+  cfg.checkpoint.keep = static_cast<int>(checkpoint.integer("keep", 1, 1000, 2));
 
   // Checked last, after every key has been read, so the message can quote the model.
   (void)start_angle_for_clearance(cfg.model, cfg.start_clearance, path);

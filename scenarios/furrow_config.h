@@ -39,6 +39,14 @@ struct SoilBinSpec {
   std::string cache_dir;  ///< where prepared beds are kept; "" = no cache
 };
 
+/// Periodic checkpoints of the whole coupled state (docs/reliability.md); they do not change
+/// the results.
+struct CheckpointSpec {
+  double interval = 0.05;        ///< s of simulated time between checkpoints; 0: none
+  double wall_interval = 600.0;  ///< s of wall time between checkpoints; 0: none
+  int keep = 2;                  ///< newest checkpoints kept, ≥ 1
+};
+
 struct FurrowOutputSpec {
   double series_interval = 0.002;   ///< s
   double snapshot_interval = 0.02;  ///< s
@@ -75,6 +83,10 @@ struct FurrowConfig {
   double profile_cell = 0.01;      ///< m, grid cell of the cross-section profile
 
   double coupling_step = 1e-4;  ///< s, the co-simulation step (= the multibody step)
+  /// s, a fixed DEM step (rounded down to a whole number per coupling step); 0: automatic
+  /// (bin.rayleigh_fraction of the stable step).
+  double dem_dt = 0.0;
+  bool allow_unstable_dem_dt = false;  ///< run a dem_dt above the stable limit (with a warning)
   RollingModel rolling_model = RollingModel::kStandard;
   dem::NormalModel normal_model = dem::NormalModel::kJkr;
   /// contact.jkr_friction_load (dem/jkr.h): repulsive (default) | net
@@ -83,6 +95,7 @@ struct FurrowConfig {
   double skin_fraction = 0.3;
   double epsd_viscous_damping = 0.3;
   FurrowOutputSpec output;
+  CheckpointSpec checkpoint;
 
   std::string resolved_yaml;
   std::string source_path;

@@ -7,6 +7,7 @@
 #include "dem/mesh_mass_properties.h"
 #include "dem/time_step.h"
 #include "furrow_version.h"
+#include "io/checkpoint_file.h"
 #include "mbd/planter_row_unit.h"
 #include "mbd/slope_gravity.h"
 #include "scenarios/config_reader.h"
@@ -58,7 +59,55 @@ coupling::FurrowProfileSettings profile_settings(const FurrowConfig& cfg) {
 
 struct Track {  // in-memory series for statistics and plots, one row per series interval
   std::vector<double> time, travel, depth, draft, vertical, spring;
+
+  template <class Self, class V>
+  static void state_fields(Self& t, V& v) {
+    v("time", t.time);
+    v("travel", t.travel);
+    v("depth", t.depth);
+    v("draft", t.draft);
+    v("vertical", t.vertical);
+    v("spring", t.spring);
+  }
 };
+
+constexpr const char* kCheckpointDir = "checkpoints";
+
+// The first line where two configurations differ, for the refusal message.
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool ga = static_cast<bool>(std::getline(sa, la));
+    const bool gb = static_cast<bool>(std::getline(sb, lb));
+    if (!ga && !gb) return "";
+    if (!ga || !gb || la != lb)
+      return "line " + std::to_string(line) + ": checkpoint '" + (ga ? la : "") + "', this run '" +
+             (gb ? lb : "") + "'";
+  }
+}
+
+// The newest checkpoint in dir that reads back whole and belongs to this configuration;
+// unreadable ones (a crash while writing leaves only a .tmp, but a damaged disk may not) are
+// skipped with a note.
+std::optional<io::Checkpoint> newest_checkpoint(const fs::path& dir, const FurrowConfig& cfg) {
+  for (const fs::path& p : io::list_checkpoints(dir)) {
+    io::Checkpoint cp;
+    try {
+      cp = io::read_checkpoint(p);
+    } catch (const io::CheckpointError& e) {
+      std::fprintf(stderr, "furrow: skipping %s\n", e.what());  // a warning, even when quiet
+      continue;
+    }
+    if (cp.header.kind != "furrow" || cp.header.resolved_config != cfg.resolved_yaml)
+      throw std::runtime_error(
+          "checkpoint '" + p.string() + "' was written by another configuration (" +
+          first_difference(cp.header.resolved_config, cfg.resolved_yaml) +
+          "): resume with the scenario and --set options it was started with, or start anew");
+    return cp;
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -126,7 +175,8 @@ std::string FurrowSummary::to_text() const {
   return os.str();
 }
 
-FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool quiet) {
+FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool quiet,
+                         bool resume) {
   FurrowSummary sum;
   sum.slope_deg = cfg.slope / kDeg;
   sum.speed_kmh = cfg.towing.speed * 3.6;
@@ -210,8 +260,27 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
     st.base_contact_while_bonded = cfg.bonds->base_contact_while_bonded;
     bond_step = dem::bond_time_step(bed.state, *st.bonds);
   }
-  const double dt_stable =
-      dem::choose_time_step(0.0, cfg.bin.rayleigh_fraction, rayleigh, bond_step);
+  double dt_stable = dem::choose_time_step(0.0, cfg.bin.rayleigh_fraction, rayleigh, bond_step);
+  if (cfg.dem_dt > 0.0) {
+    const double limit = dem::kMaxRayleighFraction * std::min(rayleigh, bond_step);
+    if (cfg.dem_dt > limit) {
+      const std::string what = "coupling.dem_dt_s = " + format_number(cfg.dem_dt) +
+                               " s is above the stable limit " + format_number(limit) + " s (" +
+                               format_number(dem::kMaxRayleighFraction * 100) + " % of the " +
+                               (bond_step < rayleigh ? "bond" : "Rayleigh") + " step " +
+                               format_number(std::min(rayleigh, bond_step)) + " s)";
+      if (!cfg.allow_unstable_dem_dt)
+        throw ConfigError(cfg.source_path + ": " + what +
+                              "; allowed: dem_dt_s <= the limit, or 0 (automatic); "
+                              "coupling.allow_unstable_dem_dt: true runs it anyway",
+                          cfg.source_path, 0, 0, "coupling.dem_dt_s");
+      std::fprintf(stderr,
+                   "furrow: warning: %s; running it as coupling.allow_unstable_dem_dt "
+                   "asks\n",
+                   what.c_str());
+    }
+    dt_stable = cfg.dem_dt;
+  }
   sum.substeps = static_cast<int>(std::ceil(cfg.coupling_step / dt_stable - 1e-9));
   st.dt = cfg.coupling_step / sum.substeps;
   sum.dem_dt_s = st.dt;
@@ -279,7 +348,22 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
                       {"linkage_angle", "rad"},
                       {"interface_work_soil", "J"},
                       {"interface_work_machine", "J"}};
-  RunRecorder recorder(rs);
+  std::optional<io::Checkpoint> restart;
+  if (resume) {
+    if (fs::exists(out_dir / "summary.json"))
+      throw std::runtime_error(out_dir.string() +
+                               " holds a finished run (summary.json): nothing to resume");
+    restart = newest_checkpoint(out_dir / kCheckpointDir, cfg);
+    if (!quiet && !restart)
+      std::fprintf(stderr, "furrow: no checkpoint in %s: starting from the beginning\n",
+                   (out_dir / kCheckpointDir).string().c_str());
+  }
+  std::optional<RunRecorder> recorder_slot;
+  if (restart)
+    recorder_slot.emplace(rs, restart->state);
+  else
+    recorder_slot.emplace(rs);
+  RunRecorder& recorder = *recorder_slot;
 
   Track track;
   std::vector<double> extra(rs.extra_columns.size());
@@ -323,8 +407,52 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
   const double travel = cfg.steady_end - cfg.start_x;
   const double t_max = 1.5 * travel / cfg.towing.speed + cfg.towing.ramp_time + 0.2;
   Progress progress(travel / cfg.towing.speed + 0.5 * cfg.towing.ramp_time, quiet);
-  fill_extra();
-  recorder.record(solver, extra);
+
+  // --- checkpoints: the coupled state (DEM, machine, coupling), the outputs' cursors and
+  // this loop's own series, so a resumed run goes on bit for bit.
+  const fs::path checkpoint_dir = out_dir / kCheckpointDir;
+  double next_checkpoint = cfg.checkpoint.interval;
+  auto wall_checkpoint = std::chrono::steady_clock::now();
+  auto loop_fields = [&](auto& v) {
+    v("next_row", next_row);
+    v("next_checkpoint", next_checkpoint);
+    auto t = v.nested("track");
+    Track::state_fields(track, t);
+  };
+  auto write_checkpoint_to = [&](const fs::path& path) {
+    io::Checkpoint cp;
+    cp.header.code_version = std::string(kVersion) + " (" + kGitVersion + ")";
+    cp.header.kind = "furrow";
+    cp.header.resolved_config = cfg.resolved_yaml;
+    cp.header.time = cosim.time();
+    cp.header.step = cosim.steps();
+    cosim.save_state(cp.state);
+    recorder.save_state(cp.state);
+    dem::ArchiveWriter w(cp.state, "run/");
+    loop_fields(w);
+    io::write_checkpoint(path, cp);
+  };
+  auto checkpoint_now = [&] {
+    write_checkpoint_to(io::checkpoint_path(checkpoint_dir, cosim.steps()));
+    const auto all = io::list_checkpoints(checkpoint_dir);  // newest first
+    for (std::size_t k = static_cast<std::size_t>(cfg.checkpoint.keep); k < all.size(); ++k)
+      fs::remove(all[k]);
+  };
+
+  if (restart) {
+    cosim.restore_state(restart->state);
+    const dem::ArchiveReader r(restart->state, "run/");
+    loop_fields(r);
+    fill_extra();
+    if (!quiet)
+      std::fprintf(stderr, "furrow: resumed at t = %.6g s (step %llu) from %s\n", cosim.time(),
+                   static_cast<unsigned long long>(cosim.steps()),
+                   io::list_checkpoints(checkpoint_dir).front().string().c_str());
+  } else {
+    fs::remove_all(checkpoint_dir);  // a fresh run: checkpoints of an earlier one are stale
+    fill_extra();
+    recorder.record(solver, extra);
+  }
   // The hitch lowers the opener: the lower stop follows a tip height falling at
   // lowering_speed from the start clearance, until it reaches the model's own stop.
   const double phi_start = model.initial_angle;
@@ -345,17 +473,31 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
          << cfg.steady_end * 1e3 << " mm (stuck in the soil, or a towing speed too low)";
       throw std::runtime_error(os.str());
     }
-    cosim.step();
-    const Eigen::Vector3d tip = machine.tip_position();
-    if (!tip.allFinite() || machine.loop_closure_error() > 1e-3) {
-      std::ostringstream os;
-      os << "the planter model went unstable at t = " << cosim.time() << " s (tip "
-         << tip.transpose() << " m, loop closure error " << machine.loop_closure_error()
-         << " m); soil wrench " << cosim.last_interval().mean.force.transpose() << " N";
-      throw std::runtime_error(os.str());
+    Eigen::Vector3d tip;
+    try {
+      cosim.step();
+      tip = machine.tip_position();
+      if (!tip.allFinite() || machine.loop_closure_error() > 1e-3) {
+        std::ostringstream os;
+        os << "the planter model went unstable at t = " << cosim.time() << " s (tip "
+           << tip.transpose() << " m, loop closure error " << machine.loop_closure_error()
+           << " m); soil wrench " << cosim.last_interval().mean.force.transpose()
+           << " N. Likely cause: a soil wrench the machine's step cannot carry (a DEM step or "
+              "particle scale too coarse for the stiffness); remedy: a smaller "
+              "bin.rayleigh_fraction or a finer bin.particle_scale";
+        throw dem::InstabilityError(os.str());
+      }
+      fill_extra();
+      recorder.record(solver, extra);
+    } catch (const dem::InstabilityError&) {
+      // The diagnosis goes up; the unstable state stays for inspection (never resumed).
+      try {
+        write_checkpoint_to(checkpoint_dir / "unstable.fck");
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "furrow: could not write the final checkpoint: %s\n", e.what());
+      }
+      throw;
     }
-    fill_extra();
-    recorder.record(solver, extra);
     if (cosim.time() + 1e-12 >= next_row) {
       next_row += cfg.output.series_interval;
       track.time.push_back(cosim.time());
@@ -366,6 +508,17 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
       track.spring.push_back(machine.spring_force());
     }
     if (cosim.steps() % 50 == 0) progress.update(cosim.time(), cosim.steps());
+    const bool by_time = cfg.checkpoint.interval > 0.0 && cosim.time() + 1e-12 >= next_checkpoint;
+    const bool by_wall =
+        cfg.checkpoint.wall_interval > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_checkpoint).count() >=
+            cfg.checkpoint.wall_interval;
+    if (by_time || by_wall) {
+      while (cfg.checkpoint.interval > 0.0 && next_checkpoint <= cosim.time() + 1e-12)
+        next_checkpoint += cfg.checkpoint.interval;
+      checkpoint_now();
+      wall_checkpoint = std::chrono::steady_clock::now();
+    }
   }
   progress.finish();
   sum.simulated_s = cosim.time();

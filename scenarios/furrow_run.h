@@ -49,6 +49,12 @@ struct FurrowSummary {
 /// dem::InstabilityError (after flushing outputs) when the DEM blows up, and
 /// std::runtime_error when the machine does (non-finite state, the linkage loop opening) or
 /// the opener does not reach the end of the steady region in time.
-FurrowSummary run_furrow(const FurrowConfig& cfg, const std::filesystem::path& out_dir, bool quiet);
+///
+/// Checkpoints (cfg.checkpoint) go to out_dir/checkpoints/. With `resume`, the run continues
+/// from the newest valid checkpoint there (outputs are cut to it and appended to), bit for bit
+/// as if never interrupted; without a valid one it starts from the beginning. A checkpoint of
+/// another configuration is refused (std::runtime_error naming the first differing line).
+FurrowSummary run_furrow(const FurrowConfig& cfg, const std::filesystem::path& out_dir, bool quiet,
+                         bool resume = false);
 
 }  // namespace furrow::scenarios

@@ -9,7 +9,67 @@
 namespace furrow::scenarios {
 
 RunRecorder::RunRecorder(RecorderSettings settings) : settings_(std::move(settings)) {
+  open(nullptr);
+}
+
+RunRecorder::RunRecorder(RecorderSettings settings, const dem::StateArchive& resume_from)
+    : settings_(std::move(settings)) {
+  open(&resume_from);
+}
+
+namespace {
+
+// The recorder's cursors, one list for both directions.
+template <class V>
+void cursor_fields(V& v, double& next_snapshot, double& next_row, double& last_snapshot_time,
+                   std::size_t& breaks_written, std::uint64_t& breaks_bytes,
+                   io::CsvSeries::Cursor& csv, io::Hdf5Output::Cursor& hdf5) {
+  v("next_snapshot", next_snapshot);
+  v("next_row", next_row);
+  v("last_snapshot_time", last_snapshot_time);
+  v("breaks_written", breaks_written);
+  v("breaks_bytes", breaks_bytes);
+  v("csv", csv);
+  v("hdf5", hdf5);
+}
+
+}  // namespace
+
+void RunRecorder::save_state(dem::StateArchive& archive) {
+  dem::ArchiveWriter w(archive, "output/");
+  std::uint64_t breaks_bytes = 0;
+  if (breaks_) {
+    breaks_->flush();
+    breaks_bytes = static_cast<std::uint64_t>(breaks_->tellp());
+  }
+  io::CsvSeries::Cursor csv;
+  if (csv_) csv = csv_->cursor();
+  io::Hdf5Output::Cursor h5;
+  if (hdf5_) h5 = hdf5_->cursor();
+  cursor_fields(w, next_snapshot_, next_row_, last_snapshot_time_, breaks_written_, breaks_bytes,
+                csv, h5);
+  if (vtp_) w("vtp_times", vtp_->times());
+  for (std::size_t b = 0; b < mesh_vtp_.size(); ++b)
+    w(("mesh_vtp_times_" + std::to_string(b)).c_str(), mesh_vtp_[b].times());
+}
+
+void RunRecorder::open(const dem::StateArchive* resume) {
   std::filesystem::create_directories(settings_.directory);
+  std::uint64_t breaks_bytes = 0;
+  io::CsvSeries::Cursor csv_at;
+  io::Hdf5Output::Cursor h5_at;
+  std::vector<double> vtp_times;
+  std::vector<std::vector<double>> mesh_times(settings_.meshes.size());
+  if (resume) {
+    const dem::ArchiveReader r(*resume, "output/");
+    cursor_fields(r, next_snapshot_, next_row_, last_snapshot_time_, breaks_written_, breaks_bytes,
+                  csv_at, h5_at);
+    if (settings_.vtk) {
+      r("vtp_times", vtp_times);
+      for (std::size_t b = 0; b < mesh_times.size(); ++b)
+        r(("mesh_vtp_times_" + std::to_string(b)).c_str(), mesh_times[b]);
+    }
+  }
   {
     std::ofstream cfg(settings_.directory / "config.yaml");
     cfg << "# furrowsim " << kVersion << " (" << kGitVersion << "), resolved configuration\n"
@@ -31,24 +91,49 @@ RunRecorder::RunRecorder(RecorderSettings settings) : settings_(std::move(settin
   if (settings_.bonds) {
     cols.emplace_back("bonds_intact", "1");
     cols.emplace_back("bonds_broken", "1");
-    breaks_.emplace(settings_.directory / "bond_breaks.csv");
-    *breaks_ << "# furrowsim " << kVersion << " (" << kGitVersion
-             << "): bond breakages; position = bond centre, world frame\n"
-             << "time_s,x_m,y_m,z_m,id_i,id_j,mode,normal_stress_pa,shear_stress_pa\n";
-    breaks_->flush();
+    const auto path = settings_.directory / "bond_breaks.csv";
+    if (resume) {
+      std::error_code ec;
+      if (std::filesystem::file_size(path, ec) < breaks_bytes || ec)
+        throw std::runtime_error("cannot resume '" + path.string() +
+                                 "': missing or shorter than at the checkpoint");
+      std::filesystem::resize_file(path, breaks_bytes);
+      breaks_.emplace(path, std::ios::app);
+    } else {
+      breaks_.emplace(path);
+      *breaks_ << "# furrowsim " << kVersion << " (" << kGitVersion
+               << "): bond breakages; position = bond centre, world frame\n"
+               << "time_s,x_m,y_m,z_m,id_i,id_j,mode,normal_stress_pa,shear_stress_pa\n";
+      breaks_->flush();
+    }
   }
   for (const auto& c : settings_.extra_columns) cols.push_back(c);
   if (settings_.hdf5) {
-    hdf5_.emplace(settings_.directory / "run.h5", settings_.resolved_yaml, version, settings_.seed);
+    if (resume)
+      hdf5_.emplace(io::Hdf5Output::resume(settings_.directory / "run.h5", h5_at));
+    else
+      hdf5_.emplace(settings_.directory / "run.h5", settings_.resolved_yaml, version,
+                    settings_.seed);
     for (auto& [name, unit] : cols) hdf5_->add_series(name, unit);
   }
   if (settings_.vtk) {
-    vtp_.emplace(settings_.directory / "particles", "particles");
-    for (const auto& m : settings_.meshes)
-      mesh_vtp_.emplace_back(settings_.directory / "meshes", m.name);
+    if (resume) {
+      vtp_.emplace(
+          io::VtpSeries::resume(settings_.directory / "particles", "particles", vtp_times));
+      for (std::size_t b = 0; b < settings_.meshes.size(); ++b)
+        mesh_vtp_.push_back(io::VtpSeries::resume(settings_.directory / "meshes",
+                                                  settings_.meshes[b].name, mesh_times[b]));
+    } else {
+      vtp_.emplace(settings_.directory / "particles", "particles");
+      for (const auto& m : settings_.meshes)
+        mesh_vtp_.emplace_back(settings_.directory / "meshes", m.name);
+    }
   }
   if (settings_.csv) {
-    csv_.emplace(settings_.directory / "series.csv");
+    if (resume)
+      csv_.emplace(io::CsvSeries::resume(settings_.directory / "series.csv", csv_at));
+    else
+      csv_.emplace(settings_.directory / "series.csv");
     for (auto& [name, unit] : cols) csv_->add_series(name, unit);
   }
 }

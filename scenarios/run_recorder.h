@@ -49,6 +49,13 @@ struct RecorderSettings {
 class RunRecorder {
  public:
   explicit RunRecorder(RecorderSettings settings);
+  /// Continues the outputs an earlier process wrote, from a checkpoint's "output/" state
+  /// (save_state): each file is cut to where it stood then, and written on from there, so
+  /// nothing is lost or written twice. Throws if a file is missing or shorter.
+  RunRecorder(RecorderSettings settings, const dem::StateArchive& resume_from);
+
+  /// Flushes every file and saves where each stands under "output/", for a checkpoint.
+  void save_state(dem::StateArchive& archive);
 
   /// Call after every step (and once before the first): writes what is due. Throws
   /// dem::InstabilityError (after flushing) if the state has gone non-physical.
@@ -62,6 +69,7 @@ class RunRecorder {
   [[nodiscard]] const RecorderSettings& settings() const { return settings_; }
 
  private:
+  void open(const dem::StateArchive* resume_from);
   void write_snapshot(const dem::Solver& solver);
   void write_row(const dem::Solver& solver, const dem::Solver::Health& health,
                  std::span<const double> extra);
