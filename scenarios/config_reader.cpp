@@ -11,6 +11,8 @@
 #include <sstream>
 #include <system_error>
 
+#include <yaml-cpp/eventhandler.h>
+
 namespace furrow::scenarios {
 
 namespace {
@@ -445,24 +447,71 @@ void apply_overrides(ConfigSource& source, const std::vector<std::string>& sets)
 
 // --- loading -----------------------------------------------------------------------------
 
+namespace {
+
+// Records where each document of a stream starts; the nodes themselves are not built.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& mark) override { starts.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// The documents' start marks. Not YAML::LoadAll: in yaml-cpp 0.7 it never returns for a
+// stream with a stray ',' where a node should start (jbeder/yaml-cpp#1040, found by
+// fuzz/fuzz_scenario_config): the parser reports an empty document there again and again
+// without consuming anything, and LoadAll collects them until memory runs out. Every real
+// document consumes at least one token, so one that starts where the previous one did is
+// that loop, and is reported as the syntax error it is.
+std::vector<YAML::Mark> document_starts(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts handler;
+  while (parser.HandleNextDocument(handler)) {
+    const auto& s = handler.starts;
+    if (s.size() >= 2 && s[s.size() - 1].pos == s[s.size() - 2].pos) {
+      const YAML::Mark& m = s.back();
+      const std::size_t pos = static_cast<std::size_t>(std::max(m.pos, 0));
+      const std::string found = pos < text.size() ? "'" + text.substr(pos, 1) + "'" : "this";
+      throw make_error(name, m, "", nullptr,
+                       "YAML syntax error: unexpected " + found +
+                           " where a value should start; expected well-formed YAML");
+    }
+  }
+  return handler.starts;
+}
+
+}  // namespace
+
 ConfigSource parse_config_text(const std::string& text, const std::string& name) {
-  std::vector<YAML::Node> docs;
+  YAML::Node root;
   try {
-    docs = YAML::LoadAll(text);
+    const std::vector<YAML::Mark> starts = document_starts(text, name);
+    if (starts.size() > 1) {
+      throw make_error(name, starts[1], "", nullptr,
+                       "got " + std::to_string(starts.size()) +
+                           " YAML documents; expected exactly one (remove the extra '---')");
+    }
+    if (!starts.empty()) root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw make_error(name, e.mark, "", nullptr,
                      "YAML syntax error: " + e.msg + "; expected well-formed YAML");
   } catch (const YAML::Exception& e) {
     throw make_error(name, e.mark, "", nullptr, "cannot parse YAML: " + e.msg);
   }
-  if (docs.size() > 1) {
-    throw make_error(name, docs[1].Mark(), "", nullptr,
-                     "got " + std::to_string(docs.size()) +
-                         " YAML documents; expected exactly one (remove the extra '---')");
-  }
   ConfigSource src;
   src.file = name;
-  src.root = docs.empty() ? YAML::Node() : docs.front();
+  src.root = root;
   std::vector<PathSegment> path;
   check_duplicates(src.root, name, path);
   return src;

@@ -387,6 +387,19 @@ TEST_CASE("unreadable files and YAML syntax errors name the file and line", "[co
     CHECK_THAT(e.what(), Contains("two.yaml:"));
     CHECK_THAT(e.what(), Contains("exactly one"));
   }
+  SECTION("a stray ',' where a value should start is an error, not an endless parse") {
+    // yaml-cpp 0.7's LoadAll never returns on these (jbeder/yaml-cpp#1040): its parser
+    // reports an empty document at the ',' again and again.
+    auto e = config_error_of([] { parse_config_text(",", "comma.yaml"); });
+    CHECK_THAT(e.what(), Contains("comma.yaml:1:1:"));
+    CHECK_THAT(e.what(), Contains("YAML syntax error: unexpected ','"));
+    e = config_error_of([] { parse_config_text("# kind: settle\n,no\n", "comma.yaml"); });
+    CHECK(e.line() == 2);
+    CHECK_THAT(e.what(), Contains("unexpected ','"));
+    e = config_error_of([] { parse_config_text("a: 1\n---\n,\n", "comma.yaml"); });
+    CHECK(e.line() == 3);
+    CHECK_THAT(e.what(), Contains("unexpected ','"));
+  }
 }
 
 TEST_CASE("apply_overrides sets keys by dotted path and list index", "[config]") {

@@ -1,0 +1,5 @@
+# Bad input: a material set with a negative density.
+materials:
+  clay: {density_kgm3: -1689, poisson: 0.4, shear_modulus_pa: 1.0e7}
+interactions:
+  - {pair: [clay, clay], static_friction: 0.742, rolling_friction: 0.104, restitution: 0.355}
