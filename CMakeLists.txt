@@ -14,6 +14,7 @@ set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 option(FURROW_NATIVE "Tune for this machine's CPU (-march=native); off for portable builds" OFF)
 option(FURROW_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(FURROW_BUILD_BENCH "Build the benchmarks" ON)
+option(FURROW_TESTS_DEM_ONLY "Build only the DEM tests (the ThreadSanitizer preset)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)

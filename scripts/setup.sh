@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian bookworm package furrowsim needs. Run as root. Idempotent, and fast
 # when everything is already there (no apt-get update then).
+#   scripts/setup.sh        what the build and the default suite need
+#   scripts/setup.sh tsan   also clang and LLVM's libomp (with Archer), for the tsan preset
 set -euo pipefail
 
 PACKAGES=(
@@ -18,6 +20,11 @@ PACKAGES=(
   libboost-dev             # Boost.Math (header-only): F and t distributions of the DOE ANOVA (doe/)
   python3                  # bench/ scripts
 )
+if [ "${1:-}" = tsan ]; then
+  # ThreadSanitizer needs an OpenMP runtime that tells it about fork, join and barriers:
+  # libomp's Archer does, GCC's libgomp does not (docs/reliability.md, Sanitizers).
+  PACKAGES+=(clang-14 libomp-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
