@@ -2,6 +2,7 @@
 # Sets up, builds and runs one sanitizer preset's tests (CMakePresets.json); exits non-zero
 # on any finding.
 #   scripts/sanitize.sh asan   ASan + UBSan (GCC), the default suite (label unit)
+#   scripts/sanitize.sh asan-dem   ASan + UBSan on the DEM tests only (a much shorter build)
 #   scripts/sanitize.sh tsan   ThreadSanitizer (clang + libomp's Archer), the DEM tests
 # Every sanitizer report of every process also goes to build-<preset>/sanitizer-reports/:
 # the sweep tests' child runs write their stderr to logs the test may never show, so a
@@ -11,19 +12,28 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${1:-asan}
 shift || true
+config=()
+target=()
 case "$preset" in
   asan) scripts/setup.sh ;;
+  asan-dem)
+    # Same preset and folder as asan: switching between the two rebuilds only the tests.
+    scripts/setup.sh
+    preset=asan
+    config=(-DFURROW_TESTS_DEM_ONLY=ON)
+    target=(--target furrowsim_tests)
+    ;;
   tsan) scripts/setup.sh tsan ;;
   *)
-    echo "usage: scripts/sanitize.sh [asan|tsan] [ctest arguments]" >&2
+    echo "usage: scripts/sanitize.sh [asan|asan-dem|tsan] [ctest arguments]" >&2
     exit 2
     ;;
 esac
 
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
-cmake --preset "$preset" "${launcher[@]}" >/dev/null
-cmake --build --preset "$preset" -j"$(nproc)"
+cmake --preset "$preset" "${launcher[@]}" "${config[@]}" >/dev/null
+cmake --build --preset "$preset" -j"$(nproc)" "${target[@]}"
 
 reports="$PWD/build-$preset/sanitizer-reports"
 rm -rf "$reports"
