@@ -17,6 +17,7 @@ option(FURROW_BUILD_BENCH "Build the benchmarks" ON)
 # libFuzzer targets in fuzz/ (clang; the `fuzz` preset, scripts/fuzz.sh). The libraries
 # are then built only as far as the fuzz targets need them.
 option(FURROW_BUILD_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+option(FURROW_TESTS_DEM_ONLY "Build only the DEM tests (the ThreadSanitizer preset)" OFF)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
