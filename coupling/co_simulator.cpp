@@ -46,6 +46,7 @@ void machine_fields(Self& st, V& v) {
   v("has_wrench", st.has_wrench);
   v("towing_force", st.towing_force);
   v("gauge_force", st.gauge_force);
+  v("closure_impulse", st.closure_impulse);
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <dart/simulation/World.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -48,6 +49,38 @@ std::pair<JointT*, dd::BodyNode*> add_body(const dd::SkeletonPtr& skel, dd::Body
 
 }  // namespace
 
+// DART's ball joint warm-starts its LCP from the impulse it applied last step (a private
+// member); a checkpoint must carry that impulse for a restored run to continue bit for bit.
+// This subclass records each applied impulse and, once after a restore, hands the saved
+// one to the solver as the warm start in its place.
+class RecordingBallJoint : public dart::constraint::BallJointConstraint {
+ public:
+  using BallJointConstraint::BallJointConstraint;
+  [[nodiscard]] const std::array<double, 3>& last_impulse() const { return last_; }
+  void restore_impulse(const std::array<double, 3>& impulse) {
+    warm_ = impulse;
+    pending_ = true;
+  }
+
+ protected:
+  void getInformation(dart::constraint::ConstraintInfo* info) override {
+    BallJointConstraint::getInformation(info);
+    if (pending_) {
+      for (int k = 0; k < 3; ++k) info->x[k] = warm_[static_cast<std::size_t>(k)];
+      pending_ = false;
+    }
+  }
+  void applyImpulse(double* lambda) override {
+    for (std::size_t k = 0; k < 3; ++k) last_[k] = lambda[k];
+    BallJointConstraint::applyImpulse(lambda);
+  }
+
+ private:
+  std::array<double, 3> last_{0.0, 0.0, 0.0};
+  std::array<double, 3> warm_{0.0, 0.0, 0.0};
+  bool pending_ = false;
+};
+
 struct PlanterRowUnit::Impl {
   PlanterModel model;
   PlanterSimSettings settings;
@@ -61,7 +94,7 @@ struct PlanterRowUnit::Impl {
   dd::BodyNode* lower = nullptr;
   dd::BodyNode* shank = nullptr;
   dd::BodyNode* upper = nullptr;
-  std::shared_ptr<dart::constraint::BallJointConstraint> closure;
+  std::shared_ptr<RecordingBallJoint> closure;
   double spring_reference_distance = 0.0;  // m, attachment distance at the reference angle
   Wrench wrench;
   bool has_wrench = false;
@@ -146,7 +179,7 @@ struct PlanterRowUnit::Impl {
     world->addSkeleton(skel);
 
     const Eigen::Vector3d pin_c = upper->getWorldTransform() * Eigen::Vector3d(-l_upper, 0.0, 0.0);
-    closure = std::make_shared<dart::constraint::BallJointConstraint>(upper, shank, pin_c);
+    closure = std::make_shared<RecordingBallJoint>(upper, shank, pin_c);
     world->getConstraintSolver()->addConstraint(closure);
 
     spring_reference_distance = spring_attachment_distance(model, model.spring.reference_angle);
@@ -303,6 +336,7 @@ PlanterRowUnitState PlanterRowUnit::state() const {
   st.has_wrench = m.has_wrench;
   st.towing_force = m.towing_force;
   st.gauge_force = m.gauge_force;
+  st.closure_impulse = m.closure->last_impulse();
   return st;
 }
 
@@ -323,6 +357,7 @@ void PlanterRowUnit::set_state(const PlanterRowUnitState& st) {
   m.has_wrench = st.has_wrench;
   m.towing_force = st.towing_force;
   m.gauge_force = st.gauge_force;
+  m.closure->restore_impulse(st.closure_impulse);
 }
 
 const PlanterModel& PlanterRowUnit::model() const { return impl_->model; }

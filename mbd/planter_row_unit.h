@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -45,6 +46,8 @@ struct PlanterRowUnitState {
   bool has_wrench = false;         ///< whether one is held
   double towing_force = 0.0;       ///< N, of the last step
   Eigen::Vector3d gauge_force = Eigen::Vector3d::Zero();  ///< N, of the last step
+  /// The loop-closure joint's last impulse, N·s: DART warm-starts the next step's LCP from it.
+  std::array<double, 3> closure_impulse{0.0, 0.0, 0.0};
 };
 
 class PlanterRowUnit {
