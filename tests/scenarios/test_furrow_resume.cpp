@@ -220,7 +220,7 @@ TEST_CASE(
     const std::string log = furrow::test::read_text(dir.path() / "refused.log");
     INFO(log);
     CHECK(e.exit_code == 2);
-    CHECK_THAT(log, Catch::Contains("coupling.dem_dt_s = 0.0001") &&
+    CHECK_THAT(log, Catch::Contains("coupling.dem_dt_s = 1e-04 s") &&
                         Catch::Contains("stable limit") &&
                         Catch::Contains("allow_unstable_dem_dt"));
   }
