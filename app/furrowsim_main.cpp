@@ -119,7 +119,17 @@ std::string scenario_kind(const std::string& path) {
     throw furrow::scenarios::ConfigError(
         path + ": missing required key 'kind' (allowed: " + allowed_kinds() + ")", path, 1, 1,
         "kind");
-  return src.root["kind"].as<std::string>();
+  const YAML::Node kind = src.root["kind"];
+  if (!kind.IsScalar())
+    throw furrow::scenarios::ConfigError(
+        path + ":" + std::to_string(kind.Mark().line + 1) + ":" +
+            std::to_string(kind.Mark().column + 1) +
+            ": key 'kind' must be a name (allowed: " + allowed_kinds() + "), not a " +
+            (kind.IsMap()        ? "map"
+             : kind.IsSequence() ? "list"
+                                 : "null"),
+        path, kind.Mark().line + 1, kind.Mark().column + 1, "kind");
+  return kind.as<std::string>();
 }
 
 }  // namespace
