@@ -53,10 +53,7 @@ void machine_fields(Self& st, V& v) {
 
 void CoSimulator::save_state(dem::StateArchive& archive) const {
   dem::ArchiveWriter c(archive, "coupling/");
-  c("last_interval", last_);
-  c("applied", applied_);
-  c("energy", energy_);
-  c("steps", steps_);
+  state_fields(*this, c);
   const mbd::PlanterRowUnitState m = machine_.state();
   dem::ArchiveWriter w(archive, "mbd/");
   machine_fields(m, w);
@@ -65,10 +62,7 @@ void CoSimulator::save_state(dem::StateArchive& archive) const {
 
 void CoSimulator::restore_state(const dem::StateArchive& archive) {
   const dem::ArchiveReader c(archive, "coupling/");
-  c("last_interval", last_);
-  c("applied", applied_);
-  c("energy", energy_);
-  c("steps", steps_);
+  state_fields(*this, c);
   mbd::PlanterRowUnitState m;
   const dem::ArchiveReader r(archive, "mbd/");
   machine_fields(m, r);

@@ -65,6 +65,15 @@ class CoSimulator {
   [[nodiscard]] const mbd::PlanterRowUnit& machine() const { return machine_; }
 
  private:
+  // This layer's own evolving fields, one list for saving and restoring.
+  template <class Self, class V>
+  static void state_fields(Self& s, V& v) {
+    v("last_interval", s.last_);
+    v("applied", s.applied_);
+    v("energy", s.energy_);
+    v("steps", s.steps_);
+  }
+
   mbd::PlanterRowUnit& machine_;
   SoilSide& soil_;
   IntervalWrench last_;  // W_{n+½}: held by the machine in the next step
