@@ -6,6 +6,7 @@
 // designs, fits and optimises experiments (app/doe_command.h); `furrowsim calibrate CALIB.yaml`
 // calibrates a virtual test with them (app/calibrate_command.h).
 #include "app/calibrate_command.h"
+#include "app/diagnose_command.h"
 #include "app/doe_command.h"
 #include "app/sweep_command.h"
 #include "dem/solver.h"
@@ -161,6 +162,7 @@ int main(int argc, char** argv) {
   const auto sweep = furrow::app::add_sweep_command(app);  // furrowsim sweep: docs/sweeps.md
   const auto doe = furrow::app::add_doe_command(app);      // furrowsim doe: docs/doe.md
   const auto calibrate = furrow::app::add_calibrate_command(app);  // docs/calibration.md
+  const auto diagnose = furrow::app::add_diagnose_commands(app);   // docs/diagnosis.md
   auto* compare = app.add_subcommand(
       "compare", "Compare furrow runs with field measurements (the study's table, profiles)");
   std::vector<std::string> run_dirs;
@@ -174,6 +176,7 @@ int main(int argc, char** argv) {
   if (sweep.parsed()) return sweep.run();
   if (doe.parsed()) return doe.run();
   if (calibrate.parsed()) return calibrate.run();
+  if (diagnose.parsed()) return diagnose.run();
 
   if (compare->parsed()) {
     try {

@@ -20,16 +20,14 @@ bool response_surface_design(doe::DesignType t) {
          t == doe::DesignType::BoxBehnken;
 }
 
-// Entries of the scenario file's own `materials_set` list (after the calibration's `set`
-// overrides would apply: those may not touch it, checked by the caller).
+}  // namespace
+
 std::size_t materials_set_entries(const std::string& scenario_path) {
   const ConfigSource src = load_config_file(scenario_path);
   if (!src.root.IsMap() || !src.root["materials_set"]) return 0;
   const YAML::Node ms = src.root["materials_set"];
   return ms.IsSequence() ? ms.size() : 0;
 }
-
-}  // namespace
 
 std::string value_text(double x) {
   char buf[64];

@@ -76,4 +76,8 @@ SweepConfig point_sweep(const CalibrationConfig& cfg, const std::vector<double>&
 /// The `--set` text of a natural value: the shortest decimal that reads back exactly.
 std::string value_text(double x);
 
+/// Entries of a scenario file's own `materials_set` list (0 without one): factors that set
+/// material keys append after them (`materials_set[n + j]`).
+std::size_t materials_set_entries(const std::string& scenario_path);
+
 }  // namespace furrow::scenarios

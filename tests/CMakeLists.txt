@@ -12,7 +12,7 @@ else()
   file(GLOB_RECURSE FURROW_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
   add_executable(furrowsim_tests ${FURROW_TEST_SOURCES})
   # cairo: the PNG plot tests read the images back (cairo_image_surface_create_from_png).
-  target_link_libraries(furrowsim_tests PRIVATE furrow_scenarios furrow_doe Catch2::Catch2
+  target_link_libraries(furrowsim_tests PRIVATE furrow_scenarios furrow_diagnosis furrow_doe Catch2::Catch2
                                                 furrow_warnings PkgConfig::CAIRO)
   target_include_directories(furrowsim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(furrowsim_tests PRIVATE FURROW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,0 +1,138 @@
+#include "app/diagnose_command.h"
+
+#include "diagnosis/diagnose.h"
+#include "diagnosis/synthetic.h"
+#include "io/recording.h"
+#include "scenarios/config_reader.h"
+
+#include <filesystem>
+#include <iostream>
+#include <thread>
+
+namespace furrow::app {
+
+namespace fs = std::filesystem;
+
+struct DiagnoseOptionsCli {
+  std::string scenario;
+  std::vector<std::string> recordings;
+  std::string out_dir;
+  std::string runs_dir;
+  int budget = 0;
+  int jobs = 0;
+  int threads = 1;
+  bool force = false;
+  std::vector<std::string> fit_on, set, mechanisms;
+  double threshold = 3.0;
+  double min_delta_bic = 10.0;
+  // synthesize
+  std::string generator;
+  // check
+  std::string truth, diagnosis;
+};
+
+DiagnoseCommands add_diagnose_commands(CLI::App& app) {
+  auto o = std::make_shared<DiagnoseOptionsCli>();
+  auto* d = app.add_subcommand(
+      "diagnose",
+      "Compare recordings with the simulation of the same conditions: locate the mismatch, "
+      "rank candidate missing mechanisms, fit the leading one, report before/after");
+  d->add_option("--scenario", o->scenario, "The base furrow scenario (kind: furrow)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  d->add_option("--recordings", o->recordings,
+                "Recording files (.csv, .h5) or directories of them (docs/recordings.md)")
+      ->required();
+  d->add_option("--budget", o->budget,
+                "Runs allowed (0: 2 seeds per condition and 3 fit levels); more seeds and fit "
+                "levels buy confidence")
+      ->check(CLI::Range(0, 100000));
+  d->add_option("--out", o->out_dir, "Output directory (default: out/diagnosis)");
+  d->add_option("--runs", o->runs_dir,
+                "Where the runs go (default OUT/runs); diagnoses on one base scenario may share "
+                "it and reuse each other's identical runs");
+  d->add_option("--jobs", o->jobs, "Runs at once (default: the core count)")
+      ->check(CLI::Range(1, 1024));
+  d->add_option("--threads", o->threads, "OpenMP threads per run")->check(CLI::Range(1, 1024));
+  d->add_option("--fit-on", o->fit_on,
+                "Condition(s) to fit on; the others are held out (default: the first)");
+  d->add_option("--set", o->set, "key=value override of every run (e.g. bin.particle_scale=5)");
+  d->add_option("--mechanisms", o->mechanisms, "Registry ids to consider (default: all)");
+  d->add_option("--threshold-sigma", o->threshold, "|z| reported as significant")
+      ->check(CLI::Range(1.0, 100.0));
+  d->add_option("--min-delta-bic", o->min_delta_bic,
+                "BIC margin over 'nothing missing' needed to name a mechanism")
+      ->check(CLI::Range(0.0, 1000.0));
+  d->add_flag("--force", o->force, "Rerun runs whose identity changed instead of refusing");
+
+  auto* s = app.add_subcommand(
+      "synthesize", "Make recordings from a truth model with a concealed effect, noise and "
+                    "nuisances (the blinded harness' generator)");
+  s->add_option("generator", o->generator, "Generator YAML (kind: synthetic_recordings)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  s->add_option("--out", o->out_dir, "Output directory (recordings/, truth.json)")->required();
+  s->add_option("--jobs", o->jobs, "Runs at once")->check(CLI::Range(1, 1024));
+
+  auto* c = app.add_subcommand("diagnose-check",
+                               "Score a diagnosis against the truth of synthesized recordings");
+  c->add_option("--truth", o->truth, "truth.json from synthesize")->required()->check(
+      CLI::ExistingFile);
+  c->add_option("--diagnosis", o->diagnosis, "diagnosis.json from diagnose")
+      ->required()
+      ->check(CLI::ExistingFile);
+  return DiagnoseCommands(d, s, c, o);
+}
+
+int DiagnoseCommands::run() const {
+  const DiagnoseOptionsCli& o = *opts_;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  try {
+    if (diagnose_->parsed()) {
+      diagnosis::DiagnoseOptions d;
+      d.scenario = o.scenario;
+      for (const std::string& r : o.recordings) d.recordings.emplace_back(r);
+      d.out_dir = fs::absolute(o.out_dir.empty() ? fs::path("out/diagnosis") : fs::path(o.out_dir));
+      if (!o.runs_dir.empty()) d.runs_dir = fs::absolute(o.runs_dir);
+      d.budget = o.budget;
+      d.jobs = o.jobs > 0 ? o.jobs : cores;
+      d.threads = o.threads;
+      d.executable = fs::read_symlink("/proc/self/exe").string();
+      d.force = o.force;
+      d.fit_conditions = o.fit_on;
+      d.set = o.set;
+      d.mechanisms = o.mechanisms;
+      d.threshold_sigma = o.threshold;
+      d.rank.min_delta_bic = o.min_delta_bic;
+      const diagnosis::DiagnosisResult r = diagnosis::run_diagnosis(d, std::cout);
+      std::cout << r.summary << "  report: " << r.report_path.string() << "\n  json: "
+                << r.json_path.string() << "\n";
+      return 0;
+    }
+    if (synthesize_->parsed()) {
+      const diagnosis::SyntheticConfig cfg = diagnosis::load_synthetic_config(o.generator, cores);
+      diagnosis::SyntheticConfig c2 = cfg;
+      if (o.jobs > 0) c2.jobs = o.jobs;
+      diagnosis::generate_recordings(c2, fs::absolute(o.out_dir),
+                                     fs::read_symlink("/proc/self/exe").string(), std::cout);
+      return 0;
+    }
+    const diagnosis::CheckOutcome c = diagnosis::check_diagnosis(o.truth, o.diagnosis);
+    std::cout << c.text << (c.passed ? "harness case passed\n" : "harness case FAILED\n");
+    return c.passed ? 0 : 1;
+  } catch (const scenarios::ConfigError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const io::RecordingError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace furrow::app

@@ -1,0 +1,747 @@
+#include "diagnosis/diagnose.h"
+
+#include "diagnosis/text_hash.h"
+
+#include "furrow_version.h"
+#include "io/plot_files.h"
+#include "scenarios/calibration_config.h"
+#include "scenarios/config_reader.h"
+#include "scenarios/furrow_config.h"
+#include "scenarios/sweep_run.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace furrow::diagnosis {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+BudgetPlan plan_budget(int budget, int C, int Cf, int M) {
+  auto cost = [&](int seeds, int levels) { return 2 * seeds * C + M * C + levels * Cf; };
+  BudgetPlan p;
+  p.minimum = cost(1, 2);
+  if (budget == 0) {
+    p.seeds = 2;
+    p.fit_levels = 3;
+  } else {
+    if (budget < p.minimum)
+      throw std::invalid_argument(
+          "--budget " + std::to_string(budget) + " is below the minimum " +
+          std::to_string(p.minimum) + " runs: " + std::to_string(C) + " base + " +
+          std::to_string(M * C) + " signature (" + std::to_string(M) + " mechanisms × " +
+          std::to_string(C) + " conditions) + 2 fit (× " + std::to_string(Cf) +
+          " fitted conditions) + " + std::to_string(C) +
+          " final runs; allowed: >= the minimum, or fewer mechanisms (--mechanisms)");
+    p.seeds = 1;
+    p.fit_levels = 2;
+    while (p.seeds < 3 && cost(p.seeds + 1, p.fit_levels) <= budget) ++p.seeds;
+    while (p.fit_levels < 5 && cost(p.seeds, p.fit_levels + 1) <= budget) ++p.fit_levels;
+  }
+  p.runs = cost(p.seeds, p.fit_levels);
+  return p;
+}
+
+namespace {
+
+// One run of a phase: a condition, a seed, and at most one mechanism away from its base.
+struct RunSpec {
+  std::string condition;
+  std::uint64_t seed = 1;
+  int mechanism = -1;  ///< index into the registry, -1: the base model
+  double theta = 0.0;
+};
+
+struct ConditionInfo {
+  std::string name;
+  io::RecordingConditions cond;
+};
+
+std::string num(double x, int digits = 3) {
+  std::ostringstream os;
+  os.precision(digits);
+  os << x;
+  return os.str();
+}
+
+std::string fixed(double x, int digits) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(digits);
+  os << x;
+  return os.str();
+}
+
+// The sweep of one phase: every run sets the same keys (conditions, seed, every
+// mechanism's settings at base or at its θ), so they differ only in values.
+scenarios::SweepConfig phase_sweep(const DiagnoseOptions& o, const std::vector<RunSpec>& runs,
+                                   const std::vector<Mechanism>& mech,
+                                   const std::map<std::string, ConditionInfo>& conds,
+                                   std::size_t materials_base) {
+  scenarios::SweepConfig s;
+  s.source_path = o.scenario.string();
+  s.scenarios.push_back({"base", fs::absolute(o.scenario).lexically_normal().string()});
+  s.set = o.set;
+  // The runs only feed statistics: no particle snapshots, plots or checkpoints.
+  for (const char* k : {"output.hdf5=false", "output.vtk=false", "output.plots=false",
+                        "checkpoint.interval_s=0", "checkpoint.wall_interval_s=0"})
+    s.set.emplace_back(k);
+  s.jobs = o.jobs;
+  s.threads_per_job = o.threads;
+  std::vector<std::vector<std::string>> texts;  // per run, per variable
+  std::vector<std::string> keys;
+  std::vector<bool> material;
+  for (const RunSpec& r : runs) {
+    const io::RecordingConditions& c = conds.at(r.condition).cond;
+    std::vector<std::pair<std::string, std::string>> kv = {
+        {"slope_deg", scenarios::value_text(c.slope_deg)},
+        {"towing.speed_kmh", scenarios::value_text(c.speed_kmh)},
+        {"planter.spring_precompression_mm", scenarios::value_text(c.spring_precompression_mm)},
+        {"seed", std::to_string(r.seed)}};
+    std::vector<std::string> scen, mat;
+    for (std::size_t m = 0; m < mech.size(); ++m)
+      mechanism_settings(mech[m], static_cast<int>(m) == r.mechanism ? r.theta : mech[m].base,
+                         scen, mat);
+    for (const std::string& e : scen) {
+      const auto eq = e.find('=');
+      kv.emplace_back(e.substr(0, eq), e.substr(eq + 1));
+    }
+    std::vector<std::string> row;
+    if (keys.empty()) {
+      for (const auto& [k, v] : kv) {
+        keys.push_back(k);
+        material.push_back(false);
+      }
+      for (std::size_t j = 0; j < mat.size(); ++j) {
+        keys.push_back("materials_set[" + std::to_string(materials_base + j) + "]");
+        material.push_back(true);
+      }
+    }
+    for (const auto& [k, v] : kv) row.push_back(v);
+    for (const std::string& e : mat) row.push_back("'" + e + "'");
+    texts.push_back(std::move(row));
+  }
+  s.variables.resize(keys.size());
+  for (std::size_t v = 0; v < keys.size(); ++v) {
+    s.variables[v].key = keys[v];
+    s.variables[v].name = keys[v];
+  }
+  for (const auto& row : texts) {
+    std::vector<std::size_t> idx(keys.size());
+    for (std::size_t v = 0; v < keys.size(); ++v) {
+      auto& var = s.variables[v];
+      auto it = std::find(var.set_values.begin(), var.set_values.end(), row[v]);
+      if (it == var.set_values.end()) {
+        var.set_values.push_back(row[v]);
+        var.values.push_back(row[v]);
+        it = var.set_values.end() - 1;
+      }
+      idx[v] = static_cast<std::size_t>(it - var.set_values.begin());
+    }
+    s.rows.push_back(std::move(idx));
+  }
+  return s;
+}
+
+struct PhaseResult {
+  fs::path root;               ///< the phase's sweep directory
+  std::vector<fs::path> dirs;  ///< per run; empty path when the run failed
+  int ran = 0, skipped = 0, failed = 0;
+};
+
+// `base_config`: the base scenario's resolved configuration, so that an edited scenario
+// file gives new phase directories rather than reusing runs of its old content.
+PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
+                      const std::vector<RunSpec>& runs, const std::vector<Mechanism>& mech,
+                      const std::map<std::string, ConditionInfo>& conds, std::size_t mbase,
+                      const std::string& base_config, std::ostream& progress) {
+  PhaseResult out;
+  if (runs.empty()) return out;
+  const scenarios::SweepConfig sweep = phase_sweep(o, runs, mech, conds, mbase);
+  std::string identity = sweep.scenarios.front().path + "\n" + base_config;
+  for (const std::string& x : sweep.set) identity += "\n" + x;
+  for (const scenarios::SweepCase& c : scenarios::enumerate_cases(sweep))
+    for (const std::string& x : c.sets) identity += "\n" + x;
+  scenarios::SweepRunOptions so;
+  so.out_dir = (o.runs_dir.empty() ? o.out_dir / "runs" : o.runs_dir) /
+               (name + "-" + text_hash(identity));
+  so.executable = o.executable;
+  so.jobs = o.jobs;
+  so.threads = o.threads;
+  so.force = o.force;
+  so.prefix = "[" + name + "] ";
+  std::vector<std::size_t> all(runs.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  out.root = so.out_dir;
+  const scenarios::SweepRunResult r = scenarios::run_sweep_cases(sweep, all, so, progress);
+  out.ran = static_cast<int>(r.ran.size());
+  out.skipped = static_cast<int>(r.skipped.size());
+  out.failed = static_cast<int>(r.failed.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const bool failed = std::find(r.failed.begin(), r.failed.end(), k) != r.failed.end();
+    out.dirs.push_back(failed ? fs::path() : so.out_dir / "cases" /
+                                                 scenarios::case_dir_name(k, runs.size()));
+  }
+  return out;
+}
+
+// Features of the runs at `idx` (one condition each), repeats of a condition combined.
+FeatureSet run_features(const std::vector<fs::path>& dirs, const std::vector<RunSpec>& runs,
+                        const std::vector<std::size_t>& idx, const FeatureSettings& fs_) {
+  std::vector<io::Recording> recs;
+  for (std::size_t k : idx) {
+    if (dirs.at(k).empty()) continue;
+    RunRecordings rr = run_recordings(dirs[k], runs[k].condition);
+    rr.furrow.conditions.repeat = static_cast<int>(recs.size()) + 1;
+    recs.push_back(std::move(rr.furrow));
+    for (io::Recording& p : rr.profile) recs.push_back(std::move(p));
+  }
+  if (recs.empty()) return {};
+  return combine_recordings(recs, fs_);
+}
+
+ordered_json residuals_json(const std::vector<Residual>& res) {
+  ordered_json a = ordered_json::array();
+  for (const Residual& r : res)
+    a.push_back({{"feature", r.name},
+                 {"condition", r.condition},
+                 {"channel", r.channel},
+                 {"segment", r.segment},
+                 {"unit", r.unit},
+                 {"recorded", r.recorded},
+                 {"recorded_se", r.se_recorded},
+                 {"simulated", r.simulated},
+                 {"simulated_se", r.se_simulated},
+                 {"z", r.z()},
+                 {"scored", r.scored}});
+  return a;
+}
+
+ordered_json errors_json(const std::vector<ChannelError>& e) {
+  ordered_json a = ordered_json::array();
+  for (const ChannelError& x : e)
+    a.push_back({{"condition", x.condition},
+                 {"channel", x.channel},
+                 {"unit", x.unit},
+                 {"rms_z", x.rms_z},
+                 {"steady_mean_error", std::isfinite(x.steady_error) ? ordered_json(x.steady_error)
+                                                                    : ordered_json(nullptr)},
+                 {"features", x.n}});
+  return a;
+}
+
+// Depth along travel of the recorded (first repeat), base and fitted runs, per condition.
+void depth_plot(const std::string& cond, const std::vector<io::Recording>& recs,
+                const fs::path& base_run, const fs::path& fitted_run, const fs::path& stem) {
+  io::SvgPlot plot;
+  plot.title = "Depth along travel, " + cond;
+  plot.x_label = "tip travel (mm)";
+  io::SvgPanel depth{"depth (mm)", {}}, draft{"draft (N)", {}};
+  for (const io::Recording& r : recs)
+    if (r.kind == "furrow" && r.conditions.condition == cond && r.find("travel_mm")) {
+      io::SvgSeries s{"recorded (" + r.id + ")", r.column("depth_mm"), "#000000",
+                      r.column("travel_mm")};
+      depth.series.push_back(s);
+      if (r.find("draft_N"))
+        draft.series.push_back({"recorded", r.column("draft_N"), "#000000", r.column("travel_mm")});
+      break;
+    }
+  auto add = [&](const fs::path& dir, const std::string& label, const std::string& color) {
+    if (dir.empty()) return;
+    const RunRecordings rr = run_recordings(dir, cond);
+    depth.series.push_back({label, rr.furrow.column("depth_mm"), color,
+                            rr.furrow.column("travel_mm")});
+    draft.series.push_back({label, rr.furrow.column("draft_N"), color,
+                            rr.furrow.column("travel_mm")});
+  };
+  add(base_run, "base model", "#1f77b4");
+  add(fitted_run, "fitted model", "#d62728");
+  if (depth.series.empty()) return;
+  plot.panels = {depth, draft};
+  io::write_plot(plot, stem);
+}
+
+}  // namespace
+
+DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  DiagnosisResult result;
+  fs::create_directories(o.out_dir);
+
+  // --- inputs: the recordings, grouped by condition; the base scenario and its registry
+  const std::vector<io::Recording> recs = io::load_recordings(o.recordings);
+  std::vector<std::string> order;
+  std::map<std::string, ConditionInfo> conds;
+  for (const io::Recording& r : recs) {
+    const std::string& c = r.conditions.condition;
+    if (r.kind != "furrow") continue;
+    auto it = conds.find(c);
+    if (it == conds.end()) {
+      conds[c] = {c, r.conditions};
+      order.push_back(c);
+    } else {
+      const auto& a = it->second.cond;
+      if (a.slope_deg != r.conditions.slope_deg || a.speed_kmh != r.conditions.speed_kmh ||
+          a.spring_precompression_mm != r.conditions.spring_precompression_mm)
+        throw io::RecordingError(r.source + ": condition '" + c +
+                                 "' has other slope, speed or pre-compression than an earlier "
+                                 "recording of it; give different conditions different names");
+    }
+  }
+  if (conds.empty())
+    throw io::RecordingError("no furrow recording among the recordings: the furrow diagnosis "
+                             "compares furrow runs (lab recordings are read but not used)");
+  std::vector<std::string> fitted = o.fit_conditions;
+  if (fitted.empty()) fitted.push_back(order.front());
+  for (const std::string& f : fitted)
+    if (!conds.count(f)) {
+      std::string all;
+      for (const std::string& c : order) all += (all.empty() ? "" : ", ") + c;
+      throw std::invalid_argument("--fit-on " + f + ": no such condition; the recordings have: " +
+                                  all);
+    }
+  std::vector<std::string> held;
+  for (const std::string& c : order)
+    if (std::find(fitted.begin(), fitted.end(), c) == fitted.end()) held.push_back(c);
+
+  const scenarios::FurrowConfig base = scenarios::load_furrow_config(o.scenario.string(), o.set);
+  std::vector<Mechanism> mech = standard_mechanisms(base);
+  if (!o.mechanisms.empty()) {
+    std::vector<Mechanism> keep;
+    for (const std::string& id : o.mechanisms) {
+      const auto it = std::find_if(mech.begin(), mech.end(),
+                                   [&](const Mechanism& m) { return m.id == id; });
+      if (it == mech.end()) {
+        std::string all;
+        for (const Mechanism& m : mech) all += (all.empty() ? "" : ", ") + m.id;
+        throw std::invalid_argument("--mechanisms: '" + id + "' is not in the registry (" + all +
+                                    ")");
+      }
+      keep.push_back(*it);
+    }
+    mech = keep;
+  }
+  const std::size_t mbase = scenarios::materials_set_entries(o.scenario.string());
+  FeatureSettings fset;
+  fset.steady_start_mm = base.steady_start * 1e3;
+  fset.steady_end_mm = base.steady_end * 1e3;
+  fset.entry_mm = std::min(60.0, 0.5 * (base.steady_start - base.start_x) * 1e3);
+
+  const int C = static_cast<int>(order.size());
+  const int M = static_cast<int>(mech.size());
+  const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M);
+  progress << "diagnose: " << recs.size() << " recordings, " << C << " conditions (fit on";
+  for (const std::string& f : fitted) progress << " " << f;
+  progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s), "
+           << plan.fit_levels << " fit levels, up to " << plan.runs << " runs\n";
+
+  const FeatureSet recorded = combine_recordings(recs, fset);
+
+  // --- base runs: each condition at `seeds` bed realisations (the simulation's own noise)
+  std::vector<RunSpec> base_runs;
+  for (const std::string& c : order)
+    for (int s = 0; s < plan.seeds; ++s) base_runs.push_back({c, base.bin.seed + s, -1, 0.0});
+  const PhaseResult pb = run_phase("base", o, base_runs, mech, conds, mbase, base.resolved_yaml, progress);
+  std::vector<std::size_t> all_idx(base_runs.size()), first_idx;
+  for (std::size_t k = 0; k < base_runs.size(); ++k) {
+    all_idx[k] = k;
+    if (pb.dirs[k].empty())
+      throw std::runtime_error("the base run of " + base_runs[k].condition +
+                               " failed: see " +
+                               (pb.root / "cases" / scenarios::case_dir_name(k, base_runs.size()) /
+                                "log.txt")
+                                   .string());
+    if (base_runs[k].seed == base.bin.seed) first_idx.push_back(k);
+  }
+  const FeatureSet sim_base = run_features(pb.dirs, base_runs, all_idx, fset);
+  const FeatureSet sim_base_s0 = run_features(pb.dirs, base_runs, first_idx, fset);
+  const Located located = locate(recorded, sim_base, o.threshold_sigma);
+  progress << "diagnose: located (χ² " << fixed(located.chi2, 1) << " on " << located.n
+           << " features, p = " << num(located.p) << "):\n";
+  for (const std::string& s : located.statements) progress << "  " << s << "\n";
+
+  // --- signatures: each mechanism at its probe value, every condition, the first seed
+  std::vector<RunSpec> sig_runs;
+  for (int m = 0; m < M; ++m)
+    for (const std::string& c : order) sig_runs.push_back({c, base.bin.seed, m, mech[m].probe});
+  const PhaseResult ps = run_phase("signatures", o, sig_runs, mech, conds, mbase, base.resolved_yaml, progress);
+  std::vector<Signature> sigs;
+  std::vector<std::pair<double, double>> bounds;
+  std::vector<std::string> notes;
+  std::vector<FeatureSet> probe_features(M);
+  for (int m = 0; m < M; ++m) {
+    std::vector<std::size_t> idx;
+    bool ok = true;
+    for (std::size_t k = 0; k < sig_runs.size(); ++k)
+      if (sig_runs[k].mechanism == m) {
+        if (ps.dirs[k].empty()) ok = false;
+        idx.push_back(k);
+      }
+    if (!ok) {
+      notes.push_back(mech[m].id + ": its signature run failed (see " + ps.root.string() +
+                      "/cases/*/log.txt), so it is not ranked");
+      continue;
+    }
+    probe_features[m] = run_features(ps.dirs, sig_runs, idx, fset);
+    // Per-run noise (one bed): the signature's error is that of a difference of two runs.
+    sigs.push_back(signature(mech[m].id, mech[m].probe - mech[m].base, sim_base_s0,
+                             probe_features[m]));
+    const double step = mech[m].probe - mech[m].base;
+    (void)step;
+    bounds.push_back({mech[m].lo - mech[m].base, mech[m].hi - mech[m].base});
+  }
+  const Ranking ranking = rank_mechanisms(located.residuals, sigs, bounds, o.rank);
+  progress << "diagnose: " << ranking.verdict << "\n";
+
+  // --- fit the leading mechanism on the fitted conditions, then rerun everything there
+  ordered_json fit_json = nullptr;
+  std::vector<ChannelError> before = channel_errors(located.residuals), after;
+  std::vector<Residual> after_res;
+  std::vector<RunSpec> final_runs;
+  PhaseResult pf, pfinal;
+  int lead = -1;
+  ParameterFit pfit;
+  if (ranking.supported) {
+    const std::string& id = ranking.candidates.front().mechanism;
+    for (int m = 0; m < M; ++m)
+      if (mech[m].id == id) lead = m;
+    const Mechanism& L = mech[lead];
+    const double est = L.base + ranking.candidates.front().delta_theta;
+    std::vector<double> levels;
+    const double spread = std::max(std::abs(est - L.base), 0.1 * (L.hi - L.lo));
+    for (int k = 0; k < plan.fit_levels; ++k) {
+      const double f = plan.fit_levels == 1 ? 0.0 : -0.5 + static_cast<double>(k) / (plan.fit_levels - 1);
+      double t = std::clamp(est + f * spread, L.lo, L.hi);
+      auto near = [&](double a) { return std::abs(a - t) < 1e-6 * (L.hi - L.lo); };
+      if (near(L.base) || near(L.probe) ||
+          std::any_of(levels.begin(), levels.end(), [&](double a) { return near(a); }))
+        t = std::clamp(t + 0.05 * (L.hi - L.lo), L.lo, L.hi);
+      levels.push_back(t);
+    }
+    std::vector<RunSpec> fit_runs;
+    for (double t : levels)
+      for (const std::string& c : fitted) fit_runs.push_back({c, base.bin.seed, lead, t});
+    pf = run_phase("fit", o, fit_runs, mech, conds, mbase, base.resolved_yaml, progress);
+    std::vector<FitPoint> pts;
+    auto restrict = [&](const FeatureSet& f) {
+      FeatureSet out;
+      for (const Feature& x : f)
+        if (std::find(fitted.begin(), fitted.end(), x.condition) != fitted.end()) out.push_back(x);
+      return out;
+    };
+    pts.push_back({L.base, restrict(sim_base_s0)});
+    pts.push_back({L.probe, restrict(probe_features[lead])});
+    for (double t : levels) {
+      std::vector<std::size_t> idx;
+      for (std::size_t k = 0; k < fit_runs.size(); ++k)
+        if (fit_runs[k].theta == t && !pf.dirs[k].empty()) idx.push_back(k);
+      if (idx.size() == fitted.size()) pts.push_back({t, run_features(pf.dirs, fit_runs, idx, fset)});
+    }
+    pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
+    progress << "diagnose: " << L.id << " fitted on";
+    for (const std::string& f : fitted) progress << " " << f;
+    progress << ": " << L.parameter << " = " << num(pfit.theta, 4) << " [" << num(pfit.lo, 4)
+             << ", " << num(pfit.hi, 4) << "] " << L.unit << "\n";
+    for (const std::string& c : order)
+      for (int s = 0; s < plan.seeds; ++s) final_runs.push_back({c, base.bin.seed + s, lead, pfit.theta});
+    pfinal = run_phase("final", o, final_runs, mech, conds, mbase, base.resolved_yaml, progress);
+    std::vector<std::size_t> idx;
+    for (std::size_t k = 0; k < final_runs.size(); ++k)
+      if (!pfinal.dirs[k].empty()) idx.push_back(k);
+    const FeatureSet sim_after = run_features(pfinal.dirs, final_runs, idx, fset);
+    after_res = residuals(recorded, sim_after);
+    after = channel_errors(after_res);
+    ordered_json prof = ordered_json::array();
+    for (std::size_t k = 0; k < pfit.grid_theta.size(); k += 8)
+      prof.push_back({pfit.grid_theta[k], pfit.grid_chi2[k]});
+    ordered_json pts_json = ordered_json::array();
+    for (const FitPoint& p : pts) pts_json.push_back(p.theta);
+    fit_json = {{"mechanism", L.id},
+                {"parameter", L.parameter},
+                {"unit", L.unit},
+                {"base", L.base},
+                {"theta", pfit.theta},
+                {"interval", {pfit.lo, pfit.hi}},
+                {"interval_note", "Δχ² ≤ " + num(pfit.scale, 3) +
+                                      " about the minimum (68 %, scaled by the misfit χ²/dof)"},
+                {"at_range_bound", pfit.at_bound},
+                {"chi2", pfit.chi2},
+                {"features", pfit.n},
+                {"fitted_on", fitted},
+                {"run_thetas", pts_json},
+                {"chi2_profile", prof}};
+    io::SvgPlot plot;
+    plot.title = "Fit of " + L.parameter + " (" + L.id + ")";
+    plot.x_label = L.parameter + " (" + L.unit + ")";
+    plot.x = pfit.grid_theta;
+    io::SvgPanel panel{"chi-squared, fitted conditions", {{"χ²(θ)", pfit.grid_chi2, "#1f77b4"}}};
+    panel.reference_lines = {pfit.chi2 + pfit.scale};
+    plot.panels.push_back(panel);
+    io::write_plot(plot, o.out_dir / "plots" / "fit_profile");
+  }
+
+  // --- improvement per channel, fitted and held out
+  ordered_json improvement = ordered_json::array();
+  for (const ChannelError& b : before) {
+    for (const ChannelError& a : after)
+      if (a.condition == b.condition && a.channel == b.channel) {
+        const bool is_fit =
+            std::find(fitted.begin(), fitted.end(), b.condition) != fitted.end();
+        improvement.push_back({{"condition", b.condition},
+                               {"channel", b.channel},
+                               {"set", is_fit ? "fitted" : "held_out"},
+                               {"rms_z_before", b.rms_z},
+                               {"rms_z_after", a.rms_z},
+                               {"ratio", b.rms_z > 0 ? a.rms_z / b.rms_z : 1.0},
+                               {"steady_error_before", std::isfinite(b.steady_error)
+                                                           ? ordered_json(b.steady_error)
+                                                           : ordered_json(nullptr)},
+                               {"steady_error_after", std::isfinite(a.steady_error)
+                                                          ? ordered_json(a.steady_error)
+                                                          : ordered_json(nullptr)},
+                               {"unit", b.unit}});
+      }
+  }
+
+  // --- plots of depth and draft along travel
+  for (const std::string& c : order) {
+    fs::path b, f;
+    for (std::size_t k = 0; k < base_runs.size(); ++k)
+      if (base_runs[k].condition == c && base_runs[k].seed == base.bin.seed) b = pb.dirs[k];
+    for (std::size_t k = 0; k < final_runs.size(); ++k)
+      if (final_runs[k].condition == c && final_runs[k].seed == base.bin.seed) f = pfinal.dirs[k];
+    depth_plot(c, recs, b, f, o.out_dir / "plots" / ("travel_" + c));
+  }
+  {
+    io::SvgPlot plot;
+    plot.title = "Residuals of the base model, z = (simulated − recorded) / σ";
+    plot.x_label = "feature index (diagnosis.json located.residuals order)";
+    std::vector<double> x, z, za;
+    for (std::size_t k = 0; k < located.residuals.size(); ++k) {
+      x.push_back(static_cast<double>(k));
+      z.push_back(located.residuals[k].z());
+      za.push_back(k < after_res.size() ? after_res[k].z() : std::nan(""));
+    }
+    plot.x = x;
+    io::SvgSeries sb{"base model", z, "#1f77b4"};
+    sb.line = false;
+    sb.markers = true;
+    io::SvgPanel panel{"z", {sb}};
+    if (!after_res.empty()) {
+      io::SvgSeries sa{"fitted model", za, "#d62728"};
+      sa.line = false;
+      sa.markers = true;
+      panel.series.push_back(sa);
+    }
+    panel.bands = {{-o.threshold_sigma, o.threshold_sigma, "#2ca02c", "within noise"}};
+    plot.panels.push_back(panel);
+    if (!x.empty()) io::write_plot(plot, o.out_dir / "plots" / "residuals");
+  }
+
+  // --- diagnosis.json
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ordered_json j;
+  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["scenario"] = fs::absolute(o.scenario).lexically_normal().string();
+  j["set"] = o.set;
+  {
+    ordered_json a = ordered_json::array();
+    for (const io::Recording& r : recs)
+      a.push_back({{"id", r.id},
+                   {"source", r.source},
+                   {"kind", r.kind},
+                   {"condition", r.conditions.condition},
+                   {"slope_deg", r.conditions.slope_deg},
+                   {"speed_kmh", r.conditions.speed_kmh},
+                   {"spring_precompression_mm", r.conditions.spring_precompression_mm},
+                   {"repeat", r.conditions.repeat},
+                   {"rows", r.rows()}});
+    j["recordings"] = a;
+  }
+  j["conditions"] = order;
+  j["fitted_conditions"] = fitted;
+  j["held_out_conditions"] = held;
+  j["budget"] = {{"requested", o.budget},
+                 {"minimum", plan.minimum},
+                 {"plan_runs", plan.runs},
+                 {"seeds", plan.seeds},
+                 {"fit_levels", plan.fit_levels},
+                 {"runs_executed_now", pb.ran + ps.ran + pf.ran + pfinal.ran},
+                 {"runs_reused", pb.skipped + ps.skipped + pf.skipped + pfinal.skipped},
+                 {"runs_failed", pb.failed + ps.failed + pf.failed + pfinal.failed},
+                 {"wall_seconds", wall}};
+  j["features"] = {{"steady_start_mm", fset.steady_start_mm},
+                   {"steady_end_mm", fset.steady_end_mm},
+                   {"entry_mm", fset.entry_mm},
+                   {"windows", fset.windows},
+                   {"batches", fset.batches}};
+  j["located"] = {{"statements", located.statements},
+                  {"chi2", located.chi2},
+                  {"features", located.n},
+                  {"p", located.p},
+                  {"significant", located.significant},
+                  {"threshold_sigma", o.threshold_sigma},
+                  {"residuals", residuals_json(located.residuals)}};
+  {
+    ordered_json a = ordered_json::array();
+    for (const Mechanism& m : mech)
+      a.push_back({{"id", m.id},
+                   {"title", m.title},
+                   {"parameter", m.parameter},
+                   {"unit", m.unit},
+                   {"base", m.base},
+                   {"range", {m.lo, m.hi}},
+                   {"probe", m.probe},
+                   {"expected_signature", m.expected}});
+    j["mechanisms"] = a;
+  }
+  {
+    ordered_json a = ordered_json::array();
+    int rank = 1;
+    for (const Candidate& c : ranking.candidates) {
+      double base_theta = 0.0;
+      for (const Mechanism& m : mech)
+        if (m.id == c.mechanism) base_theta = m.base;
+      a.push_back({{"rank", rank++},
+                   {"mechanism", c.mechanism.empty() ? "none" : c.mechanism},
+                   {"theta", c.mechanism.empty() ? ordered_json(nullptr)
+                                                 : ordered_json(base_theta + c.delta_theta)},
+                   {"chi2", c.chi2},
+                   {"bic", c.bic},
+                   {"delta_bic_vs_none", c.delta_bic},
+                   {"log10_bayes_factor_vs_none", c.delta_bic / 2 / std::log(10.0)},
+                   {"explained_fraction", c.explained},
+                   {"at_range_bound", c.at_bound}});
+    }
+    j["ranking"] = {{"supported", ranking.supported},
+                    {"leading", ranking.supported ? ranking.candidates.front().mechanism : "none"},
+                    {"verdict", ranking.verdict},
+                    {"min_delta_bic", o.rank.min_delta_bic},
+                    {"max_null_p", o.rank.max_null_p},
+                    {"candidates", a},
+                    {"notes", notes}};
+  }
+  j["fit"] = fit_json;
+  j["errors"] = {{"before", errors_json(before)},
+                 {"after", after.empty() ? ordered_json(nullptr) : errors_json(after)},
+                 {"improvement", improvement}};
+  if (!after_res.empty()) j["after_residuals"] = residuals_json(after_res);
+  result.json_path = o.out_dir / "diagnosis.json";
+  scenarios::write_text_atomic(result.json_path, j.dump(2) + "\n");
+
+  // --- report.md
+  std::ostringstream md;
+  md << "# Diagnosis\n\n"
+     << "Base scenario `" << o.scenario.string() << "`";
+  if (!o.set.empty()) {
+    md << " with";
+    for (const std::string& s : o.set) md << " `" << s << "`";
+  }
+  md << "; " << recs.size() << " recordings; furrowsim " << kVersion << " (" << kGitVersion
+     << ").\n\n**Verdict:** " << ranking.verdict << ".\n\n";
+  if (lead >= 0)
+    md << "**Fitted:** " << mech[lead].title << ": " << mech[lead].parameter << " = "
+       << num(pfit.theta, 4) << " " << mech[lead].unit << " (interval " << num(pfit.lo, 4) << " – "
+       << num(pfit.hi, 4) << ", base model " << num(mech[lead].base, 4) << "), fitted on "
+       << fitted.front() << (fitted.size() > 1 ? " and others" : "") << ".\n\n";
+  md << "## Recordings\n\n| id | kind | condition | slope (°) | speed (km/h) | pre-compression (mm) "
+        "| repeat | rows |\n|---|---|---|---|---|---|---|---|\n";
+  for (const io::Recording& r : recs)
+    md << "| " << r.id << " | " << r.kind << " | " << r.conditions.condition << " | "
+       << r.conditions.slope_deg << " | " << r.conditions.speed_kmh << " | "
+       << r.conditions.spring_precompression_mm << " | " << r.conditions.repeat << " | "
+       << r.rows() << " |\n";
+  md << "\n## Where the base model and the recordings differ\n\n";
+  for (const std::string& s : located.statements) md << "- " << s << "\n";
+  md << "\nχ² = " << fixed(located.chi2, 1) << " on " << located.n << " scored features (p = "
+     << num(located.p) << "); σ combines the recordings' noise (repeats or batch means) and the "
+     << "simulation's (" << plan.seeds << " bed realisation(s)).\n\n"
+     << "| feature | recorded | simulated | unit | z |\n|---|---|---|---|---|\n";
+  for (const Residual& r : located.residuals)
+    md << "| " << r.name << (r.scored ? "" : " (summary)") << " | " << fixed(r.recorded, 2)
+       << " ± " << fixed(r.se_recorded, 2) << " | " << fixed(r.simulated, 2) << " ± "
+       << fixed(r.se_simulated, 2) << " | " << r.unit << " | " << fixed(r.z(), 1) << " |\n";
+  md << "\n![residuals](plots/residuals.png)\n\n## Candidate mechanisms, ranked\n\n"
+     << "Each candidate's signature is simulated (its probe value against the base, the same "
+        "bed); the residual is fitted by θ × signature, and candidates are ranked by BIC "
+        "against the null (nothing missing). ΔBIC > "
+     << num(o.rank.min_delta_bic) << " is required to name one.\n\n"
+     << "| rank | mechanism | θ (fit to residual) | ΔBIC vs none | explained | expected "
+        "signature |\n|---|---|---|---|---|---|\n";
+  {
+    int rank = 1;
+    for (const Candidate& c : ranking.candidates) {
+      const Mechanism* m = nullptr;
+      for (const Mechanism& x : mech)
+        if (x.id == c.mechanism) m = &x;
+      md << "| " << rank++ << " | " << (m ? m->title : std::string("none (no missing physics)"))
+         << " | "
+         << (m ? num(m->base + c.delta_theta, 3) + " " + m->unit + (c.at_bound ? " (bound)" : "")
+               : std::string("—"))
+         << " | " << fixed(c.delta_bic, 1) << " | " << fixed(100 * c.explained, 0) << " % | "
+         << (m ? m->expected : std::string("—")) << " |\n";
+    }
+  }
+  for (const std::string& n : notes) md << "\nNote: " << n << "\n";
+  if (lead >= 0) {
+    md << "\n## Fit\n\n" << mech[lead].parameter << " from runs at θ =";
+    for (const auto& t : fit_json["run_thetas"]) md << " " << num(t.get<double>(), 4);
+    md << " " << mech[lead].unit << " on the fitted conditions; χ²_min = " << fixed(pfit.chi2, 1)
+       << " on " << pfit.n << " features; interval where Δχ² ≤ " << num(pfit.scale)
+       << (pfit.at_bound ? " (the best fit is at the range's bound)" : "")
+       << ".\n\n![fit](plots/fit_profile.png)\n\n## Before and after\n\n"
+       << "| condition | set | channel | RMS z before | after | ratio | steady-mean error before "
+          "| after |\n|---|---|---|---|---|---|---|---|\n";
+    for (const auto& e : improvement)
+      md << "| " << e["condition"].get<std::string>() << " | " << e["set"].get<std::string>()
+         << " | " << e["channel"].get<std::string>() << " | "
+         << fixed(e["rms_z_before"].get<double>(), 2) << " | "
+         << fixed(e["rms_z_after"].get<double>(), 2) << " | "
+         << fixed(e["ratio"].get<double>(), 2) << " | "
+         << (e["steady_error_before"].is_null() ? "—"
+                                                : fixed(e["steady_error_before"].get<double>(), 2))
+         << " | "
+         << (e["steady_error_after"].is_null() ? "—"
+                                               : fixed(e["steady_error_after"].get<double>(), 2))
+         << " " << e["unit"].get<std::string>() << " |\n";
+  }
+  md << "\n## Along travel\n\n";
+  for (const std::string& c : order) md << "![" << c << "](plots/travel_" << c << ".png)\n";
+  md << "\n## Cost\n\n" << (pb.ran + ps.ran + pf.ran + pfinal.ran) << " runs now, "
+     << (pb.skipped + ps.skipped + pf.skipped + pfinal.skipped)
+     << " reused from an earlier attempt, " << (pb.failed + ps.failed + pf.failed + pfinal.failed)
+     << " failed; " << fixed(wall / 60, 1) << " min wall with " << o.jobs << " at once. Plan: "
+     << plan.seeds << " seed(s) per condition, " << plan.fit_levels << " fit levels (" << plan.runs
+     << " runs; minimum " << plan.minimum << ").\n";
+  result.report_path = o.out_dir / "report.md";
+  scenarios::write_text_atomic(result.report_path, md.str());
+
+  result.supported = ranking.supported;
+  result.leading = ranking.supported ? ranking.candidates.front().mechanism : "";
+  result.verdict = ranking.verdict;
+  std::ostringstream sum;
+  sum << "diagnosis: " << ranking.verdict << "\n";
+  if (lead >= 0) {
+    sum << "  fitted " << mech[lead].parameter << " = " << num(pfit.theta, 4) << " ["
+        << num(pfit.lo, 4) << ", " << num(pfit.hi, 4) << "] " << mech[lead].unit << "\n";
+    for (const auto& e : improvement)
+      sum << "  " << e["condition"].get<std::string>() << " (" << e["set"].get<std::string>()
+          << ") " << e["channel"].get<std::string>() << ": RMS z "
+          << fixed(e["rms_z_before"].get<double>(), 2) << " -> "
+          << fixed(e["rms_z_after"].get<double>(), 2) << "\n";
+  }
+  result.summary = sum.str();
+  return result;
+}
+
+}  // namespace furrow::diagnosis

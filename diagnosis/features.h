@@ -1,0 +1,80 @@
+// Residual features: the numbers a recording and a simulation are compared by. Each is a
+// mean of one channel (depth, draft, vertical force, spring deflection) over one segment of
+// travel (entry, then the steady region in equal windows), the depth's fluctuation over the
+// steady region, or a mean surface height over one region of the furrow cross-section
+// (floor, walls, ridges). Each carries its noise: the standard error of that mean, from the
+// channel's own low-frequency variability (batch means, i.e. the spectrum near zero
+// frequency) or, where a condition was recorded more than once, from the repeats.
+// docs/diagnosis.md#features.
+#pragma once
+
+#include "io/recording.h"
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace furrow::diagnosis {
+
+struct FeatureSettings {
+  double steady_start_mm = 280.0;  ///< mm of tip travel where the steady region starts
+  double steady_end_mm = 470.0;    ///< mm where it ends
+  double entry_mm = 60.0;          ///< mm: the entry segment is the travel just before steady
+  int windows = 2;                 ///< equal windows of the steady region, >= 1
+  int batches = 4;                 ///< batches per window for the batch-means noise, >= 2
+  double floor_half_width_mm = 15.0;  ///< profile: |y| up to this is the floor
+  double wall_half_width_mm = 40.0;   ///< then the walls up to this
+  double ridge_half_width_mm = 70.0;  ///< then the ridges up to this
+};
+
+struct Feature {
+  std::string name;       ///< "<condition>.<channel>.<segment>", unique in a set
+  std::string condition;  ///< the recording's condition name
+  std::string channel;    ///< depth | draft | vertical | spring_deflection | profile
+  std::string segment;    ///< entry | w1…wn | steady | fluctuation | floor | walls | ridges
+  std::string unit;       ///< mm | N
+  double value = 0.0;     ///< in unit
+  double se = 0.0;        ///< standard error of value, unit, > 0
+  int repeats = 1;        ///< recordings averaged into value
+  /// false for summaries (the steady mean) that repeat scored features: reported, but not
+  /// counted twice in a χ².
+  bool scored = true;
+};
+
+using FeatureSet = std::vector<Feature>;
+
+/// The channels a furrow recording is scored on: (column, channel name, unit).
+struct ChannelSpec {
+  const char* column;
+  const char* channel;
+  const char* unit;
+};
+const std::vector<ChannelSpec>& furrow_channels();
+
+/// Features of one furrow recording (channels it lacks are skipped) or one profile
+/// recording. RecordingError if the steady region lies outside its travel.
+FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s);
+
+/// Features of a set of recordings: per condition, each feature averaged over the repeats.
+/// Its standard error: with one repeat, the batch-means one; with n ≥ 2, the batch-means one
+/// scaled by the between-repeat spread (pooled over every feature of that channel, so that
+/// two repeats still give a usable estimate), divided by √n, never below the batch-means one
+/// / √n.
+FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const FeatureSettings& s);
+
+/// A finished `furrowsim run` (furrow) directory as a furrow recording: series.csv resampled
+/// every `spacing_mm` of tip travel (travel_mm, time_s, depth_mm, draft_N, vertical_N,
+/// spring_deflection_mm, speed_kmh), conditions from its summary.json; plus its profile
+/// (empty when the run had none).
+struct RunRecordings {
+  io::Recording furrow;
+  std::vector<io::Recording> profile;  ///< 0 or 1
+};
+RunRecordings run_recordings(const std::filesystem::path& run_dir, const std::string& condition,
+                             double spacing_mm = 2.0);
+
+/// name → feature, for matching two sets.
+std::map<std::string, const Feature*> by_name(const FeatureSet& f);
+
+}  // namespace furrow::diagnosis

@@ -1,0 +1,58 @@
+// The registry of candidate missing mechanisms: each a real, switchable part of the furrow
+// scenario with one physical parameter, a plausible range, its value in the base model and
+// the signature it is expected to leave. The diagnosis computes each one's actual signature
+// by simulation (diagnosis/ranking.h); the text here is what the report prints beside it.
+// docs/diagnosis.md#mechanisms lists them with their physics.
+#pragma once
+
+#include "scenarios/furrow_config.h"
+
+#include <string>
+#include <vector>
+
+namespace furrow::diagnosis {
+
+/// One scenario key a mechanism sets: value = offset + slope × θ. `material` keys go into the
+/// scenario's materials_set list (a key of the material-set file), the others are `--set`
+/// keys of the scenario.
+struct MechanismKey {
+  std::string key;
+  bool material = false;
+  double offset = 0.0;  ///< key's unit
+  double slope = 1.0;   ///< key's unit per parameter unit
+};
+
+/// A scenario key a mechanism sets to a fixed value when it is on (θ ≠ base), e.g. the
+/// frequency of a speed fluctuation; at θ = base it keeps the base scenario's value.
+struct FixedKey {
+  std::string key;
+  std::string base_value;    ///< the base scenario's value, as --set text
+  std::string active_value;  ///< the mechanism's, as --set text
+};
+
+struct Mechanism {
+  std::string id;         ///< e.g. "clay_steel_adhesion"
+  std::string title;      ///< e.g. "clay–steel adhesion (JKR soil–tool)"
+  std::string parameter;  ///< e.g. "surface energy clay–steel"
+  std::string unit;       ///< the parameter's unit, e.g. "J/m²"
+  double base = 0.0;      ///< θ in the base scenario (the model as given)
+  double lo = 0.0;        ///< plausible range of θ
+  double hi = 0.0;
+  double probe = 0.0;     ///< θ of the signature run
+  std::string expected;   ///< the signature it is expected to leave, in words
+  std::vector<MechanismKey> keys;
+  std::vector<FixedKey> fixed;
+};
+
+/// The registry for a base furrow scenario: base values read from it, material keys
+/// indexed into its material set (pairs of its particle and opener materials). Mechanisms
+/// the base cannot express (no bonds: no bond strength) are left out.
+std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base);
+
+/// Every setting of m at θ, base or not, so that runs differing only in θ set the same keys:
+/// scenario keys as "key=value" in `scenario`, material-set keys as "key=value" in
+/// `material` (to be appended to the scenario's materials_set list).
+void mechanism_settings(const Mechanism& m, double theta, std::vector<std::string>& scenario,
+                        std::vector<std::string>& material);
+
+}  // namespace furrow::diagnosis

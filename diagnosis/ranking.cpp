@@ -1,0 +1,388 @@
+#include "diagnosis/ranking.h"
+
+#include <boost/math/distributions/chi_squared.hpp>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace furrow::diagnosis {
+
+double Residual::sigma() const {
+  return std::sqrt(se_recorded * se_recorded + se_simulated * se_simulated);
+}
+double Residual::z() const { return (simulated - recorded) / sigma(); }
+
+std::vector<Residual> residuals(const FeatureSet& recorded, const FeatureSet& simulated) {
+  const auto sim = by_name(simulated);
+  std::vector<Residual> out;
+  for (const Feature& r : recorded) {
+    const auto it = sim.find(r.name);
+    if (it == sim.end()) continue;
+    const Feature& s = *it->second;
+    out.push_back({r.name, r.condition, r.channel, r.segment, r.unit, r.value, s.value, r.se, s.se,
+                   r.scored});
+  }
+  return out;
+}
+
+namespace {
+
+std::string num(double x, int digits = 2) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(digits);
+  os << x;
+  return os.str();
+}
+
+std::string channel_words(const std::string& channel) {
+  if (channel == "depth") return "depth";
+  if (channel == "draft") return "draft";
+  if (channel == "vertical") return "vertical force";
+  if (channel == "spring_deflection") return "spring deflection";
+  if (channel == "profile") return "furrow profile";
+  return channel;
+}
+
+std::string segment_words(const std::string& seg) {
+  if (seg == "steady") return "mean";
+  if (seg == "entry") return "entry";
+  if (seg == "fluctuation") return "fluctuation (std)";
+  if (seg == "floor") return "floor height";
+  if (seg == "walls") return "wall height";
+  if (seg == "ridges") return "ridge height";
+  if (seg.size() > 1 && seg[0] == 'w') return "travel window " + seg.substr(1);
+  return seg;
+}
+
+std::string direction(const Residual& r) {
+  const bool more = r.simulated > r.recorded;
+  if (r.channel == "depth" && r.segment != "fluctuation") return more ? "deeper" : "shallower";
+  if (r.channel == "profile") return more ? "higher" : "lower";
+  return more ? "larger" : "smaller";
+}
+
+double chi2_sf(double x, int n) {
+  if (n <= 0) return 1.0;
+  const boost::math::chi_squared d(n);
+  return boost::math::cdf(boost::math::complement(d, std::max(0.0, x)));
+}
+
+}  // namespace
+
+Located locate(const FeatureSet& recorded, const FeatureSet& simulated, double threshold) {
+  Located L;
+  L.residuals = residuals(recorded, simulated);
+  std::vector<std::string> conditions, channels;
+  for (const Residual& r : L.residuals) {
+    if (std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end())
+      conditions.push_back(r.condition);
+    if (std::find(channels.begin(), channels.end(), r.channel) == channels.end())
+      channels.push_back(r.channel);
+    if (!r.scored) continue;
+    L.chi2 += r.z() * r.z();
+    ++L.n;
+    if (std::abs(r.z()) >= threshold) ++L.significant;
+  }
+  L.p = chi2_sf(L.chi2, L.n);
+  std::set<std::string> flagged_condition, flagged_channel;
+  for (const std::string& c : conditions)
+    for (const std::string& ch : channels) {
+      // The steady mean speaks for its windows when it is significant; otherwise each
+      // significant segment is named.
+      std::vector<const Residual*> hits;
+      const Residual* steady = nullptr;
+      for (const Residual& r : L.residuals)
+        if (r.condition == c && r.channel == ch) {
+          if (r.segment == "steady") steady = &r;
+          if (std::abs(r.z()) >= threshold) hits.push_back(&r);
+        }
+      if (hits.empty()) continue;
+      flagged_condition.insert(c);
+      flagged_channel.insert(ch);
+      auto say = [&](const Residual& r) {
+        L.statements.push_back(c + " " + segment_words(r.segment) + " " + channel_words(ch) +
+                               ": simulated " + num(std::abs(r.simulated - r.recorded), 1) + " " +
+                               r.unit + " " + direction(r) + " than recorded (" +
+                               num(std::abs(r.z()), 1) + "σ; simulated " + num(r.simulated, 1) +
+                               ", recorded " + num(r.recorded, 1) + " " + r.unit + ")");
+      };
+      if (steady != nullptr && std::abs(steady->z()) >= threshold) say(*steady);
+      for (const Residual* r : hits)
+        if (r != steady && !(steady && std::abs(steady->z()) >= threshold &&
+                             r->segment.size() > 1 && r->segment[0] == 'w'))
+          say(*r);
+    }
+  for (const std::string& c : conditions)
+    if (!flagged_condition.count(c)) L.statements.push_back(c + ": every channel within noise");
+  for (const std::string& ch : channels)
+    if (!flagged_channel.count(ch))
+      L.statements.push_back(channel_words(ch) + " matches in every condition");
+  return L;
+}
+
+Signature signature(const std::string& mechanism, double step, const FeatureSet& base,
+                    const FeatureSet& probe) {
+  Signature s;
+  s.mechanism = mechanism;
+  s.step = step;
+  const auto p = by_name(probe);
+  for (const Feature& b : base) {
+    const auto it = p.find(b.name);
+    if (it == p.end()) continue;
+    const Feature& q = *it->second;
+    s.slope.push_back({b.name,
+                       {(q.value - b.value) / step,
+                        std::sqrt(b.se * b.se + q.se * q.se) / std::abs(step)}});
+  }
+  return s;
+}
+
+Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Signature>& sigs,
+                        const std::vector<std::pair<double, double>>& bounds,
+                        const RankSettings& settings) {
+  std::vector<const Residual*> scored;
+  for (const Residual& r : res)
+    if (r.scored) scored.push_back(&r);
+  const double n = static_cast<double>(scored.size());
+  Ranking R;
+  Candidate null;
+  for (const Residual* r : scored) {
+    const double s2 = r->sigma() * r->sigma();
+    const double d = r->simulated - r->recorded;
+    null.chi2 += d * d / s2;
+    null.neg2_log_l += d * d / s2 + std::log(s2);
+  }
+  null.bic = null.neg2_log_l;
+  R.candidates.push_back(null);
+  for (std::size_t m = 0; m < sigs.size(); ++m) {
+    std::map<std::string, std::pair<double, double>> slope(sigs[m].slope.begin(),
+                                                           sigs[m].slope.end());
+    // r = recorded − simulated_base ≈ Δθ × slope; σ² = σ_r² + Δθ² σ_slope² (iterated).
+    auto terms = [&](double dt, double& chi2, double& nll) {
+      chi2 = nll = 0.0;
+      for (const Residual* r : scored) {
+        const auto it = slope.find(r->name);
+        const double s = it == slope.end() ? 0.0 : it->second.first;
+        const double ss = it == slope.end() ? 0.0 : it->second.second;
+        const double s2 = r->sigma() * r->sigma() + dt * dt * ss * ss;
+        const double d = (r->recorded - r->simulated) - dt * s;
+        chi2 += d * d / s2;
+        nll += d * d / s2 + std::log(s2);
+      }
+    };
+    // The likelihood is not quadratic in Δθ once σ depends on it: a dense scan of the
+    // plausible range, refined by golden section around its best point.
+    const auto [lo, hi] = bounds.at(m);
+    const int N = 400;
+    double best = lo, best_nll = std::numeric_limits<double>::infinity(), c2 = 0, nl = 0;
+    for (int k = 0; k <= N; ++k) {
+      const double dt = lo + (hi - lo) * k / N;
+      terms(dt, c2, nl);
+      if (nl < best_nll) {
+        best_nll = nl;
+        best = dt;
+      }
+    }
+    double a = std::max(lo, best - (hi - lo) / N), b = std::min(hi, best + (hi - lo) / N);
+    const double g = (std::sqrt(5.0) - 1) / 2;
+    for (int it = 0; it < 60; ++it) {
+      const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+      double n1, n2;
+      terms(x1, c2, n1);
+      terms(x2, c2, n2);
+      if (n1 < n2)
+        b = x2;
+      else
+        a = x1;
+    }
+    Candidate c;
+    c.mechanism = sigs[m].mechanism;
+    c.delta_theta = 0.5 * (a + b);
+    terms(c.delta_theta, c.chi2, c.neg2_log_l);
+    if (best_nll < c.neg2_log_l) {  // the scan's point, if the refinement did not beat it
+      c.delta_theta = best;
+      terms(best, c.chi2, c.neg2_log_l);
+    }
+    c.parameters = 1;
+    c.bic = c.neg2_log_l + std::log(std::max(1.0, n));
+    const double span = hi - lo;
+    c.at_bound = c.delta_theta <= lo + 1e-3 * span || c.delta_theta >= hi - 1e-3 * span;
+    R.candidates.push_back(c);
+  }
+  for (Candidate& c : R.candidates) {
+    c.delta_bic = null.bic - c.bic;
+    c.bayes_factor = std::exp(std::clamp(c.delta_bic / 2, -700.0, 700.0));
+    c.explained = null.chi2 > 0 ? 1.0 - c.chi2 / null.chi2 : 0.0;
+  }
+  std::stable_sort(R.candidates.begin(), R.candidates.end(),
+                   [](const Candidate& x, const Candidate& y) { return x.bic < y.bic; });
+  const double p_null = chi2_sf(null.chi2, static_cast<int>(n));
+  const Candidate& top = R.candidates.front();
+  std::ostringstream v;
+  if (p_null > settings.max_null_p) {
+    v << "no missing physics is supported: the recordings agree with the model within noise "
+         "(χ² = "
+      << num(null.chi2, 1) << " on " << scored.size() << " features, p = " << num(p_null, 3)
+      << ")";
+  } else if (top.mechanism.empty() || top.delta_bic < settings.min_delta_bic) {
+    const Candidate* best_mech = nullptr;
+    for (const Candidate& c : R.candidates)
+      if (!c.mechanism.empty()) {
+        best_mech = &c;
+        break;
+      }
+    v << "no missing physics is supported: the mismatch is significant (p = " << num(p_null, 4)
+      << ") but no candidate explains it decisively";
+    if (best_mech)
+      v << " (best: " << best_mech->mechanism << ", ΔBIC = " << num(best_mech->delta_bic, 1)
+        << " < " << num(settings.min_delta_bic, 0) << ")";
+  } else {
+    R.supported = true;
+    v << top.mechanism << " explains the mismatch (ΔBIC = " << num(top.delta_bic, 1)
+      << " against the null, Bayes factor ≈ " << (top.delta_bic > 1400 ? std::string("e^700+")
+                                                                        : num(top.bayes_factor, 0))
+      << ", " << num(100 * top.explained, 0) << " % of χ² explained)";
+    if (R.candidates.size() > 1) {
+      const Candidate& second = R.candidates[1];
+      v << "; next: " << (second.mechanism.empty() ? std::string("none") : second.mechanism)
+        << " (ΔBIC " << num(top.bic - second.bic, 1) << " behind)";
+    }
+  }
+  R.verdict = v.str();
+  return R;
+}
+
+ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoint>& points,
+                           const std::vector<std::string>& conditions, double range_lo,
+                           double range_hi) {
+  std::set<double> distinct;
+  for (const FitPoint& p : points) distinct.insert(p.theta);
+  if (distinct.size() < 2)
+    throw std::invalid_argument("fit_parameter: needs runs at 2 or more parameter values");
+  const int order = distinct.size() >= 3 ? 2 : 1;
+  struct Model {
+    double rec, se_rec;
+    Eigen::VectorXd coef;
+    double se_sim;
+  };
+  std::vector<Model> models;
+  // Scale θ to [−1, 1] for a well-conditioned polynomial fit.
+  const double c0 = 0.5 * (range_lo + range_hi), h = 0.5 * (range_hi - range_lo);
+  for (const Feature& r : recorded) {
+    if (!r.scored || std::find(conditions.begin(), conditions.end(), r.condition) ==
+                         conditions.end())
+      continue;
+    std::vector<std::pair<double, const Feature*>> ys;
+    for (const FitPoint& p : points)
+      for (const Feature& f : p.simulated)
+        if (f.name == r.name) ys.push_back({p.theta, &f});
+    if (ys.size() < points.size()) continue;  // a feature some runs lack
+    Eigen::MatrixXd X(ys.size(), order + 1);
+    Eigen::VectorXd y(ys.size());
+    double se2 = 0.0;
+    for (std::size_t k = 0; k < ys.size(); ++k) {
+      const double u = (ys[k].first - c0) / h;
+      for (int j = 0; j <= order; ++j) X(k, j) = std::pow(u, j);
+      y(k) = ys[k].second->value;
+      se2 += ys[k].second->se * ys[k].second->se;
+    }
+    // The fitted curve averages the runs: its noise is about one run's over √(points / terms).
+    const double npts = static_cast<double>(ys.size());
+    const double se_sim = std::sqrt(se2 / npts * (order + 1) / npts);
+    models.push_back({r.value, r.se, X.colPivHouseholderQr().solve(y), se_sim});
+  }
+  if (models.empty())
+    throw std::invalid_argument("fit_parameter: no recorded feature of the fitted conditions is "
+                                "in the runs");
+  auto chi2_at = [&](double theta) {
+    const double u = (theta - c0) / h;
+    double c2 = 0.0;
+    for (const Model& m : models) {
+      double yhat = 0.0;
+      for (int j = 0; j <= order; ++j) yhat += m.coef(j) * std::pow(u, j);
+      const double s2 = m.se_rec * m.se_rec + m.se_sim * m.se_sim;
+      c2 += (m.rec - yhat) * (m.rec - yhat) / s2;
+    }
+    return c2;
+  };
+  ParameterFit F;
+  F.n = static_cast<int>(models.size());
+  const int N = 800;
+  double best = range_lo, best_c2 = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= N; ++k) {
+    const double t = range_lo + (range_hi - range_lo) * k / N;
+    const double c2 = chi2_at(t);
+    F.grid_theta.push_back(t);
+    F.grid_chi2.push_back(c2);
+    if (c2 < best_c2) {
+      best_c2 = c2;
+      best = t;
+    }
+  }
+  double a = std::max(range_lo, best - (range_hi - range_lo) / N);
+  double b = std::min(range_hi, best + (range_hi - range_lo) / N);
+  const double g = (std::sqrt(5.0) - 1) / 2;
+  for (int it = 0; it < 60; ++it) {
+    const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    if (chi2_at(x1) < chi2_at(x2))
+      b = x2;
+    else
+      a = x1;
+  }
+  F.theta = chi2_at(0.5 * (a + b)) <= best_c2 ? 0.5 * (a + b) : best;
+  F.chi2 = chi2_at(F.theta);
+  F.scale = std::max(1.0, F.chi2 / std::max(1, F.n - 1));
+  const double level = F.chi2 + F.scale;
+  // The interval: where the profile crosses χ²_min + scale on each side (bisection on the
+  // grid's bracketing cell; the range's end when it never crosses).
+  auto crossing = [&](double from, double to) {
+    const int steps = 400;
+    double prev = from;
+    for (int k = 1; k <= steps; ++k) {
+      const double t = from + (to - from) * k / steps;
+      if (chi2_at(t) > level) {
+        double l = prev, r = t;
+        for (int i = 0; i < 50; ++i) {
+          const double mid = 0.5 * (l + r);
+          (chi2_at(mid) > level ? r : l) = mid;
+        }
+        return 0.5 * (l + r);
+      }
+      prev = t;
+    }
+    return to;
+  };
+  F.lo = crossing(F.theta, range_lo);
+  F.hi = crossing(F.theta, range_hi);
+  const double span = range_hi - range_lo;
+  F.at_bound = F.theta <= range_lo + 1e-3 * span || F.theta >= range_hi - 1e-3 * span;
+  return F;
+}
+
+std::vector<ChannelError> channel_errors(const std::vector<Residual>& res) {
+  std::vector<ChannelError> out;
+  auto find = [&](const Residual& r) -> ChannelError& {
+    for (ChannelError& e : out)
+      if (e.condition == r.condition && e.channel == r.channel) return e;
+    out.push_back({r.condition, r.channel, r.unit, 0.0, std::nan(""), 0});
+    return out.back();
+  };
+  for (const Residual& r : res) {
+    ChannelError& e = find(r);
+    if (r.segment == "steady") e.steady_error = std::abs(r.simulated - r.recorded);
+    if (!r.scored) continue;
+    e.rms_z += r.z() * r.z();
+    ++e.n;
+  }
+  for (ChannelError& e : out) e.rms_z = e.n > 0 ? std::sqrt(e.rms_z / e.n) : 0.0;
+  return out;
+}
+
+}  // namespace furrow::diagnosis

@@ -1,0 +1,120 @@
+// The statistics of a diagnosis, as pure functions over feature sets: residuals and their
+// significance (locate), each candidate mechanism's fit of the residual by its simulated
+// signature with an information criterion against "nothing missing" (rank), a parameter's
+// fit to the recordings from runs along its range with an interval (fit), and the error
+// per channel before and after (errors). docs/diagnosis.md#statistics.
+#pragma once
+
+#include "diagnosis/features.h"
+
+#include <string>
+#include <vector>
+
+namespace furrow::diagnosis {
+
+/// One feature, recorded against simulated.
+struct Residual {
+  std::string name, condition, channel, segment, unit;
+  double recorded = 0.0, simulated = 0.0;  ///< unit
+  double se_recorded = 0.0, se_simulated = 0.0;
+  bool scored = true;
+  [[nodiscard]] double sigma() const;  ///< √(se_rec² + se_sim²)
+  /// (simulated − recorded) / σ: positive when the model gives more than was recorded.
+  [[nodiscard]] double z() const;
+};
+
+/// Residuals of the features both sets have, in `recorded` order.
+std::vector<Residual> residuals(const FeatureSet& recorded, const FeatureSet& simulated);
+
+struct Located {
+  std::vector<Residual> residuals;
+  std::vector<std::string> statements;  ///< significant mismatches in words, then what matches
+  double chi2 = 0.0;   ///< Σ z² over the scored residuals
+  int n = 0;           ///< scored residuals
+  double p = 1.0;      ///< P(χ²_n ≥ chi2): the chance of so large a mismatch from noise alone
+  int significant = 0; ///< scored residuals with |z| ≥ threshold
+};
+
+/// Compares, words the significant mismatches (|z| ≥ threshold_sigma) per condition and
+/// channel ("downhill mean depth 6.1 mm deeper than recorded (4.3σ)"), and says which
+/// conditions and channels are within noise.
+Located locate(const FeatureSet& recorded, const FeatureSet& simulated,
+               double threshold_sigma = 3.0);
+
+/// A mechanism's simulated signature: features at its probe value minus the base run's
+/// (the same bed: common random numbers), per unit of (probe − base).
+struct Signature {
+  std::string mechanism;
+  double step = 1.0;  ///< probe − base, parameter unit
+  /// Per feature name: Δ feature per unit θ, and its standard error.
+  std::vector<std::pair<std::string, std::pair<double, double>>> slope;
+};
+Signature signature(const std::string& mechanism, double step, const FeatureSet& base,
+                    const FeatureSet& probe);
+
+struct Candidate {
+  std::string mechanism;   ///< "" for the null: no missing physics
+  double delta_theta = 0;  ///< fitted θ − base, parameter unit (linear in the signature)
+  double chi2 = 0.0;       ///< Σ (r − Δθ s)² / σ²(Δθ)
+  double neg2_log_l = 0.0; ///< chi2 + Σ ln σ²(Δθ) (σ depends on Δθ through the signature's error)
+  int parameters = 0;      ///< 0 (null) or 1
+  double bic = 0.0;        ///< neg2_log_l + parameters × ln n
+  double delta_bic = 0.0;  ///< BIC(null) − BIC(this): > 0 favours this over the null
+  double bayes_factor = 1.0;  ///< ≈ exp(delta_bic / 2) against the null
+  double explained = 0.0;     ///< 1 − chi2 / chi2(null): share of the mismatch explained
+  bool at_bound = false;      ///< Δθ clipped to the plausible range
+};
+
+struct Ranking {
+  std::vector<Candidate> candidates;  ///< best (lowest BIC) first; the null among them
+  bool supported = false;             ///< a mechanism beats the null decisively
+  std::string verdict;                ///< in words
+};
+
+struct RankSettings {
+  double min_delta_bic = 10.0;  ///< "very strong" evidence (Kass & Raftery 1995), BF ≈ 150
+  double max_null_p = 0.01;     ///< the mismatch itself must be significant at this level
+};
+
+/// Ranks the mechanisms by how well Δθ × signature explains the scored residuals (weighted
+/// least squares; Δθ within [lo − base, hi − base] of each), against the null. `bounds` per
+/// signature: (lo − base, hi − base).
+Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Signature>& sigs,
+                        const std::vector<std::pair<double, double>>& bounds,
+                        const RankSettings& settings = {});
+
+/// Runs of one mechanism at parameter values θ, each a simulated feature set.
+struct FitPoint {
+  double theta = 0.0;
+  FeatureSet simulated;
+};
+
+struct ParameterFit {
+  double theta = 0.0;  ///< best fit, parameter unit
+  double lo = 0.0;     ///< interval: Δχ² ≤ max(1, χ²_min / dof) (68 %, scaled by the misfit)
+  double hi = 0.0;
+  double chi2 = 0.0;
+  int n = 0;            ///< scored features used
+  double scale = 1.0;   ///< the Δχ² of the interval
+  bool at_bound = false;
+  std::vector<double> grid_theta, grid_chi2;  ///< the χ² profile, for the plot
+};
+
+/// Fits θ in [range_lo, range_hi] to the recorded features of `conditions`: each feature's
+/// response to θ is a least-squares quadratic (linear with 2 points) through the points;
+/// χ²(θ) over the scored features with σ² = se_rec² + se_sim². Needs ≥ 2 distinct θ.
+ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoint>& points,
+                           const std::vector<std::string>& conditions, double range_lo,
+                           double range_hi);
+
+/// Error of one channel in one condition: RMS z over its scored features and the absolute
+/// error of its steady mean.
+struct ChannelError {
+  std::string condition, channel, unit;
+  double rms_z = 0.0;
+  double steady_error = 0.0;  ///< |simulated − recorded| of the steady mean, unit (NaN: none)
+  int n = 0;
+};
+std::vector<ChannelError> channel_errors(const std::vector<Residual>& res);
+
+}  // namespace furrow::diagnosis

@@ -1,0 +1,293 @@
+#include "diagnosis/synthetic.h"
+
+#include "diagnosis/features.h"
+#include "diagnosis/text_hash.h"
+#include "io/recording.h"
+#include "scenarios/calibration_config.h"
+#include "scenarios/config_reader.h"
+#include "scenarios/sweep_run.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <ostream>
+#include <random>
+#include <sstream>
+
+namespace furrow::diagnosis {
+
+namespace fs = std::filesystem;
+using scenarios::ConfigMap;
+using scenarios::ConfigValue;
+using scenarios::Range;
+
+SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs) {
+  const scenarios::ConfigReader reader(scenarios::load_config_file(path));
+  SyntheticConfig c;
+  c.source_path = path;
+  const ConfigMap root = reader.root({"kind", "scenario", "set", "truth", "conditions", "repeats",
+                                      "seed", "noise", "nuisance", "format", "spacing_mm",
+                                      "parallel"});
+  root.choice("kind", {"synthetic_recordings"});
+  {
+    const ConfigValue v = root.at("scenario", "the truth's furrow scenario file");
+    fs::path p(v.string());
+    if (p.is_relative()) p = fs::absolute(fs::path(path)).parent_path() / p;
+    p = p.lexically_normal();
+    if (!fs::is_regular_file(p))
+      v.fail("scenario file not found (looked for '" + p.string() + "')",
+             "a furrow scenario file, relative to this file's directory");
+    c.scenario = p.string();
+  }
+  if (const auto s = root.find("set"))
+    for (const ConfigValue& v : s->list(0)) {
+      const std::string a = v.string();
+      if (a.find('=') == std::string::npos || a.front() == '=')
+        v.fail("malformed override", "key.path=value");
+      c.set.push_back(a);
+    }
+  {
+    const ConfigMap t = root.map("truth", {"mechanism", "value"});
+    c.truth_mechanism = t.string("mechanism");
+    c.truth_value = t.number("value", Range::any(), 0.0);
+  }
+  for (const ConfigValue& item : root.list("conditions", 1)) {
+    const ConfigMap m =
+        item.map({"name", "slope_deg", "speed_kmh", "spring_precompression_mm"});
+    SyntheticCondition sc;
+    sc.name = m.string("name");
+    for (const SyntheticCondition& o : c.conditions)
+      if (o.name == sc.name) m.at("name", "").fail("duplicate condition", "each name once");
+    sc.slope_deg = m.number("slope_deg", Range::open(-45.0, 45.0));
+    sc.speed_kmh = m.number("speed_kmh", Range::open_closed(0.0, 30.0), 5.0);
+    sc.spring_precompression_mm =
+        m.number("spring_precompression_mm", Range::closed(0.0, 500.0), 30.0);
+    c.conditions.push_back(sc);
+  }
+  c.repeats = static_cast<int>(root.integer("repeats", 1, 20, 2));
+  c.seed = root.uint64("seed", 101);
+  {
+    const ConfigMap n = root.map("noise", {"depth_mm", "draft_N", "vertical_N",
+                                           "spring_deflection_mm", "profile_mm", "seed"});
+    c.noise_depth_mm = n.number("depth_mm", Range::at_least(0.0), 1.0);
+    c.noise_draft_N = n.number("draft_N", Range::at_least(0.0), 10.0);
+    c.noise_vertical_N = n.number("vertical_N", Range::at_least(0.0), 10.0);
+    c.noise_spring_mm = n.number("spring_deflection_mm", Range::at_least(0.0), 0.2);
+    c.noise_profile_mm = n.number("profile_mm", Range::at_least(0.0), 2.0);
+    c.noise_seed = n.uint64("seed", 7);
+  }
+  {
+    const ConfigMap n = root.map("nuisance", {"speed_jitter_kmh", "speed_jitter_hz",
+                                              "travel_offset_mm"});
+    c.speed_jitter_kmh = n.number("speed_jitter_kmh", Range::closed(0.0, 5.0), 0.0);
+    c.speed_jitter_hz = n.number("speed_jitter_hz", Range::closed(0.0, 100.0), 7.0);
+    c.travel_offset_mm = n.number("travel_offset_mm", Range::closed(0.0, 50.0), 0.0);
+  }
+  c.format = root.choice("format", {"csv", "hdf5"}, "csv");
+  c.spacing_mm = root.number("spacing_mm", Range::open_closed(0.0, 100.0), 5.0);
+  c.jobs = static_cast<int>(root.map("parallel", {"jobs"}).integer("jobs", 1, 1024, default_jobs));
+  return c;
+}
+
+void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
+                         const std::string& executable, std::ostream& progress) {
+  // The truth's runs: one sweep over (condition, repeat), the nuisance ripple on each.
+  scenarios::SweepConfig s;
+  s.source_path = cfg.source_path;
+  s.scenarios.push_back({"truth", cfg.scenario});
+  s.set = cfg.set;
+  for (const char* k : {"output.hdf5=false", "output.vtk=false", "output.plots=false",
+                        "checkpoint.interval_s=0", "checkpoint.wall_interval_s=0"})
+    s.set.emplace_back(k);
+  if (cfg.speed_jitter_kmh > 0) {
+    s.set.push_back("towing.fluctuation_kmh=" + scenarios::value_text(cfg.speed_jitter_kmh));
+    s.set.push_back("towing.fluctuation_hz=" + scenarios::value_text(cfg.speed_jitter_hz));
+  }
+  s.jobs = cfg.jobs;
+  const char* keys[] = {"slope_deg", "towing.speed_kmh", "planter.spring_precompression_mm",
+                        "seed"};
+  for (const char* k : keys) {
+    scenarios::SweepVariable v;
+    v.key = v.name = k;
+    s.variables.push_back(v);
+  }
+  struct Run {
+    std::size_t condition;
+    int repeat;
+  };
+  std::vector<Run> runs;
+  auto index_of = [](scenarios::SweepVariable& v, const std::string& text) {
+    for (std::size_t k = 0; k < v.values.size(); ++k)
+      if (v.values[k] == text) return k;
+    v.values.push_back(text);
+    v.set_values.push_back(text);
+    return v.values.size() - 1;
+  };
+  for (std::size_t c = 0; c < cfg.conditions.size(); ++c)
+    for (int r = 1; r <= cfg.repeats; ++r) {
+      const SyntheticCondition& sc = cfg.conditions[c];
+      s.rows.push_back(
+          {index_of(s.variables[0], scenarios::value_text(sc.slope_deg)),
+           index_of(s.variables[1], scenarios::value_text(sc.speed_kmh)),
+           index_of(s.variables[2], scenarios::value_text(sc.spring_precompression_mm)),
+           index_of(s.variables[3], std::to_string(cfg.seed + r - 1))});
+      runs.push_back({c, r});
+    }
+  scenarios::SweepRunOptions so;
+  // Named by the truth scenario's content too: an edited file must not reuse old runs.
+  std::string text;
+  {
+    std::ifstream f(cfg.scenario);
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    text = ss.str();
+  }
+  std::string name = "truth_runs-";
+  name += text_hash(text);
+  so.out_dir = out_dir / name;
+  so.executable = executable;
+  so.jobs = cfg.jobs;
+  so.threads = 1;
+  so.prefix = "[truth] ";
+  std::vector<std::size_t> all(runs.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
+  const auto res = scenarios::run_sweep_cases(s, all, so, progress);
+  if (!res.failed.empty())
+    throw std::runtime_error("a truth run failed: see " + so.out_dir.string() + "/cases/*/log.txt");
+
+  // Recordings: resampled at the recorder's spacing, noise and registration error added.
+  std::mt19937_64 rng(cfg.noise_seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<io::Recording> recs;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const SyntheticCondition& sc = cfg.conditions[runs[k].condition];
+    const fs::path dir = so.out_dir / "cases" / scenarios::case_dir_name(k, runs.size());
+    RunRecordings rr = run_recordings(dir, sc.name, cfg.spacing_mm);
+    io::Recording& r = rr.furrow;
+    r.id = sc.name + "_" + std::to_string(runs[k].repeat);
+    r.source = "";
+    r.conditions.repeat = runs[k].repeat;
+    r.conditions.soil_set = "field";
+    r.conditions.slope_deg = sc.slope_deg;  // as the field sheet gives it, not as resolved
+    r.metadata["note"] = "synthetic (furrowsim synthesize)";
+    const double offset = cfg.travel_offset_mm * uni(rng);
+    for (io::RecordingColumn& col : r.columns) {
+      double sd = 0.0;
+      if (col.name == "depth_mm") sd = cfg.noise_depth_mm;
+      if (col.name == "draft_N") sd = cfg.noise_draft_N;
+      if (col.name == "vertical_N") sd = cfg.noise_vertical_N;
+      if (col.name == "spring_deflection_mm") sd = cfg.noise_spring_mm;
+      for (double& v : col.values) {
+        if (col.name == "travel_mm") v += offset;
+        else if (sd > 0) v += sd * gauss(rng);
+      }
+    }
+    recs.push_back(r);
+    for (io::Recording& p : rr.profile) {
+      p.id = r.id + "_profile";
+      p.conditions = r.conditions;
+      for (double& v : p.columns[1].values) v += cfg.noise_profile_mm * gauss(rng);
+      recs.push_back(p);
+    }
+  }
+  const fs::path rec_dir = out_dir / "recordings";
+  fs::remove_all(rec_dir);
+  fs::create_directories(rec_dir);
+  if (cfg.format == "hdf5") {
+    io::write_recordings_hdf5(recs, rec_dir / "recordings.h5");
+  } else {
+    for (const io::Recording& r : recs) io::write_recording_csv(r, rec_dir / (r.id + ".csv"));
+  }
+  nlohmann::ordered_json t;
+  t["mechanism"] = cfg.truth_mechanism;
+  t["value"] = cfg.truth_value;
+  t["scenario"] = cfg.scenario;
+  t["set"] = cfg.set;
+  t["seeds"] = {cfg.seed, cfg.seed + cfg.repeats - 1};
+  t["noise"] = {{"depth_mm", cfg.noise_depth_mm},
+                {"draft_N", cfg.noise_draft_N},
+                {"vertical_N", cfg.noise_vertical_N},
+                {"spring_deflection_mm", cfg.noise_spring_mm},
+                {"profile_mm", cfg.noise_profile_mm}};
+  t["nuisance"] = {{"speed_jitter_kmh", cfg.speed_jitter_kmh},
+                   {"speed_jitter_hz", cfg.speed_jitter_hz},
+                   {"travel_offset_mm", cfg.travel_offset_mm}};
+  scenarios::write_text_atomic(out_dir / "truth.json", t.dump(2) + "\n");
+  progress << "synthesize: " << recs.size() << " recordings in " << rec_dir.string()
+           << "; truth in " << (out_dir / "truth.json").string() << "\n";
+}
+
+CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnosis_json) {
+  auto read = [](const fs::path& p) {
+    std::ifstream f(p);
+    if (!f) throw std::runtime_error(p.string() + ": cannot be read");
+    return nlohmann::json::parse(f);
+  };
+  const nlohmann::json t = read(truth_json), d = read(diagnosis_json);
+  const std::string truth = t.at("mechanism").get<std::string>();
+  const double value = t.at("value").get<double>();
+  const auto& ranking = d.at("ranking");
+  const std::string leading = ranking.at("leading").get<std::string>();
+  std::ostringstream text;
+  nlohmann::ordered_json j;
+  j["truth"] = {{"mechanism", truth}, {"value", value}};
+  j["leading"] = leading;
+  bool pass = true;
+  auto criterion = [&](const std::string& name, bool ok, const std::string& detail) {
+    text << (ok ? "PASS " : "FAIL ") << name << ": " << detail << "\n";
+    j["criteria"].push_back({{"name", name}, {"passed", ok}, {"detail", detail}});
+    pass = pass && ok;
+  };
+  if (truth == "none") {
+    criterion("null case", !ranking.at("supported").get<bool>(),
+              "verdict: " + ranking.at("verdict").get<std::string>());
+  } else {
+    criterion("ranked first", leading == truth,
+              "leading '" + leading + "', concealed '" + truth + "'");
+    // Key channels: those with a significant base-model mismatch anywhere.
+    const double thr = d.at("located").at("threshold_sigma").get<double>();
+    std::vector<std::string> key;
+    for (const auto& r : d.at("located").at("residuals"))
+      if (r.at("scored").get<bool>() && std::abs(r.at("z").get<double>()) >= thr) {
+        const std::string ch = r.at("channel").get<std::string>();
+        if (std::find(key.begin(), key.end(), ch) == key.end()) key.push_back(ch);
+      }
+    const auto& imp = d.at("errors").at("improvement");
+    int evaluated = 0;
+    bool halved = true;
+    std::ostringstream det;
+    for (const auto& e : imp) {
+      if (e.at("set").get<std::string>() != "held_out") continue;
+      const std::string ch = e.at("channel").get<std::string>();
+      if (std::find(key.begin(), key.end(), ch) == key.end()) continue;
+      ++evaluated;
+      const double ratio = e.at("ratio").get<double>();
+      det << (evaluated > 1 ? "; " : "") << e.at("condition").get<std::string>() << " " << ch
+          << " RMS z " << e.at("rms_z_before").get<double>() << " -> "
+          << e.at("rms_z_after").get<double>() << " (ratio " << ratio << ")";
+      if (ratio > 0.5) halved = false;
+    }
+    criterion("held-out error halved", evaluated > 0 && halved,
+              evaluated > 0 ? det.str() : "no held-out key channel evaluated (no fit, or no "
+                                          "significant mismatch)");
+    bool within = false;
+    std::string fit_detail = "no fit";
+    if (!d.at("fit").is_null() && d.at("fit").at("mechanism").get<std::string>() == truth) {
+      const double lo = d.at("fit").at("interval")[0].get<double>();
+      const double hi = d.at("fit").at("interval")[1].get<double>();
+      within = lo <= value && value <= hi;
+      std::ostringstream os;
+      os << "fitted " << d.at("fit").at("theta").get<double>() << " [" << lo << ", " << hi
+         << "], truth " << value;
+      fit_detail = os.str();
+    }
+    criterion("truth within interval", within, fit_detail);
+  }
+  j["passed"] = pass;
+  return {pass, text.str(), j.dump(2)};
+}
+
+}  // namespace furrow::diagnosis

@@ -1,0 +1,25 @@
+# Blinded harness: concealed clay–steel adhesion. The truth's clay sticks to the 65Mn opener
+# with a JKR surface energy of 10 J/m² (the base model has the study's 2.798 J/m²) — a wet,
+# sticky clay as field engineers meet it (EDEM calibrations of sticky soils: 5–15 J/m²).
+kind: synthetic_recordings
+scenario: furrow_coarse.yaml
+set:
+  - "materials_set[1]=interactions[1].surface_energy_jm2=10"
+truth: {mechanism: clay_steel_adhesion, value: 10}
+conditions:
+  - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
+  - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}
+repeats: 2
+seed: 101                  # the truth's beds (101, 102); the diagnosis uses the base seed 11, 12
+noise:                     # white measurement noise, one sd per sample
+  depth_mm: 1.0
+  draft_N: 15
+  vertical_N: 15
+  spring_deflection_mm: 0.2
+  profile_mm: 2
+  seed: 7
+nuisance:                  # not a candidate: a small 7 Hz speed ripple and a travel registration error
+  speed_jitter_kmh: 0.15
+  speed_jitter_hz: 7
+  travel_offset_mm: 3
+spacing_mm: 5

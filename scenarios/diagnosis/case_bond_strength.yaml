@@ -1,0 +1,25 @@
+# Blinded harness: concealed stronger aggregate bonding: bond strengths 3 × the study's
+# (a drier, harder-set clay crust).
+kind: synthetic_recordings
+scenario: furrow_coarse.yaml
+set:
+  - "materials_set[1]=interactions[0].bond.normal_strength_pa=8.25e6"
+  - "materials_set[2]=interactions[0].bond.shear_strength_pa=69240"
+truth: {mechanism: bond_strength, value: 3}
+conditions:
+  - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
+  - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}
+repeats: 2
+seed: 101                  # the truth's beds (101, 102); the diagnosis uses the base seed 11, 12
+noise:                     # white measurement noise, one sd per sample
+  depth_mm: 1.0
+  draft_N: 15
+  vertical_N: 15
+  spring_deflection_mm: 0.2
+  profile_mm: 2
+  seed: 7
+nuisance:                  # not a candidate: a small 7 Hz speed ripple and a travel registration error
+  speed_jitter_kmh: 0.15
+  speed_jitter_hz: 7
+  travel_offset_mm: 3
+spacing_mm: 5
