@@ -185,6 +185,15 @@ void validate_planter_model(const PlanterModel& m) {
       fail("gauge_wheel.damping_nspm", "damping must not be negative", num(g.damping),
            "a number >= 0 (N·s/m)");
   }
+
+  // Keys as the furrow scenario spells them (the model file has no linkage friction).
+  const LinkageFrictionParams& f = m.linkage_friction;
+  if (!(f.coulomb_torque >= 0.0) || !std::isfinite(f.coulomb_torque))
+    fail("planter.linkage_friction_nm", "friction torque must be finite and not negative",
+         num(f.coulomb_torque), "a number >= 0 (N·m)");
+  if (!(f.viscous >= 0.0) || !std::isfinite(f.viscous))
+    fail("planter.linkage_damping_nms", "damping must be finite and not negative", num(f.viscous),
+         "a number >= 0 (N·m·s/rad)");
 }
 
 }  // namespace furrow::mbd

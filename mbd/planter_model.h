@@ -36,6 +36,15 @@ struct GaugeWheelParams {
   double damping = 0.0;                              ///< N·s/m, >= 0
 };
 
+/// Friction and damping in the depth-control linkage, lumped at the lower link's frame pin B
+/// (the revolute that carries the travel stops): worn pins and bushings, a parallelogram
+/// that binds. Both resist the linkage rate dφ/dt, on top of the spring's own damping; both
+/// 0 (off) by default. DART applies them at the joint (mbd/planter_row_unit.cpp).
+struct LinkageFrictionParams {
+  double coulomb_torque = 0.0;  ///< N·m, >= 0: dry-friction torque at B (sticks below it)
+  double viscous = 0.0;         ///< N·m·s/rad, >= 0: viscous torque per linkage rate at B
+};
+
 struct PlanterModel {
   RigidMass frame;  ///< frame coords (the row unit's share of the toolbar and hopper)
   Eigen::Vector3d upper_frame_pin = Eigen::Vector3d::Zero();  ///< A, m, frame coords
@@ -51,6 +60,7 @@ struct PlanterModel {
   double max_angle = 0.0;      ///< rad, travel stop: largest φ (opener lowest), > min_angle
   double initial_angle = 0.0;  ///< rad, φ at t = 0, within the stops
   GaugeWheelParams gauge_wheel;
+  LinkageFrictionParams linkage_friction;  ///< off (0, 0) unless a scenario sets it
 };
 
 /// Checks the model is physically consistent: positive masses and positive-definite

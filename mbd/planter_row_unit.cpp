@@ -169,6 +169,13 @@ struct PlanterRowUnit::Impl {
     lower_joint->setPositionLowerLimit(0, model.min_angle);
     lower_joint->setPositionUpperLimit(0, model.max_angle);
     lower_joint->setLimitEnforcement(true);
+    // Friction and damping of the linkage at B (both 0 = DART's defaults unless set). The
+    // Coulomb torque is a JointCoulombFrictionConstraint that DART's constraint solver
+    // builds afresh each step (no warm start, so nothing to checkpoint) and solves in the
+    // same LCP as the loop closure and the stops; the damping acts in the joint's forward
+    // dynamics, implicitly in the step.
+    lower_joint->setCoulombFriction(0, model.linkage_friction.coulomb_torque);
+    lower_joint->setDampingCoefficient(0, model.linkage_friction.viscous);
 
     // Assemble at the initial angle: both links at φ, the shank counter-rotated to keep
     // the frame's attitude, everything moving with the frame.

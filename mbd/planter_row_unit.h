@@ -2,7 +2,8 @@
 // (no DART type appears here), for the coupling layer, the standalone scenario and tests.
 //
 // Bodies: the frame on a velocity-driven prismatic joint along the slope (bin x); the
-// lower link, revolute on the frame at pin B, carrying the travel stops as joint limits;
+// lower link, revolute on the frame at pin B, carrying the travel stops as joint limits and the
+// linkage friction and damping (PlanterModel::linkage_friction) as joint friction and damping;
 // the shank with the opener (one rigid body), revolute on the lower link at pin D; the
 // upper link, revolute on the frame at pin A. The loop A–C–D–B is closed by a DART
 // BallJointConstraint at pin C between the upper link and the shank. Two degrees of
