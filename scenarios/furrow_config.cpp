@@ -17,6 +17,11 @@ constexpr double kMm = 1e-3;
 
 }  // namespace
 
+double SurfaceUndulationSpec::surface(double x) const {
+  if (amplitude == 0.0) return 0.0;
+  return -0.5 * amplitude * (1.0 - std::cos(2.0 * std::numbers::pi * x / wavelength + phase));
+}
+
 double start_angle_for_clearance(const mbd::PlanterModel& model, double clearance,
                                  const std::string& source_path) {
   const double s =
@@ -60,8 +65,9 @@ FurrowConfig load_furrow_config(const std::string& path,
   cfg.gravity = root.number("gravity_mps2", Range::above(0.0), 9.80665);
 
   // --- the machine
-  const ConfigMap planter = root.map("planter", {"model", "model_set", "spring_precompression_mm",
-                                                 "start_clearance_mm", "lowering_mps"});
+  const ConfigMap planter =
+      root.map("planter", {"model", "model_set", "spring_precompression_mm", "start_clearance_mm",
+                           "lowering_mps", "linkage_friction_nm", "linkage_damping_nms"});
   std::vector<std::string> model_set;
   cfg.model = resolve_planter_model(planter, path, cfg.model_path, model_set);
   if (planter.has("spring_precompression_mm"))
@@ -70,6 +76,12 @@ FurrowConfig load_furrow_config(const std::string& path,
   cfg.start_clearance =
       planter.number("start_clearance_mm", Range::closed(-50.0, 200.0), 5.0) * kMm;
   cfg.lowering_speed = planter.number("lowering_mps", Range::open_closed(0.0, 10.0), 0.3);
+  // Friction and damping at the linkage's lower frame pin B (mbd::LinkageFrictionParams):
+  // candidate missing physics for the diagnosis, off by default.
+  cfg.model.linkage_friction.coulomb_torque =
+      planter.number("linkage_friction_nm", Range::at_least(0.0), 0.0);
+  cfg.model.linkage_friction.viscous =
+      planter.number("linkage_damping_nms", Range::at_least(0.0), 0.0);
   cfg.towing = read_towing_profile(root.map("towing", kTowingKeys), Range::open_closed(0.0, 50.0));
 
   // --- the opener mesh: its body frame origin goes on the model's tip
@@ -80,10 +92,11 @@ FurrowConfig load_furrow_config(const std::string& path,
   read_mesh_shape(opener, path, names, cfg.opener);
 
   // --- the soil bin
-  const ConfigMap bin =
-      root.map("bin", {"length_mm", "width_mm", "depth_mm", "periodic_y", "particle_material",
-                       "walls_material", "particle_scale", "size_classes", "settle_s", "relax_s",
-                       "packing", "overfill", "rayleigh_fraction", "cache_dir"});
+  const ConfigMap bin = root.map(
+      "bin", {"length_mm", "width_mm", "depth_mm", "periodic_y", "particle_material",
+              "walls_material", "particle_scale", "size_classes", "settle_s", "relax_s", "packing",
+              "overfill", "rayleigh_fraction", "cache_dir", "undulation_amplitude_mm",
+              "undulation_wavelength_mm", "undulation_phase_deg"});
   SoilBinSpec& b = cfg.bin;
   b.length = bin.number("length_mm", Range::open_closed(0.0, 1e5), 500.0) * kMm;
   b.width = bin.number("width_mm", Range::open_closed(0.0, 1e5), 160.0) * kMm;
@@ -119,6 +132,19 @@ FurrowConfig load_furrow_config(const std::string& path,
         .fail("the bin is shallower than four of its largest particles (radius " +
                   format_number(rmax / kMm) + " mm)",
               "depth_mm >= " + format_number(4.0 * rmax / kMm) + ", or a smaller particle_scale");
+
+  // The field's undulation, cut into the prepared bed at the run's start (not cached).
+  {
+    SurfaceUndulationSpec& u = cfg.undulation;
+    u.amplitude = bin.number("undulation_amplitude_mm", Range::at_least(0.0), 0.0) * kMm;
+    if (!(u.amplitude < 0.5 * b.depth))
+      bin.at("undulation_amplitude_mm", "")
+          .fail("troughs this deep would cut through half the bin",
+                "a value in [0, " + format_number(0.5 * b.depth / kMm) +
+                    ") mm (half of bin.depth_mm)");
+    u.wavelength = bin.number("undulation_wavelength_mm", Range::above(0.0), 200.0) * kMm;
+    u.phase = bin.number("undulation_phase_deg", Range::any(), 0.0) * kDeg;
+  }
 
   // --- travel: where the tip starts, and the steady region along x
   const ConfigMap travel =

@@ -39,6 +39,21 @@ struct SoilBinSpec {
   std::string cache_dir;  ///< where prepared beds are kept; "" = no cache
 };
 
+/// A sinusoidal undulation of the field surface along travel (a candidate missing physics
+/// for the diagnosis; off by default). Cut into the prepared, levelled bed at the run's
+/// start — it is not part of the bed's cache key, so one flat bed serves every undulation:
+/// every particle whose centre lies above s(x) is removed, with
+///   s(x) = −A (1 − cos(2π x / λ + φ)) / 2   (crests on the levelled surface z = 0, troughs A
+///   below). Depths are still measured from z = 0, the crests' plane.
+struct SurfaceUndulationSpec {
+  double amplitude = 0.0;   ///< m, A: troughs below crests, [0, bin depth / 2); 0: off
+  double wavelength = 0.2;  ///< m, λ, > 0
+  double phase = 0.0;       ///< rad, φ at x = 0 (0: a crest at the bin's start)
+
+  /// s(x), m: the cut surface's height at bin x (m); 0 everywhere when A = 0.
+  [[nodiscard]] double surface(double x) const;
+};
+
 /// Periodic checkpoints of the whole coupled state (docs/reliability.md); they do not change
 /// the results.
 struct CheckpointSpec {
@@ -72,6 +87,7 @@ struct FurrowConfig {
 
   MeshSpec opener;  ///< the opener mesh; its body frame origin is mounted at model.tip
   SoilBinSpec bin;
+  SurfaceUndulationSpec undulation;  ///< bin.undulation_*: cut at the run's start, not cached
 
   double start_x = 0.0;          ///< m, tip x at t = 0, inside the bin
   double steady_start = 0.0;     ///< m, tip x where the steady region (statistics) begins

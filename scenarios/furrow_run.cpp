@@ -139,6 +139,7 @@ std::string FurrowSummary::to_json() const {
   j["interface_work_machine_J"] = interface_work_machine_J;
   j["interface_energy_error_J"] = interface_work_machine_J - interface_work_soil_J;
   j["particles"] = particles;
+  j["undulation_removed"] = undulation_removed;
   j["bonds_formed"] = bonds_formed;
   j["bonds_broken"] = bonds_broken;
   j["dem_dt_s"] = dem_dt_s;
@@ -188,6 +189,12 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
   sum.bed_wall_s = bed.wall_seconds;
   sum.bed_from_cache = bed.from_cache;
   sum.bed_file = bed.file.string();
+  // The field's undulation is cut into the (cached, flat) bed here, before anything reads
+  // it; bonds form later, at the run's start, among the particles that remain.
+  sum.undulation_removed = cut_undulation(bed.state, cfg.undulation);
+  if (!quiet && sum.undulation_removed > 0)
+    std::fprintf(stderr, "furrow: surface undulation removed %zu particles\n",
+                 sum.undulation_removed);
   const auto t0 = std::chrono::steady_clock::now();
 
   // --- DEM side: the bin with the opener mesh, JKR and bonds as configured

@@ -133,6 +133,17 @@ std::string soil_bin_key(const FurrowConfig& cfg) {
   return std::string(e.c_str()) + "\n";
 }
 
+std::size_t cut_undulation(dem::ParticleState& state, const SurfaceUndulationSpec& u) {
+  if (u.amplitude == 0.0) return 0;
+  std::vector<std::uint32_t> keep;
+  keep.reserve(state.size());
+  for (std::uint32_t i = 0; i < state.size(); ++i)
+    if (state.position[i].z() <= u.surface(state.position[i].x())) keep.push_back(i);
+  const std::size_t removed = state.size() - keep.size();
+  if (removed > 0) state.permute(keep);
+  return removed;
+}
+
 PreparedBed prepare_soil_bin(const FurrowConfig& cfg, bool quiet) {
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] {

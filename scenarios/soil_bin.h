@@ -38,4 +38,9 @@ std::string soil_bin_key(const FurrowConfig& cfg);
 /// settling blows up.
 PreparedBed prepare_soil_bin(const FurrowConfig& cfg, bool quiet);
 
+/// Cuts the field's undulation into a prepared bed: removes every particle whose centre z
+/// lies above u.surface(x) (the remaining ones keep their order). Returns how many were
+/// removed; with u.amplitude = 0 the state is left untouched and 0 is returned.
+std::size_t cut_undulation(dem::ParticleState& state, const SurfaceUndulationSpec& u);
+
 }  // namespace furrow::scenarios

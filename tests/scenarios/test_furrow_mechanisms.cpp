@@ -1,0 +1,119 @@
+// The furrow scenario's switchable "missing physics" keys (issue 8): linkage friction and
+// damping reach the machine model, the surface undulation is cut into the bed exactly as
+// s(x) says and stays out of the bed's cache key, and bad values are refused naming the key.
+#include <catch2/catch.hpp>
+
+#include "dem/particle_state.h"
+#include "scenarios/config_reader.h"
+#include "scenarios/furrow_config.h"
+#include "scenarios/soil_bin.h"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+using namespace furrow;
+
+namespace {
+
+std::string uphill() { return std::string(FURROW_SOURCE_DIR) + "/scenarios/furrow_uphill.yaml"; }
+
+// A regular lattice of 5 mm spheres filling x ∈ [0, 0.5], z ∈ [−0.09, 0] (centres 5 mm
+// below the surface at the top), as a stand-in for a levelled bed.
+dem::ParticleState lattice() {
+  dem::ParticleState s;
+  const double r = 0.005;
+  for (double x = r; x < 0.5; x += 2 * r)
+    for (double y = -0.02; y <= 0.02 + 1e-12; y += 2 * r)
+      for (double z = -r; z > -0.09; z -= 2 * r) s.add_sphere({x, y, z}, r, 2600.0, 0);
+  return s;
+}
+
+void fails(const std::vector<std::string>& sets, const std::string& key, const std::string& words) {
+  try {
+    (void)scenarios::load_furrow_config(uphill(), sets);
+    FAIL("accepted " << sets.front());
+  } catch (const scenarios::ConfigError& e) {
+    INFO(e.what());
+    CHECK(e.key_path() == key);
+    CHECK(std::string(e.what()).find(words) != std::string::npos);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("furrow: the mechanism keys are off by default and reach the model when set",
+          "[furrow][mechanisms]") {
+  const auto base = scenarios::load_furrow_config(uphill());
+  CHECK(base.model.linkage_friction.coulomb_torque == 0.0);
+  CHECK(base.model.linkage_friction.viscous == 0.0);
+  CHECK(base.undulation.amplitude == 0.0);
+  CHECK(base.undulation.wavelength == Approx(0.2));
+  CHECK(base.undulation.phase == 0.0);
+
+  const auto set = scenarios::load_furrow_config(
+      uphill(), {"planter.linkage_friction_nm=20", "planter.linkage_damping_nms=3.5",
+                 "bin.undulation_amplitude_mm=15", "bin.undulation_wavelength_mm=250",
+                 "bin.undulation_phase_deg=90"});
+  CHECK(set.model.linkage_friction.coulomb_torque == 20.0);
+  CHECK(set.model.linkage_friction.viscous == 3.5);
+  CHECK(set.undulation.amplitude == Approx(0.015));
+  CHECK(set.undulation.wavelength == Approx(0.25));
+  CHECK(set.undulation.phase == Approx(0.5 * std::numbers::pi));
+  // The undulation is cut at the run's start: the cached flat bed is the same one.
+  CHECK(scenarios::soil_bin_key(set) == scenarios::soil_bin_key(base));
+  // The resolved configuration records them, so a checkpoint of one cannot resume the other.
+  CHECK(set.resolved_yaml != base.resolved_yaml);
+}
+
+TEST_CASE("furrow: the surface undulation removes exactly the particles above s(x)",
+          "[furrow][mechanisms]") {
+  const dem::ParticleState bed = lattice();
+  REQUIRE(bed.size() > 1000);
+
+  scenarios::SurfaceUndulationSpec off;
+  dem::ParticleState untouched = bed;
+  CHECK(scenarios::cut_undulation(untouched, off) == 0);
+  CHECK(untouched.position == bed.position);
+
+  std::size_t previous = 0;
+  for (const double amplitude : {0.01, 0.02, 0.04}) {
+    CAPTURE(amplitude);
+    scenarios::SurfaceUndulationSpec u;
+    u.amplitude = amplitude;
+    u.wavelength = 0.2;
+    u.phase = 0.3;
+    // The cut surface: crests on z = 0, troughs A below, period λ.
+    CHECK(u.surface(-0.3 * 0.2 / (2 * std::numbers::pi)) == Approx(0.0).margin(1e-15));
+    CHECK(u.surface((std::numbers::pi - 0.3) * 0.2 / (2 * std::numbers::pi)) == Approx(-amplitude));
+    CHECK(u.surface(0.123) == Approx(u.surface(0.123 + 0.2)));
+
+    dem::ParticleState cut = bed;
+    const std::size_t removed = scenarios::cut_undulation(cut, u);
+    CHECK(removed == bed.size() - cut.size());
+    for (std::size_t i = 0; i < cut.size(); ++i)
+      REQUIRE(cut.position[i].z() <= u.surface(cut.position[i].x()));
+    // Only those above it went: every particle of the bed is either kept or above s(x).
+    std::size_t above = 0;
+    for (std::size_t i = 0; i < bed.size(); ++i)
+      above += bed.position[i].z() > u.surface(bed.position[i].x()) ? 1 : 0;
+    CHECK(removed == above);
+    for (std::size_t i = 1; i < cut.size(); ++i) REQUIRE(cut.id[i] > cut.id[i - 1]);
+    CHECK(removed > previous);  // deeper troughs cut more
+    previous = removed;
+  }
+}
+
+TEST_CASE("furrow: bad mechanism values are refused with the key and what is allowed",
+          "[furrow][mechanisms]") {
+  fails({"planter.linkage_friction_nm=-1"}, "planter.linkage_friction_nm", "[0, inf)");
+  fails({"planter.linkage_damping_nms=-0.1"}, "planter.linkage_damping_nms", "[0, inf)");
+  fails({"bin.undulation_amplitude_mm=-2"}, "bin.undulation_amplitude_mm", "[0, inf)");
+  // The default bin is 90 mm deep: troughs must stay above 45 mm.
+  fails({"bin.undulation_amplitude_mm=45"}, "bin.undulation_amplitude_mm", "[0, 45)");
+  fails({"bin.depth_mm=120", "bin.undulation_amplitude_mm=70"}, "bin.undulation_amplitude_mm",
+        "[0, 60)");
+  fails({"bin.undulation_wavelength_mm=0"}, "bin.undulation_wavelength_mm", "(0, inf)");
+  fails({"bin.undulation_wavelength_mm=-100"}, "bin.undulation_wavelength_mm", "(0, inf)");
+}
