@@ -65,9 +65,10 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
       ->check(CLI::Range(0.0, 1000.0));
   d->add_flag("--force", o->force, "Rerun runs whose identity changed instead of refusing");
 
-  auto* s = app.add_subcommand(
-      "synthesize", "Make recordings from a truth model with a concealed effect, noise and "
-                    "nuisances (the blinded harness' generator)");
+  auto* s =
+      app.add_subcommand("synthesize",
+                         "Make recordings from a truth model with a concealed effect, noise and "
+                         "nuisances (the blinded harness' generator)");
   s->add_option("generator", o->generator, "Generator YAML (kind: synthetic_recordings)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -76,8 +77,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
 
   auto* c = app.add_subcommand("diagnose-check",
                                "Score a diagnosis against the truth of synthesized recordings");
-  c->add_option("--truth", o->truth, "truth.json from synthesize")->required()->check(
-      CLI::ExistingFile);
+  c->add_option("--truth", o->truth, "truth.json from synthesize")
+      ->required()
+      ->check(CLI::ExistingFile);
   c->add_option("--diagnosis", o->diagnosis, "diagnosis.json from diagnose")
       ->required()
       ->check(CLI::ExistingFile);
@@ -105,8 +107,8 @@ int DiagnoseCommands::run() const {
       d.threshold_sigma = o.threshold;
       d.rank.min_delta_bic = o.min_delta_bic;
       const diagnosis::DiagnosisResult r = diagnosis::run_diagnosis(d, std::cout);
-      std::cout << r.summary << "  report: " << r.report_path.string() << "\n  json: "
-                << r.json_path.string() << "\n";
+      std::cout << r.summary << "  report: " << r.report_path.string()
+                << "\n  json: " << r.json_path.string() << "\n";
       return 0;
     }
     if (synthesize_->parsed()) {

@@ -13,8 +13,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <ostream>
@@ -110,8 +110,8 @@ scenarios::SweepConfig phase_sweep(const DiagnoseOptions& o, const std::vector<R
         {"seed", std::to_string(r.seed)}};
     std::vector<std::string> scen, mat;
     for (std::size_t m = 0; m < mech.size(); ++m)
-      mechanism_settings(mech[m], static_cast<int>(m) == r.mechanism ? r.theta : mech[m].base,
-                         scen, mat);
+      mechanism_settings(mech[m], static_cast<int>(m) == r.mechanism ? r.theta : mech[m].base, scen,
+                         mat);
     for (const std::string& e : scen) {
       const auto eq = e.find('=');
       kv.emplace_back(e.substr(0, eq), e.substr(eq + 1));
@@ -173,8 +173,8 @@ PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
   for (const scenarios::SweepCase& c : scenarios::enumerate_cases(sweep))
     for (const std::string& x : c.sets) identity += "\n" + x;
   scenarios::SweepRunOptions so;
-  so.out_dir = (o.runs_dir.empty() ? o.out_dir / "runs" : o.runs_dir) /
-               (name + "-" + text_hash(identity));
+  so.out_dir =
+      (o.runs_dir.empty() ? o.out_dir / "runs" : o.runs_dir) / (name + "-" + text_hash(identity));
   so.executable = o.executable;
   so.jobs = o.jobs;
   so.threads = o.threads;
@@ -189,8 +189,8 @@ PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
   out.failed = static_cast<int>(r.failed.size());
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const bool failed = std::find(r.failed.begin(), r.failed.end(), k) != r.failed.end();
-    out.dirs.push_back(failed ? fs::path() : so.out_dir / "cases" /
-                                                 scenarios::case_dir_name(k, runs.size()));
+    out.dirs.push_back(failed ? fs::path()
+                              : so.out_dir / "cases" / scenarios::case_dir_name(k, runs.size()));
   }
   return out;
 }
@@ -235,7 +235,7 @@ ordered_json errors_json(const std::vector<ChannelError>& e) {
                  {"unit", x.unit},
                  {"rms_z", x.rms_z},
                  {"steady_mean_error", std::isfinite(x.steady_error) ? ordered_json(x.steady_error)
-                                                                    : ordered_json(nullptr)},
+                                                                     : ordered_json(nullptr)},
                  {"features", x.n}});
   return a;
 }
@@ -259,10 +259,10 @@ void depth_plot(const std::string& cond, const std::vector<io::Recording>& recs,
   auto add = [&](const fs::path& dir, const std::string& label, const std::string& color) {
     if (dir.empty()) return;
     const RunRecordings rr = run_recordings(dir, cond);
-    depth.series.push_back({label, rr.furrow.column("depth_mm"), color,
-                            rr.furrow.column("travel_mm")});
-    draft.series.push_back({label, rr.furrow.column("draft_N"), color,
-                            rr.furrow.column("travel_mm")});
+    depth.series.push_back(
+        {label, rr.furrow.column("depth_mm"), color, rr.furrow.column("travel_mm")});
+    draft.series.push_back(
+        {label, rr.furrow.column("draft_N"), color, rr.furrow.column("travel_mm")});
   };
   add(base_run, "base model", "#1f77b4");
   add(fitted_run, "fitted model", "#d62728");
@@ -299,16 +299,17 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     }
   }
   if (conds.empty())
-    throw io::RecordingError("no furrow recording among the recordings: the furrow diagnosis "
-                             "compares furrow runs (lab recordings are read but not used)");
+    throw io::RecordingError(
+        "no furrow recording among the recordings: the furrow diagnosis "
+        "compares furrow runs (lab recordings are read but not used)");
   std::vector<std::string> fitted = o.fit_conditions;
   if (fitted.empty()) fitted.push_back(order.front());
   for (const std::string& f : fitted)
     if (!conds.count(f)) {
       std::string all;
       for (const std::string& c : order) all += (all.empty() ? "" : ", ") + c;
-      throw std::invalid_argument("--fit-on " + f + ": no such condition; the recordings have: " +
-                                  all);
+      throw std::invalid_argument("--fit-on " + f +
+                                  ": no such condition; the recordings have: " + all);
     }
   std::vector<std::string> held;
   for (const std::string& c : order)
@@ -319,8 +320,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   if (!o.mechanisms.empty()) {
     std::vector<Mechanism> keep;
     for (const std::string& id : o.mechanisms) {
-      const auto it = std::find_if(mech.begin(), mech.end(),
-                                   [&](const Mechanism& m) { return m.id == id; });
+      const auto it =
+          std::find_if(mech.begin(), mech.end(), [&](const Mechanism& m) { return m.id == id; });
       if (it == mech.end()) {
         std::string all;
         for (const Mechanism& m : mech) all += (all.empty() ? "" : ", ") + m.id;
@@ -351,16 +352,15 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   std::vector<RunSpec> base_runs;
   for (const std::string& c : order)
     for (int s = 0; s < plan.seeds; ++s) base_runs.push_back({c, base.bin.seed + s, -1, 0.0});
-  const PhaseResult pb = run_phase("base", o, base_runs, mech, conds, mbase, base.resolved_yaml, progress);
+  const PhaseResult pb =
+      run_phase("base", o, base_runs, mech, conds, mbase, base.resolved_yaml, progress);
   std::vector<std::size_t> all_idx(base_runs.size()), first_idx;
   for (std::size_t k = 0; k < base_runs.size(); ++k) {
     all_idx[k] = k;
     if (pb.dirs[k].empty())
-      throw std::runtime_error("the base run of " + base_runs[k].condition +
-                               " failed: see " +
-                               (pb.root / "cases" / scenarios::case_dir_name(k, base_runs.size()) /
-                                "log.txt")
-                                   .string());
+      throw std::runtime_error(
+          "the base run of " + base_runs[k].condition + " failed: see " +
+          (pb.root / "cases" / scenarios::case_dir_name(k, base_runs.size()) / "log.txt").string());
     if (base_runs[k].seed == base.bin.seed) first_idx.push_back(k);
   }
   const FeatureSet sim_base = run_features(pb.dirs, base_runs, all_idx, fset);
@@ -374,7 +374,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   std::vector<RunSpec> sig_runs;
   for (int m = 0; m < M; ++m)
     for (const std::string& c : order) sig_runs.push_back({c, base.bin.seed, m, mech[m].probe});
-  const PhaseResult ps = run_phase("signatures", o, sig_runs, mech, conds, mbase, base.resolved_yaml, progress);
+  const PhaseResult ps =
+      run_phase("signatures", o, sig_runs, mech, conds, mbase, base.resolved_yaml, progress);
   std::vector<Signature> sigs;
   std::vector<std::pair<double, double>> bounds;
   std::vector<std::string> notes;
@@ -394,8 +395,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     }
     probe_features[m] = run_features(ps.dirs, sig_runs, idx, fset);
     // Per-run noise (one bed): the signature's error is that of a difference of two runs.
-    sigs.push_back(signature(mech[m].id, mech[m].probe - mech[m].base, sim_base_s0,
-                             probe_features[m]));
+    sigs.push_back(
+        signature(mech[m].id, mech[m].probe - mech[m].base, sim_base_s0, probe_features[m]));
     const double step = mech[m].probe - mech[m].base;
     (void)step;
     bounds.push_back({mech[m].lo - mech[m].base, mech[m].hi - mech[m].base});
@@ -420,7 +421,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     std::vector<double> levels;
     const double spread = std::max(std::abs(est - L.base), 0.1 * (L.hi - L.lo));
     for (int k = 0; k < plan.fit_levels; ++k) {
-      const double f = plan.fit_levels == 1 ? 0.0 : -0.5 + static_cast<double>(k) / (plan.fit_levels - 1);
+      const double f =
+          plan.fit_levels == 1 ? 0.0 : -0.5 + static_cast<double>(k) / (plan.fit_levels - 1);
       double t = std::clamp(est + f * spread, L.lo, L.hi);
       auto near = [&](double a) { return std::abs(a - t) < 1e-6 * (L.hi - L.lo); };
       if (near(L.base) || near(L.probe) ||
@@ -445,7 +447,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       std::vector<std::size_t> idx;
       for (std::size_t k = 0; k < fit_runs.size(); ++k)
         if (fit_runs[k].theta == t && !pf.dirs[k].empty()) idx.push_back(k);
-      if (idx.size() == fitted.size()) pts.push_back({t, run_features(pf.dirs, fit_runs, idx, fset)});
+      if (idx.size() == fitted.size())
+        pts.push_back({t, run_features(pf.dirs, fit_runs, idx, fset)});
     }
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
     progress << "diagnose: " << L.id << " fitted on";
@@ -453,7 +456,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     progress << ": " << L.parameter << " = " << num(pfit.theta, 4) << " [" << num(pfit.lo, 4)
              << ", " << num(pfit.hi, 4) << "] " << L.unit << "\n";
     for (const std::string& c : order)
-      for (int s = 0; s < plan.seeds; ++s) final_runs.push_back({c, base.bin.seed + s, lead, pfit.theta});
+      for (int s = 0; s < plan.seeds; ++s)
+        final_runs.push_back({c, base.bin.seed + s, lead, pfit.theta});
     pfinal = run_phase("final", o, final_runs, mech, conds, mbase, base.resolved_yaml, progress);
     std::vector<std::size_t> idx;
     for (std::size_t k = 0; k < final_runs.size(); ++k)
@@ -495,21 +499,19 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   for (const ChannelError& b : before) {
     for (const ChannelError& a : after)
       if (a.condition == b.condition && a.channel == b.channel) {
-        const bool is_fit =
-            std::find(fitted.begin(), fitted.end(), b.condition) != fitted.end();
-        improvement.push_back({{"condition", b.condition},
-                               {"channel", b.channel},
-                               {"set", is_fit ? "fitted" : "held_out"},
-                               {"rms_z_before", b.rms_z},
-                               {"rms_z_after", a.rms_z},
-                               {"ratio", b.rms_z > 0 ? a.rms_z / b.rms_z : 1.0},
-                               {"steady_error_before", std::isfinite(b.steady_error)
-                                                           ? ordered_json(b.steady_error)
-                                                           : ordered_json(nullptr)},
-                               {"steady_error_after", std::isfinite(a.steady_error)
-                                                          ? ordered_json(a.steady_error)
-                                                          : ordered_json(nullptr)},
-                               {"unit", b.unit}});
+        const bool is_fit = std::find(fitted.begin(), fitted.end(), b.condition) != fitted.end();
+        improvement.push_back(
+            {{"condition", b.condition},
+             {"channel", b.channel},
+             {"set", is_fit ? "fitted" : "held_out"},
+             {"rms_z_before", b.rms_z},
+             {"rms_z_after", a.rms_z},
+             {"ratio", b.rms_z > 0 ? a.rms_z / b.rms_z : 1.0},
+             {"steady_error_before",
+              std::isfinite(b.steady_error) ? ordered_json(b.steady_error) : ordered_json(nullptr)},
+             {"steady_error_after",
+              std::isfinite(a.steady_error) ? ordered_json(a.steady_error) : ordered_json(nullptr)},
+             {"unit", b.unit}});
       }
   }
 
@@ -654,22 +656,24 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
        << num(pfit.theta, 4) << " " << mech[lead].unit << " (interval " << num(pfit.lo, 4) << " – "
        << num(pfit.hi, 4) << ", base model " << num(mech[lead].base, 4) << "), fitted on "
        << fitted.front() << (fitted.size() > 1 ? " and others" : "") << ".\n\n";
-  md << "## Recordings\n\n| id | kind | condition | slope (°) | speed (km/h) | pre-compression (mm) "
+  md << "## Recordings\n\n| id | kind | condition | slope (°) | speed (km/h) | pre-compression "
+        "(mm) "
         "| repeat | rows |\n|---|---|---|---|---|---|---|---|\n";
   for (const io::Recording& r : recs)
     md << "| " << r.id << " | " << r.kind << " | " << r.conditions.condition << " | "
        << r.conditions.slope_deg << " | " << r.conditions.speed_kmh << " | "
-       << r.conditions.spring_precompression_mm << " | " << r.conditions.repeat << " | "
-       << r.rows() << " |\n";
+       << r.conditions.spring_precompression_mm << " | " << r.conditions.repeat << " | " << r.rows()
+       << " |\n";
   md << "\n## Where the base model and the recordings differ\n\n";
   for (const std::string& s : located.statements) md << "- " << s << "\n";
-  md << "\nχ² = " << fixed(located.chi2, 1) << " on " << located.n << " scored features (p = "
-     << num(located.p) << "); σ combines the recordings' noise (repeats or batch means) and the "
+  md << "\nχ² = " << fixed(located.chi2, 1) << " on " << located.n
+     << " scored features (p = " << num(located.p)
+     << "); σ combines the recordings' noise (repeats or batch means) and the "
      << "simulation's (" << plan.seeds << " bed realisation(s)).\n\n"
      << "| feature | recorded | simulated | unit | z |\n|---|---|---|---|---|\n";
   for (const Residual& r : located.residuals)
-    md << "| " << r.name << (r.scored ? "" : " (summary)") << " | " << fixed(r.recorded, 2)
-       << " ± " << fixed(r.se_recorded, 2) << " | " << fixed(r.simulated, 2) << " ± "
+    md << "| " << r.name << (r.scored ? "" : " (summary)") << " | " << fixed(r.recorded, 2) << " ± "
+       << fixed(r.se_recorded, 2) << " | " << fixed(r.simulated, 2) << " ± "
        << fixed(r.se_simulated, 2) << " | " << r.unit << " | " << fixed(r.z(), 1) << " |\n";
   md << "\n![residuals](plots/residuals.png)\n\n## Candidate mechanisms, ranked\n\n"
      << "Each candidate's signature is simulated (its probe value against the base, the same "
@@ -706,8 +710,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       md << "| " << e["condition"].get<std::string>() << " | " << e["set"].get<std::string>()
          << " | " << e["channel"].get<std::string>() << " | "
          << fixed(e["rms_z_before"].get<double>(), 2) << " | "
-         << fixed(e["rms_z_after"].get<double>(), 2) << " | "
-         << fixed(e["ratio"].get<double>(), 2) << " | "
+         << fixed(e["rms_z_after"].get<double>(), 2) << " | " << fixed(e["ratio"].get<double>(), 2)
+         << " | "
          << (e["steady_error_before"].is_null() ? "—"
                                                 : fixed(e["steady_error_before"].get<double>(), 2))
          << " | "
@@ -717,12 +721,13 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   }
   md << "\n## Along travel\n\n";
   for (const std::string& c : order) md << "![" << c << "](plots/travel_" << c << ".png)\n";
-  md << "\n## Cost\n\n" << (pb.ran + ps.ran + pf.ran + pfinal.ran) << " runs now, "
+  md << "\n## Cost\n\n"
+     << (pb.ran + ps.ran + pf.ran + pfinal.ran) << " runs now, "
      << (pb.skipped + ps.skipped + pf.skipped + pfinal.skipped)
      << " reused from an earlier attempt, " << (pb.failed + ps.failed + pf.failed + pfinal.failed)
-     << " failed; " << fixed(wall / 60, 1) << " min wall with " << o.jobs << " at once. Plan: "
-     << plan.seeds << " seed(s) per condition, " << plan.fit_levels << " fit levels (" << plan.runs
-     << " runs; minimum " << plan.minimum << ").\n";
+     << " failed; " << fixed(wall / 60, 1) << " min wall with " << o.jobs
+     << " at once. Plan: " << plan.seeds << " seed(s) per condition, " << plan.fit_levels
+     << " fit levels (" << plan.runs << " runs; minimum " << plan.minimum << ").\n";
   result.report_path = o.out_dir / "report.md";
   scenarios::write_text_atomic(result.report_path, md.str());
 

@@ -26,15 +26,15 @@ struct DiagnoseOptions {
   /// so diagnoses of other recordings on the same base can share one directory and reuse
   /// each other's identical runs (the base and signature runs).
   std::filesystem::path runs_dir;
-  int budget = 0;     ///< runs allowed; 0: the default (2 seeds, 3 fit levels)
-  int jobs = 1;       ///< runs at once
-  int threads = 1;    ///< OpenMP threads per run
+  int budget = 0;          ///< runs allowed; 0: the default (2 seeds, 3 fit levels)
+  int jobs = 1;            ///< runs at once
+  int threads = 1;         ///< OpenMP threads per run
   std::string executable;  ///< the furrowsim binary the runs use
   bool force = false;      ///< rerun runs whose identity changed instead of refusing
   /// Conditions the parameter is fitted on; the others are held out. Empty: the first
   /// condition (in recording order).
   std::vector<std::string> fit_conditions;
-  std::vector<std::string> set;  ///< `key=value` overrides of every run (e.g. fidelity)
+  std::vector<std::string> set;         ///< `key=value` overrides of every run (e.g. fidelity)
   std::vector<std::string> mechanisms;  ///< registry ids to consider; empty: all
   double threshold_sigma = 3.0;
   RankSettings rank;
@@ -44,8 +44,8 @@ struct DiagnoseOptions {
 struct BudgetPlan {
   int seeds = 2;
   int fit_levels = 3;
-  int runs = 0;      ///< the plan's total, if a mechanism is fitted
-  int minimum = 0;   ///< the smallest budget that can run at all
+  int runs = 0;     ///< the plan's total, if a mechanism is fitted
+  int minimum = 0;  ///< the smallest budget that can run at all
 };
 /// C conditions (Cf fitted), M mechanisms. budget 0: seeds 2, levels 3. Otherwise the
 /// largest plan within it: seeds first (to 3), then levels (to 5). ConfigError-like
@@ -54,9 +54,9 @@ BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms);
 
 struct DiagnosisResult {
   bool supported = false;
-  std::string leading;     ///< mechanism id, or "" (none supported)
+  std::string leading;  ///< mechanism id, or "" (none supported)
   std::string verdict;
-  std::string summary;     ///< a few lines for the terminal
+  std::string summary;  ///< a few lines for the terminal
   std::filesystem::path json_path, report_path;
 };
 

@@ -27,6 +27,31 @@ double mean_of(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+// The median: windows and batches are summarised by it, not the mean, because coarse DEM
+// forces (and field force logs) carry rare spikes of many times the typical value — a grain
+// wedged on the blade — that would swamp a mean and its error.
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t h = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h), v.end());
+  const double hi = v[h];
+  if (v.size() % 2 == 1) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h)));
+}
+
+// A robust standard deviation: the interquartile range / 1.349 (= σ for a normal law).
+double robust_sd(std::vector<double> v) {
+  if (v.size() < 4) return 0.0;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double f) {
+    const double i = f * static_cast<double>(v.size() - 1);
+    const auto k = static_cast<std::size_t>(i);
+    const double t = i - static_cast<double>(k);
+    return k + 1 < v.size() ? v[k] * (1 - t) + v[k + 1] * t : v[k];
+  };
+  return (q(0.75) - q(0.25)) / 1.349;
+}
+
 // Values whose axis lies in [a, b).
 std::vector<double> in_range(const std::vector<double>& axis, const std::vector<double>& v,
                              double a, double b) {
@@ -88,31 +113,34 @@ FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s) 
   }
   if (r.kind != "furrow") return out;
   const std::vector<double> x = travel_axis(r);
-  if (x.front() > s.steady_start_mm - s.entry_mm || x.back() < s.steady_end_mm)
+  const int W = std::max(1, s.windows);
+  const int B = std::max(2, s.batches);
+  const double wlen = (s.steady_end_mm - s.steady_start_mm) / W;
+  // Half a batch of slack at either end: a recording registered a few mm off, or one that
+  // stops at its last sample before the region's end, still covers it.
+  const double slack = 0.5 * wlen / B;
+  if (x.front() > s.steady_start_mm - s.entry_mm + slack || x.back() < s.steady_end_mm - slack)
     throw io::RecordingError(r.source + ": its travel " + fmt(x.front()) + "–" + fmt(x.back()) +
                              " mm does not cover the entry and steady region " +
                              fmt(s.steady_start_mm - s.entry_mm) + "–" + fmt(s.steady_end_mm) +
                              " mm of the scenario");
-  const int W = std::max(1, s.windows);
-  const int B = std::max(2, s.batches);
-  const double wlen = (s.steady_end_mm - s.steady_start_mm) / W;
   for (const ChannelSpec& ch : furrow_channels()) {
     const io::RecordingColumn* col = r.find(ch.column);
     if (col == nullptr) continue;
     const auto& v = col->values;
-    // Window means and the pooled variance of batch means about their window's mean.
+    // Window medians and the pooled variance of batch medians about their window's mean.
     std::vector<double> wmean(W);
     double pooled = 0.0;
     int dof = 0;
     bool empty_batch = false;
     for (int w = 0; w < W; ++w) {
       const double a = s.steady_start_mm + w * wlen;
-      wmean[w] = mean_of(in_range(x, v, a, a + wlen));
+      wmean[w] = median_of(in_range(x, v, a, a + wlen));
       std::vector<double> bm;
       for (int b = 0; b < B; ++b) {
         const auto part = in_range(x, v, a + b * wlen / B, a + (b + 1) * wlen / B);
         if (part.empty()) empty_batch = true;
-        bm.push_back(mean_of(part));
+        bm.push_back(median_of(part));
       }
       const double m = mean_of(bm);
       for (double q : bm) pooled += (q - m) * (q - m);
@@ -121,27 +149,24 @@ FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s) 
     if (empty_batch)
       throw io::RecordingError(r.source + ": column '" + ch.column +
                                "' is sampled too sparsely for " + std::to_string(W * B) +
-                               " batches over the steady region (one every " +
-                               fmt(wlen / B) + " mm or closer is needed)");
+                               " batches over the steady region (one every " + fmt(wlen / B) +
+                               " mm or closer is needed)");
     pooled /= dof;
     const double floor_se = 1e-6;
     const double se_w = std::max(std::sqrt(pooled / B), floor_se);
     const auto entry = in_range(x, v, s.steady_start_mm - s.entry_mm, s.steady_start_mm);
+    const auto steady = in_range(x, v, s.steady_start_mm, s.steady_end_mm + 1e-9);
     out.push_back({cond + "." + ch.channel + ".entry", cond, ch.channel, "entry", ch.unit,
-                   mean_of(entry), se_w, 1, true});
+                   median_of(entry), se_w, 1, true});
     for (int w = 0; w < W; ++w) {
       const std::string seg = "w" + std::to_string(w + 1);
       out.push_back({cond + "." + ch.channel + "." + seg, cond, ch.channel, seg, ch.unit, wmean[w],
                      se_w, 1, true});
     }
-    const auto steady = in_range(x, v, s.steady_start_mm, s.steady_end_mm + 1e-9);
     out.push_back({cond + "." + ch.channel + ".steady", cond, ch.channel, "steady", ch.unit,
-                   mean_of(wmean), std::max(std::sqrt(pooled / (B * W)), floor_se), 1, false});
+                   median_of(steady), std::max(std::sqrt(pooled / (B * W)), floor_se), 1, false});
     if (std::string(ch.channel) == "depth" || std::string(ch.channel) == "draft") {
-      const double m = mean_of(steady);
-      double ss = 0.0;
-      for (double q : steady) ss += (q - m) * (q - m);
-      const double sd = std::sqrt(ss / static_cast<double>(steady.size()));
+      const double sd = robust_sd(steady);
       out.push_back({cond + "." + ch.channel + ".fluctuation", cond, ch.channel, "fluctuation",
                      ch.unit, sd, std::max(sd / std::sqrt(2.0 * (B * W - 1)), floor_se), 1, true});
     }
@@ -254,17 +279,16 @@ RunRecordings run_recordings(const fs::path& run_dir, const std::string& conditi
   r.id = run_dir.filename().string();
   r.kind = "furrow";
   r.conditions = c;
-  r.columns = {{"travel_mm", {}},  {"time_s", {}},
-               {"depth_mm", {}},   {"draft_N", {}},
-               {"vertical_N", {}}, {"spring_deflection_mm", {}},
+  r.columns = {{"travel_mm", {}}, {"time_s", {}},     {"depth_mm", {}},
+               {"draft_N", {}},   {"vertical_N", {}}, {"spring_deflection_mm", {}},
                {"speed_kmh", {}}};
   const double x0 = std::ceil(rows.front()[ix] * 1e3 / spacing_mm) * spacing_mm;
   double next = x0;
   for (const auto& row : rows) {
     const double xm = row[ix] * 1e3;
     while (xm >= next - 1e-9) {
-      const double vals[] = {next,         row[it],         row[id] * 1e3,   row[idr],
-                             row[iv],      row[isp] * 1e3,  row[ivx] * 3.6};
+      const double vals[] = {next,    row[it],        row[id] * 1e3, row[idr],
+                             row[iv], row[isp] * 1e3, row[ivx] * 3.6};
       for (std::size_t k = 0; k < 7; ++k) r.columns[k].values.push_back(vals[k]);
       next += spacing_mm;
     }

@@ -1,10 +1,11 @@
-// Residual features: the numbers a recording and a simulation are compared by. Each is a
-// mean of one channel (depth, draft, vertical force, spring deflection) over one segment of
-// travel (entry, then the steady region in equal windows), the depth's fluctuation over the
-// steady region, or a mean surface height over one region of the furrow cross-section
-// (floor, walls, ridges). Each carries its noise: the standard error of that mean, from the
-// channel's own low-frequency variability (batch means, i.e. the spectrum near zero
-// frequency) or, where a condition was recorded more than once, from the repeats.
+// Residual features: the numbers a recording and a simulation are compared by. Each is the
+// median level of one channel (depth, draft, vertical force, spring deflection) over one
+// segment of travel (entry, then the steady region in equal windows), the depth's and draft's
+// fluctuation (a robust standard deviation) over the steady region, or a mean surface height
+// over one region of the furrow cross-section (floor, walls, ridges). Each carries its noise:
+// its standard error, from the channel's own low-frequency variability (batch medians, i.e.
+// the spectrum near zero frequency) or, where a condition was recorded more than once, from
+// the repeats. Medians, not means: force records carry rare spikes many times their level.
 // docs/diagnosis.md#features.
 #pragma once
 
@@ -18,11 +19,11 @@
 namespace furrow::diagnosis {
 
 struct FeatureSettings {
-  double steady_start_mm = 280.0;  ///< mm of tip travel where the steady region starts
-  double steady_end_mm = 470.0;    ///< mm where it ends
-  double entry_mm = 60.0;          ///< mm: the entry segment is the travel just before steady
-  int windows = 2;                 ///< equal windows of the steady region, >= 1
-  int batches = 4;                 ///< batches per window for the batch-means noise, >= 2
+  double steady_start_mm = 280.0;     ///< mm of tip travel where the steady region starts
+  double steady_end_mm = 470.0;       ///< mm where it ends
+  double entry_mm = 60.0;             ///< mm: the entry segment is the travel just before steady
+  int windows = 2;                    ///< equal windows of the steady region, >= 1
+  int batches = 4;                    ///< batches per window for the batch-means noise, >= 2
   double floor_half_width_mm = 15.0;  ///< profile: |y| up to this is the floor
   double wall_half_width_mm = 40.0;   ///< then the walls up to this
   double ridge_half_width_mm = 70.0;  ///< then the ridges up to this
@@ -32,11 +33,13 @@ struct Feature {
   std::string name;       ///< "<condition>.<channel>.<segment>", unique in a set
   std::string condition;  ///< the recording's condition name
   std::string channel;    ///< depth | draft | vertical | spring_deflection | profile
-  std::string segment;    ///< entry | w1…wn | steady | fluctuation | floor | walls | ridges
-  std::string unit;       ///< mm | N
-  double value = 0.0;     ///< in unit
-  double se = 0.0;        ///< standard error of value, unit, > 0
-  int repeats = 1;        ///< recordings averaged into value
+  /// entry | w1…wn | steady (medians over that travel) | fluctuation (IQR / 1.349 over the
+  /// steady region) | floor | walls | ridges (profile means)
+  std::string segment;
+  std::string unit;    ///< mm | N
+  double value = 0.0;  ///< in unit
+  double se = 0.0;     ///< standard error of value, unit, > 0
+  int repeats = 1;     ///< recordings averaged into value
   /// false for summaries (the steady mean) that repeat scored features: reported, but not
   /// counted twice in a χ².
   bool scored = true;

@@ -32,8 +32,13 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
 
   if (cs >= 0) {
     const double g = set.interactions[cs].surface_energy;
-    out.push_back({"clay_steel_adhesion", "clay–steel adhesion (JKR soil–tool)",
-                   "surface energy clay–" + base.opener.material, "J/m²", g, 0.0, 15.0,
+    out.push_back({"clay_steel_adhesion",
+                   "clay–steel adhesion (JKR soil–tool)",
+                   "surface energy clay–" + base.opener.material,
+                   "J/m²",
+                   g,
+                   0.0,
+                   20.0,
                    g + 0.5 * (15.0 - g),
                    "clay sticks to the opener: draft and its fluctuation rise, the soil pulls the "
                    "opener down (vertical force falls), depth changes little",
@@ -42,56 +47,89 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
   }
   if (cc >= 0) {
     const double g = set.interactions[cc].surface_energy;
-    out.push_back({"clay_clay_cohesion", "clay–clay cohesion (JKR)", "surface energy clay–clay",
-                   "J/m²", g, 0.0, 20.0, g + 0.5 * (20.0 - g),
+    out.push_back({"clay_clay_cohesion",
+                   "clay–clay cohesion (JKR)",
+                   "surface energy clay–clay",
+                   "J/m²",
+                   g,
+                   0.0,
+                   20.0,
+                   g + 0.5 * (20.0 - g),
                    "a stronger soil: draft and the upward soil force rise, the opener runs "
                    "shallower and compresses the spring more; ridges stand higher",
                    {{interaction_key(cc, "surface_energy_jm2"), true, 0.0, 1.0}},
                    {}});
     if (base.bonds && set.interactions[cc].bond) {
       const auto& b = *set.interactions[cc].bond;
-      out.push_back({"bond_strength", "aggregate bonding strength (Bonding V2)",
-                     "bond strength factor (normal and shear strength × k)", "1", 1.0, 0.25, 4.0,
-                     2.5,
-                     "aggregates harder to break: draft and its fluctuation rise, the opener "
-                     "runs shallower; fewer bonds break",
-                     {{interaction_key(cc, "bond.normal_strength_pa"), true, 0.0, b.normal_strength},
-                      {interaction_key(cc, "bond.shear_strength_pa"), true, 0.0, b.shear_strength}},
-                     {}});
+      out.push_back(
+          {"bond_strength",
+           "aggregate bonding strength (Bonding V2)",
+           "bond strength factor (normal and shear strength × k)",
+           "1",
+           1.0,
+           0.25,
+           4.0,
+           2.5,
+           "aggregates harder to break: draft and its fluctuation rise, the opener "
+           "runs shallower; fewer bonds break",
+           {{interaction_key(cc, "bond.normal_strength_pa"), true, 0.0, b.normal_strength},
+            {interaction_key(cc, "bond.shear_strength_pa"), true, 0.0, b.shear_strength}},
+           {}});
     }
     const double mu_r = set.interactions[cc].rolling_friction;
-    out.push_back({"rolling_resistance", "rolling resistance (particle shape)",
-                   "rolling friction clay–clay", "1", mu_r, 0.0, 0.5, mu_r + 0.5 * (0.5 - mu_r),
+    out.push_back({"rolling_resistance",
+                   "rolling resistance (particle shape)",
+                   "rolling friction clay–clay",
+                   "1",
+                   mu_r,
+                   0.0,
+                   0.5,
+                   mu_r + 0.5 * (0.5 - mu_r),
                    "grains resist rolling: a stiffer, more angular soil — draft rises a little, "
                    "steeper furrow walls, depth slightly shallower",
                    {{interaction_key(cc, "rolling_friction"), true, 0.0, 1.0}},
                    {}});
   }
-  out.push_back({"linkage_friction", "friction in the depth-control linkage",
-                 "Coulomb friction torque at the lower link's frame pin", "N·m",
-                 base.model.linkage_friction.coulomb_torque, 0.0, 60.0, 30.0,
+  out.push_back({"linkage_friction",
+                 "friction in the depth-control linkage",
+                 "Coulomb friction torque at the lower link's frame pin",
+                 "N·m",
+                 base.model.linkage_friction.coulomb_torque,
+                 0.0,
+                 100.0,
+                 30.0,
                  "the opener follows the soil less: the spring force no longer sets the depth "
                  "alone, so depth changes by the friction's share of the spring torque "
                  "(shallower when it enters from above), its fluctuation falls",
                  {{"planter.linkage_friction_nm", false, 0.0, 1.0}},
                  {}});
-  out.push_back({"surface_undulation", "surface undulation of the field",
-                 "undulation amplitude (crest to trough) at 150 mm wavelength", "mm",
-                 base.undulation.amplitude * 1e3, 0.0, 20.0, 10.0,
+  out.push_back({"surface_undulation",
+                 "surface undulation of the field",
+                 "undulation amplitude (crest to trough) at 150 mm wavelength",
+                 "mm",
+                 base.undulation.amplitude * 1e3,
+                 0.0,
+                 30.0,
+                 10.0,
                  "the depth below the crest level varies along travel with the surface: the "
                  "travel windows' depths and forces differ from each other, the mean runs "
                  "shallower and the depth fluctuates more",
                  {{"bin.undulation_amplitude_mm", false, 0.0, 1.0}},
                  {{"bin.undulation_wavelength_mm",
                    scenarios::value_text(base.undulation.wavelength * 1e3), "150"}}});
-  out.push_back({"speed_fluctuation", "a speed fluctuation of the tractor",
-                 "speed fluctuation amplitude at 5 Hz", "km/h",
-                 base.towing.fluctuation_amplitude * 3.6, 0.0, 2.5, 1.5,
-                 "the opener surges: draft fluctuation rises with the speed's, the depth "
-                 "fluctuates more; means move little",
-                 {{"towing.fluctuation_kmh", false, 0.0, 1.0}},
-                 {{"towing.fluctuation_hz", scenarios::value_text(base.towing.fluctuation_frequency),
-                   "5"}}});
+  out.push_back(
+      {"speed_fluctuation",
+       "a speed fluctuation of the tractor",
+       "speed fluctuation amplitude at 5 Hz",
+       "km/h",
+       base.towing.fluctuation_amplitude * 3.6,
+       0.0,
+       2.5,
+       1.5,
+       "the opener surges: draft fluctuation rises with the speed's, the depth "
+       "fluctuates more; means move little",
+       {{"towing.fluctuation_kmh", false, 0.0, 1.0}},
+       {{"towing.fluctuation_hz", scenarios::value_text(base.towing.fluctuation_frequency), "5"}}});
   return out;
 }
 

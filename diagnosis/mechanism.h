@@ -38,8 +38,8 @@ struct Mechanism {
   double base = 0.0;      ///< θ in the base scenario (the model as given)
   double lo = 0.0;        ///< plausible range of θ
   double hi = 0.0;
-  double probe = 0.0;     ///< θ of the signature run
-  std::string expected;   ///< the signature it is expected to leave, in words
+  double probe = 0.0;    ///< θ of the signature run
+  std::string expected;  ///< the signature it is expected to leave, in words
   std::vector<MechanismKey> keys;
   std::vector<FixedKey> fixed;
 };

@@ -51,7 +51,7 @@ std::string channel_words(const std::string& channel) {
 }
 
 std::string segment_words(const std::string& seg) {
-  if (seg == "steady") return "mean";
+  if (seg == "steady") return "median";
   if (seg == "entry") return "entry";
   if (seg == "fluctuation") return "fluctuation (std)";
   if (seg == "floor") return "floor height";
@@ -137,9 +137,9 @@ Signature signature(const std::string& mechanism, double step, const FeatureSet&
     const auto it = p.find(b.name);
     if (it == p.end()) continue;
     const Feature& q = *it->second;
-    s.slope.push_back({b.name,
-                       {(q.value - b.value) / step,
-                        std::sqrt(b.se * b.se + q.se * q.se) / std::abs(step)}});
+    s.slope.push_back(
+        {b.name,
+         {(q.value - b.value) / step, std::sqrt(b.se * b.se + q.se * q.se) / std::abs(step)}});
   }
   return s;
 }
@@ -226,29 +226,32 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
   const double p_null = chi2_sf(null.chi2, static_cast<int>(n));
   const Candidate& top = R.candidates.front();
   std::ostringstream v;
-  if (p_null > settings.max_null_p) {
-    v << "no missing physics is supported: the recordings agree with the model within noise "
-         "(χ² = "
-      << num(null.chi2, 1) << " on " << scored.size() << " features, p = " << num(p_null, 3)
-      << ")";
-  } else if (top.mechanism.empty() || top.delta_bic < settings.min_delta_bic) {
+  // The decision is the BIC margin alone: a χ² gate over every feature would dilute a
+  // mismatch that a signature concentrates in a few of them. p only chooses the words.
+  if (top.mechanism.empty() || top.delta_bic < settings.min_delta_bic) {
     const Candidate* best_mech = nullptr;
     for (const Candidate& c : R.candidates)
       if (!c.mechanism.empty()) {
         best_mech = &c;
         break;
       }
-    v << "no missing physics is supported: the mismatch is significant (p = " << num(p_null, 4)
-      << ") but no candidate explains it decisively";
+    if (p_null > settings.max_null_p)
+      v << "no missing physics is supported: the recordings agree with the model within noise "
+           "(χ² = "
+        << num(null.chi2, 1) << " on " << scored.size() << " features, p = " << num(p_null, 3)
+        << ")";
+    else
+      v << "no missing physics is supported: the mismatch is significant (p = " << num(p_null, 4)
+        << ") but no candidate explains it decisively";
     if (best_mech)
       v << " (best: " << best_mech->mechanism << ", ΔBIC = " << num(best_mech->delta_bic, 1)
         << " < " << num(settings.min_delta_bic, 0) << ")";
   } else {
     R.supported = true;
     v << top.mechanism << " explains the mismatch (ΔBIC = " << num(top.delta_bic, 1)
-      << " against the null, Bayes factor ≈ " << (top.delta_bic > 1400 ? std::string("e^700+")
-                                                                        : num(top.bayes_factor, 0))
-      << ", " << num(100 * top.explained, 0) << " % of χ² explained)";
+      << " against the null, Bayes factor ≈ "
+      << (top.delta_bic > 1400 ? std::string("e^700+") : num(top.bayes_factor, 0)) << ", "
+      << num(100 * top.explained, 0) << " % of χ² explained)";
     if (R.candidates.size() > 1) {
       const Candidate& second = R.candidates[1];
       v << "; next: " << (second.mechanism.empty() ? std::string("none") : second.mechanism)
@@ -276,8 +279,8 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
   // Scale θ to [−1, 1] for a well-conditioned polynomial fit.
   const double c0 = 0.5 * (range_lo + range_hi), h = 0.5 * (range_hi - range_lo);
   for (const Feature& r : recorded) {
-    if (!r.scored || std::find(conditions.begin(), conditions.end(), r.condition) ==
-                         conditions.end())
+    if (!r.scored ||
+        std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end())
       continue;
     std::vector<std::pair<double, const Feature*>> ys;
     for (const FitPoint& p : points)
@@ -299,8 +302,9 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
     models.push_back({r.value, r.se, X.colPivHouseholderQr().solve(y), se_sim});
   }
   if (models.empty())
-    throw std::invalid_argument("fit_parameter: no recorded feature of the fitted conditions is "
-                                "in the runs");
+    throw std::invalid_argument(
+        "fit_parameter: no recorded feature of the fitted conditions is "
+        "in the runs");
   auto chi2_at = [&](double theta) {
     const double u = (theta - c0) / h;
     double c2 = 0.0;

@@ -29,10 +29,10 @@ std::vector<Residual> residuals(const FeatureSet& recorded, const FeatureSet& si
 struct Located {
   std::vector<Residual> residuals;
   std::vector<std::string> statements;  ///< significant mismatches in words, then what matches
-  double chi2 = 0.0;   ///< Σ z² over the scored residuals
-  int n = 0;           ///< scored residuals
-  double p = 1.0;      ///< P(χ²_n ≥ chi2): the chance of so large a mismatch from noise alone
-  int significant = 0; ///< scored residuals with |z| ≥ threshold
+  double chi2 = 0.0;                    ///< Σ z² over the scored residuals
+  int n = 0;                            ///< scored residuals
+  double p = 1.0;       ///< P(χ²_n ≥ chi2): the chance of so large a mismatch from noise alone
+  int significant = 0;  ///< scored residuals with |z| ≥ threshold
 };
 
 /// Compares, words the significant mismatches (|z| ≥ threshold_sigma) per condition and
@@ -56,10 +56,10 @@ struct Candidate {
   std::string mechanism;   ///< "" for the null: no missing physics
   double delta_theta = 0;  ///< fitted θ − base, parameter unit (linear in the signature)
   double chi2 = 0.0;       ///< Σ (r − Δθ s)² / σ²(Δθ)
-  double neg2_log_l = 0.0; ///< chi2 + Σ ln σ²(Δθ) (σ depends on Δθ through the signature's error)
-  int parameters = 0;      ///< 0 (null) or 1
-  double bic = 0.0;        ///< neg2_log_l + parameters × ln n
-  double delta_bic = 0.0;  ///< BIC(null) − BIC(this): > 0 favours this over the null
+  double neg2_log_l = 0.0;  ///< chi2 + Σ ln σ²(Δθ) (σ depends on Δθ through the signature's error)
+  int parameters = 0;         ///< 0 (null) or 1
+  double bic = 0.0;           ///< neg2_log_l + parameters × ln n
+  double delta_bic = 0.0;     ///< BIC(null) − BIC(this): > 0 favours this over the null
   double bayes_factor = 1.0;  ///< ≈ exp(delta_bic / 2) against the null
   double explained = 0.0;     ///< 1 − chi2 / chi2(null): share of the mismatch explained
   bool at_bound = false;      ///< Δθ clipped to the plausible range
@@ -73,7 +73,9 @@ struct Ranking {
 
 struct RankSettings {
   double min_delta_bic = 10.0;  ///< "very strong" evidence (Kass & Raftery 1995), BF ≈ 150
-  double max_null_p = 0.01;     ///< the mismatch itself must be significant at this level
+  /// Below this p the mismatch is called significant in the verdict's words (the decision is
+  /// the BIC margin's alone).
+  double max_null_p = 0.01;
 };
 
 /// Ranks the mechanisms by how well Δθ × signature explains the scored residuals (weighted
@@ -94,8 +96,8 @@ struct ParameterFit {
   double lo = 0.0;     ///< interval: Δχ² ≤ max(1, χ²_min / dof) (68 %, scaled by the misfit)
   double hi = 0.0;
   double chi2 = 0.0;
-  int n = 0;            ///< scored features used
-  double scale = 1.0;   ///< the Δχ² of the interval
+  int n = 0;           ///< scored features used
+  double scale = 1.0;  ///< the Δχ² of the interval
   bool at_bound = false;
   std::vector<double> grid_theta, grid_chi2;  ///< the χ² profile, for the plot
 };

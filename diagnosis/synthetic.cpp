@@ -27,9 +27,9 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
   const scenarios::ConfigReader reader(scenarios::load_config_file(path));
   SyntheticConfig c;
   c.source_path = path;
-  const ConfigMap root = reader.root({"kind", "scenario", "set", "truth", "conditions", "repeats",
-                                      "seed", "noise", "nuisance", "format", "spacing_mm",
-                                      "parallel"});
+  const ConfigMap root =
+      reader.root({"kind", "scenario", "set", "truth", "conditions", "repeats", "seed", "noise",
+                   "nuisance", "format", "spacing_mm", "parallel"});
   root.choice("kind", {"synthetic_recordings"});
   {
     const ConfigValue v = root.at("scenario", "the truth's furrow scenario file");
@@ -54,8 +54,7 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
     c.truth_value = t.number("value", Range::any(), 0.0);
   }
   for (const ConfigValue& item : root.list("conditions", 1)) {
-    const ConfigMap m =
-        item.map({"name", "slope_deg", "speed_kmh", "spring_precompression_mm"});
+    const ConfigMap m = item.map({"name", "slope_deg", "speed_kmh", "spring_precompression_mm"});
     SyntheticCondition sc;
     sc.name = m.string("name");
     for (const SyntheticCondition& o : c.conditions)
@@ -79,8 +78,8 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
     c.noise_seed = n.uint64("seed", 7);
   }
   {
-    const ConfigMap n = root.map("nuisance", {"speed_jitter_kmh", "speed_jitter_hz",
-                                              "travel_offset_mm"});
+    const ConfigMap n =
+        root.map("nuisance", {"speed_jitter_kmh", "speed_jitter_hz", "travel_offset_mm"});
     c.speed_jitter_kmh = n.number("speed_jitter_kmh", Range::closed(0.0, 5.0), 0.0);
     c.speed_jitter_hz = n.number("speed_jitter_hz", Range::closed(0.0, 100.0), 7.0);
     c.travel_offset_mm = n.number("travel_offset_mm", Range::closed(0.0, 50.0), 0.0);
@@ -136,7 +135,8 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
       runs.push_back({c, r});
     }
   scenarios::SweepRunOptions so;
-  // Named by the truth scenario's content too: an edited file must not reuse old runs.
+  // Named by the truth scenario's content and the overrides: an edited file or case must not
+  // meet its old runs.
   std::string text;
   {
     std::ifstream f(cfg.scenario);
@@ -144,6 +144,7 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
     ss << f.rdbuf();
     text = ss.str();
   }
+  for (const std::string& x : s.set) text += "\n" + x;
   std::string name = "truth_runs-";
   name += text_hash(text);
   so.out_dir = out_dir / name;
@@ -181,8 +182,10 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
       if (col.name == "vertical_N") sd = cfg.noise_vertical_N;
       if (col.name == "spring_deflection_mm") sd = cfg.noise_spring_mm;
       for (double& v : col.values) {
-        if (col.name == "travel_mm") v += offset;
-        else if (sd > 0) v += sd * gauss(rng);
+        if (col.name == "travel_mm")
+          v += offset;
+        else if (sd > 0)
+          v += sd * gauss(rng);
       }
     }
     recs.push_back(r);
@@ -271,8 +274,9 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
       if (ratio > 0.5) halved = false;
     }
     criterion("held-out error halved", evaluated > 0 && halved,
-              evaluated > 0 ? det.str() : "no held-out key channel evaluated (no fit, or no "
-                                          "significant mismatch)");
+              evaluated > 0 ? det.str()
+                            : "no held-out key channel evaluated (no fit, or no "
+                              "significant mismatch)");
     bool within = false;
     std::string fit_detail = "no fit";
     if (!d.at("fit").is_null() && d.at("fit").at("mechanism").get<std::string>() == truth) {

@@ -20,20 +20,20 @@ struct SyntheticCondition {
 /// `kind: synthetic_recordings` (docs/diagnosis.md#generator-file).
 struct SyntheticConfig {
   std::string source_path;
-  std::string scenario;               ///< absolute path of the truth's scenario
-  std::vector<std::string> set;       ///< the truth's overrides (the concealed effect among them)
-  std::string truth_mechanism;        ///< registry id, or "none"
-  double truth_value = 0.0;           ///< its parameter, registry unit
+  std::string scenario;          ///< absolute path of the truth's scenario
+  std::vector<std::string> set;  ///< the truth's overrides (the concealed effect among them)
+  std::string truth_mechanism;   ///< registry id, or "none"
+  double truth_value = 0.0;      ///< its parameter, registry unit
   std::vector<SyntheticCondition> conditions;
   int repeats = 2;
-  std::uint64_t seed = 101;           ///< bed of repeat r: seed + r − 1
+  std::uint64_t seed = 101;  ///< bed of repeat r: seed + r − 1
   double noise_depth_mm = 1.0, noise_draft_N = 10.0, noise_vertical_N = 10.0;
   double noise_spring_mm = 0.2, noise_profile_mm = 2.0;
   std::uint64_t noise_seed = 7;
   double speed_jitter_kmh = 0.0, speed_jitter_hz = 7.0;  ///< nuisance: a speed ripple
-  double travel_offset_mm = 0.0;      ///< nuisance: |registration error| of travel, uniform
-  std::string format = "csv";         ///< csv | hdf5
-  double spacing_mm = 5.0;            ///< recorded sample spacing along travel
+  double travel_offset_mm = 0.0;  ///< nuisance: |registration error| of travel, uniform
+  std::string format = "csv";     ///< csv | hdf5
+  double spacing_mm = 5.0;        ///< recorded sample spacing along travel
   int jobs = 1;
 };
 

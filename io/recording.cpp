@@ -169,8 +169,9 @@ void validate_recording(const Recording& r) {
       throw RecordingError(s + ": a profile recording needs y_mm and surface_mm columns");
     increasing("y_mm");
   } else if (r.test.empty()) {
-    throw RecordingError(s + ": a lab recording needs `test` (angle_of_repose, rolling, cone, "
-                             "direct_shear)");
+    throw RecordingError(s +
+                         ": a lab recording needs `test` (angle_of_repose, rolling, cone, "
+                         "direct_shear)");
   }
   if (r.conditions.condition.empty())
     throw RecordingError(s + ": condition is empty: name the condition (e.g. uphill)");
@@ -212,8 +213,8 @@ Recording read_recording_csv(const fs::path& path) {
       continue;
     }
     if (cells.size() != r.columns.size())
-      throw RecordingError(where + ": " + std::to_string(cells.size()) + " fields, the header has " +
-                           std::to_string(r.columns.size()));
+      throw RecordingError(where + ": " + std::to_string(cells.size()) +
+                           " fields, the header has " + std::to_string(r.columns.size()));
     for (std::size_t k = 0; k < cells.size(); ++k) {
       double v = 0;
       if (!parse_double(cells[k], v) || !std::isfinite(v))
@@ -311,15 +312,13 @@ std::vector<std::string> children(hid_t group) {
 void write_recordings_hdf5(const std::vector<Recording>& recs, const fs::path& path) {
   if (path.has_parent_path()) fs::create_directories(path.parent_path());
   detail::QuietHdf5Errors quiet;
-  Handle file(H5Fcreate(path.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-              H5Fclose);
+  Handle file(H5Fcreate(path.string().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
   if (!file.valid()) throw RecordingError(path.string() + ": cannot be created");
   Handle root(H5Gcreate2(file.get(), "recordings", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
               H5Gclose);
   write_string_attr(root.get(), "format", std::to_string(kRecordingFormat));
   for (const Recording& r : recs) {
-    Handle g(H5Gcreate2(root.get(), r.id.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-             H5Gclose);
+    Handle g(H5Gcreate2(root.get(), r.id.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     if (!g.valid()) throw RecordingError(path.string() + ": cannot create group '" + r.id + "'");
     for (const auto& [k, v] : metadata_pairs(r))
       if (k != "id") write_string_attr(g.get(), k, v);

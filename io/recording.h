@@ -32,12 +32,12 @@ class RecordingError : public std::runtime_error {
 
 /// The conditions a recording was made under, so it maps to a scenario.
 struct RecordingConditions {
-  std::string condition;                   ///< a name shared by repeats, e.g. "uphill"
-  double slope_deg = 0.0;                  ///< deg, + uphill (the scenario's slope_deg)
-  double speed_kmh = 0.0;                  ///< km/h, mean travel speed, > 0 for furrow
-  double spring_precompression_mm = 0.0;   ///< mm, the down-force spring's pre-compression
-  std::string soil_set;                    ///< the material set the soil is described by
-  int repeat = 1;                          ///< 1, 2, …: repeated runs of one condition
+  std::string condition;                  ///< a name shared by repeats, e.g. "uphill"
+  double slope_deg = 0.0;                 ///< deg, + uphill (the scenario's slope_deg)
+  double speed_kmh = 0.0;                 ///< km/h, mean travel speed, > 0 for furrow
+  double spring_precompression_mm = 0.0;  ///< mm, the down-force spring's pre-compression
+  std::string soil_set;                   ///< the material set the soil is described by
+  int repeat = 1;                         ///< 1, 2, …: repeated runs of one condition
 };
 
 struct RecordingColumn {

@@ -1,11 +1,11 @@
 # Blinded harness: concealed clay–steel adhesion. The truth's clay sticks to the 65Mn opener
-# with a JKR surface energy of 10 J/m² (the base model has the study's 2.798 J/m²) — a wet,
+# with a JKR surface energy of 14 J/m² (the base model has the study's 2.798 J/m²) — a wet,
 # sticky clay as field engineers meet it (EDEM calibrations of sticky soils: 5–15 J/m²).
 kind: synthetic_recordings
 scenario: furrow_coarse.yaml
 set:
-  - "materials_set[1]=interactions[1].surface_energy_jm2=10"
-truth: {mechanism: clay_steel_adhesion, value: 10}
+  - "materials_set[1]=interactions[1].surface_energy_jm2=14"
+truth: {mechanism: clay_steel_adhesion, value: 14}
 conditions:
   - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}

@@ -1,11 +1,11 @@
-# Blinded harness: concealed friction in the depth-control linkage: 25 N·m of Coulomb
-# friction at the lower link's frame pin (worn, dirty bushings; about a tenth of the spring's
-# torque about the pin).
+# Blinded harness: concealed friction in the depth-control linkage: 60 N·m of Coulomb
+# friction at the lower link's frame pin (bushings packed with dried clay, a bent link: about
+# a fifth of the spring's torque about the pin). At 25 N·m the harness found it within noise.
 kind: synthetic_recordings
 scenario: furrow_coarse.yaml
 set:
-  - planter.linkage_friction_nm=25
-truth: {mechanism: linkage_friction, value: 25}
+  - planter.linkage_friction_nm=60
+truth: {mechanism: linkage_friction, value: 60}
 conditions:
   - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}

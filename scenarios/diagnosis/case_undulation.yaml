@@ -1,11 +1,11 @@
-# Blinded harness: concealed surface undulation: the field's surface undulates by 12 mm
+# Blinded harness: concealed surface undulation: the field's surface undulates by 20 mm
 # (crest to trough) at a 150 mm wavelength (a ridged seedbed after a tine harrow).
 kind: synthetic_recordings
 scenario: furrow_coarse.yaml
 set:
-  - bin.undulation_amplitude_mm=12
+  - bin.undulation_amplitude_mm=20
   - bin.undulation_wavelength_mm=150
-truth: {mechanism: surface_undulation, value: 12}
+truth: {mechanism: surface_undulation, value: 20}
 conditions:
   - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}

@@ -47,8 +47,7 @@ TEST_CASE("the mechanism whose signature made the residual is ranked first", "[d
   std::normal_distribution<double> noise(0.0, 1.0);
   // Recorded = base + 2.5 × signature A (probe step 1) + unit noise; simulated = base.
   FeatureSet rec;
-  for (int k = 0; k < 12; ++k)
-    rec.push_back(feat(fname(k), 2.5 * (1.0 + k) + noise(rng), 1.0));
+  for (int k = 0; k < 12; ++k) rec.push_back(feat(fname(k), 2.5 * (1.0 + k) + noise(rng), 1.0));
   const auto res = residuals(rec, s.base);
   const std::vector<Signature> sigs = {signature("A", 1.0, s.base, s.probe_a),
                                        signature("B", 1.0, s.base, s.probe_b)};
@@ -66,10 +65,10 @@ TEST_CASE("residuals of pure noise support no missing physics", "[diagnosis]") {
   std::normal_distribution<double> noise(0.0, 1.0);
   FeatureSet rec;
   for (int k = 0; k < 12; ++k) rec.push_back(feat(fname(k), noise(rng), 1.0));
-  const Ranking r = rank_mechanisms(residuals(rec, s.base),
-                                    {signature("A", 1.0, s.base, s.probe_a),
-                                     signature("B", 1.0, s.base, s.probe_b)},
-                                    {{-10.0, 10.0}, {-10.0, 10.0}});
+  const Ranking r = rank_mechanisms(
+      residuals(rec, s.base),
+      {signature("A", 1.0, s.base, s.probe_a), signature("B", 1.0, s.base, s.probe_b)},
+      {{-10.0, 10.0}, {-10.0, 10.0}});
   CHECK_FALSE(r.supported);
   CHECK_THAT(r.verdict, Catch::StartsWith("no missing physics is supported"));
 }
@@ -78,8 +77,8 @@ TEST_CASE("a significant mismatch no candidate explains is not pinned on one", "
   const Setup s = setup(12);
   FeatureSet rec;  // a constant offset of 5σ on every feature: neither A (a ramp) nor B
   for (int k = 0; k < 12; ++k) rec.push_back(feat(fname(k), 5.0, 1.0));
-  const Ranking r = rank_mechanisms(residuals(rec, s.base), {signature("B", 1.0, s.base, s.probe_b)},
-                                    {{-10.0, 10.0}});
+  const Ranking r = rank_mechanisms(residuals(rec, s.base),
+                                    {signature("B", 1.0, s.base, s.probe_b)}, {{-10.0, 10.0}});
   CHECK_FALSE(r.supported);
   CHECK_THAT(r.verdict, Catch::Contains("no candidate explains it decisively"));
 }
@@ -97,8 +96,9 @@ TEST_CASE("locate words the significant mismatches and what matches", "[diagnosi
   for (Feature& f : sim) f.se = f.se;  // same noise on both sides
   const Located L = locate(rec, sim);
   REQUIRE_FALSE(L.statements.empty());
-  CHECK_THAT(L.statements[0],
-             Catch::StartsWith("downhill mean depth: simulated 6.1 mm deeper than recorded (4.3σ"));
+  CHECK_THAT(
+      L.statements[0],
+      Catch::StartsWith("downhill median depth: simulated 6.1 mm deeper than recorded (4.3σ"));
   CHECK(std::find(L.statements.begin(), L.statements.end(), "uphill: every channel within noise") !=
         L.statements.end());
   CHECK(std::find(L.statements.begin(), L.statements.end(), "draft matches in every condition") !=
@@ -111,8 +111,8 @@ TEST_CASE("a parameter fitted from runs along its range recovers the truth", "[d
   auto sim_at = [](double t) {
     FeatureSet f;
     for (int k = 1; k <= 6; ++k)
-      f.push_back({fname(k, "c.depth.f"), "c", "depth", "w", "mm", k * t + 0.1 * t * t,
-                   0.05, 1, true});
+      f.push_back(
+          {fname(k, "c.depth.f"), "c", "depth", "w", "mm", k * t + 0.1 * t * t, 0.05, 1, true});
     return f;
   };
   FeatureSet rec = sim_at(3.3);

@@ -28,9 +28,7 @@ io::Recording sample(const std::string& id, const std::string& cond, int repeat)
   return r;
 }
 
-void write(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-}
+void write(const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 }  // namespace
 
@@ -49,8 +47,7 @@ TEST_CASE("a CSV recording reads back exactly what was written", "[recording]") 
   for (std::size_t c = 0; c < 3; ++c) CHECK(b.columns[c].values == r.columns[c].values);
 }
 
-TEST_CASE("HDF5 recordings read back with their metadata, column order and units",
-          "[recording]") {
+TEST_CASE("HDF5 recordings read back with their metadata, column order and units", "[recording]") {
   test::TempDir dir;
   const std::vector<io::Recording> recs = {sample("uphill_1", "uphill", 1),
                                            sample("uphill_2", "uphill", 2)};
@@ -95,8 +92,9 @@ TEST_CASE("bad recording files are refused naming what is wrong", "[recording][b
   CHECK_THROWS_WITH(io::read_recording_csv(p), Catch::Contains("1 fields, the header has 2"));
   write(p, head + "travel_mm,depth_mm\n2,2\n1,3\n");
   CHECK_THROWS_WITH(io::read_recording_csv(p), Catch::Contains("'travel_mm' must increase"));
-  write(p, "# format: 1\n# kind: furrow\n# condition: uphill\n# slope_deg: 15\n# speed_kmh: "
-           "0\ntravel_mm,depth_mm\n1,2\n2,3\n");
+  write(p,
+        "# format: 1\n# kind: furrow\n# condition: uphill\n# slope_deg: 15\n# speed_kmh: "
+        "0\ntravel_mm,depth_mm\n1,2\n2,3\n");
   CHECK_THROWS_WITH(io::read_recording_csv(p), Catch::Contains("speed_kmh = 0: allowed: > 0"));
   write(p, "# format: 1\n# kind: furow\n# condition: uphill\ntravel_mm,depth_mm\n1,2\n2,3\n");
   CHECK_THROWS_WITH(io::read_recording_csv(p),

@@ -1,11 +1,11 @@
-# Blinded harness: concealed stronger aggregate bonding: bond strengths 3 × the study's
-# (a drier, harder-set clay crust).
+# Blinded harness: concealed rolling resistance. The truth's clay aggregates resist rolling
+# with a clay–clay rolling friction of 0.3 (the base model has the study's 0.104): angular,
+# platy aggregates of a cloddy seedbed rather than the study's rounder ones.
 kind: synthetic_recordings
 scenario: furrow_coarse.yaml
 set:
-  - "materials_set[1]=interactions[0].bond.normal_strength_pa=8.25e6"
-  - "materials_set[2]=interactions[0].bond.shear_strength_pa=69240"
-truth: {mechanism: bond_strength, value: 3}
+  - "materials_set[1]=interactions[0].rolling_friction=0.3"
+truth: {mechanism: rolling_resistance, value: 0.3}
 conditions:
   - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}

@@ -1,0 +1,116 @@
+// The blinded harness, reduced for CI (docs/diagnosis.md#the-blinded-harness): recordings
+// synthesized by a separate process from a truth with a concealed effect (and from one with
+// nothing concealed), diagnosed from the base scenario alone, scored by diagnose-check. One
+// seed, one repeat, four of the seven candidates and the smallest budget (14 runs, 4 truth
+// runs): about ten minutes on 2 cores. The full harness (two repeats, two seeds, all seven
+// candidates, every case): scripts/diagnosis_harness.sh.
+#include "scenarios/child_process.h"
+#include "support/read_text.h"
+#include "support/temp_dir.h"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+using namespace furrow;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run_program(const std::vector<std::string>& argv, const fs::path& log) {
+  return scenarios::ChildProcess::spawn(argv, log, {"OMP_NUM_THREADS=1"}).wait().exit_code;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream f(p);
+  return nlohmann::json::parse(f);
+}
+
+// A one-repeat version of a harness case file.
+std::string generator(const std::string& set_lines, const std::string& truth) {
+  const std::string base =
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
+  return "kind: synthetic_recordings\nscenario: " + base + "\nset: [" + set_lines +
+         "]\ntruth: " + truth +
+         "\nconditions:\n  - {name: uphill, slope_deg: 15}\n  - {name: downhill, slope_deg: -15}\n"
+         "repeats: 1\nseed: 101\nnoise: {depth_mm: 1.0, draft_N: 15, vertical_N: 15, "
+         "spring_deflection_mm: 0.2, profile_mm: 2, seed: 7}\n"
+         "nuisance: {speed_jitter_kmh: 0.15, speed_jitter_hz: 7, travel_offset_mm: 3}\n";
+}
+
+}  // namespace
+
+TEST_CASE(
+    "the reduced blinded harness: a concealed mechanism is named, fitted and improves the "
+    "held-out fit; the null case names none",
+    "[harness][diagnosis]") {
+  test::TempDir dir;
+  const std::string cli = FURROW_CLI_PATH;
+  const std::string base =
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
+  const fs::path runs = dir.path() / "runs";  // shared: the null case reuses the base runs
+  // One seed, two fit levels, four candidates: 2 base + 8 signature + 2 fit + 2 final runs.
+  std::vector<std::string> diagnose = {cli, "diagnose", "--scenario", base, "--fit-on", "uphill"};
+  diagnose.insert(diagnose.end(), {"--jobs", "2", "--runs", runs.string(), "--budget", "14"});
+  diagnose.insert(diagnose.end(), {"--mechanisms", "linkage_friction", "surface_undulation",
+                                   "rolling_resistance", "clay_steel_adhesion"});
+
+  dir.write("positive.yaml", generator("planter.linkage_friction_nm=25",
+                                       "{mechanism: linkage_friction, value: 25}"));
+  dir.write("null.yaml", generator("", "{mechanism: none}"));
+  for (const std::string& c : {std::string("positive"), std::string("null")}) {
+    INFO("case " << c << ": logs in " << dir.path().string());
+    REQUIRE(
+        run_program({cli, "synthesize", dir.file(c + ".yaml"), "--out", dir.file(c), "--jobs", "2"},
+                    dir.path() / (c + "_synth.txt")) == 0);
+    std::vector<std::string> argv = diagnose;
+    argv.insert(argv.end(),
+                {"--recordings", dir.file(c) + "/recordings", "--out", dir.file(c) + "/diagnosis"});
+    REQUIRE(run_program(argv, dir.path() / (c + "_diagnose.txt")) == 0);
+    const int check = run_program({cli, "diagnose-check", "--truth", dir.file(c) + "/truth.json",
+                                   "--diagnosis", dir.file(c) + "/diagnosis/diagnosis.json"},
+                                  dir.path() / (c + "_check.txt"));
+    INFO(test::read_text(dir.path() / (c + "_diagnose.txt")));
+    INFO(test::read_text(dir.path() / (c + "_check.txt")));
+    CHECK(check == 0);
+    const auto d = read_json(dir.file(c) + "/diagnosis/diagnosis.json");
+    CHECK(d["ranking"]["leading"] == (c == "null" ? "none" : "linkage_friction"));
+    CHECK(fs::exists(dir.file(c) + "/diagnosis/report.md"));
+    if (c == "null") {  // the base and signature runs were the positive case's
+      CHECK(d["budget"]["runs_executed_now"] == 0);
+      CHECK(d["budget"]["runs_reused"].get<int>() == 10);  // 2 base + 8 signature
+    }
+  }
+  // Resumed: a second diagnosis of the same recordings reruns nothing and says the same.
+  std::vector<std::string> again = diagnose;
+  again.insert(again.end(),
+               {"--recordings", dir.file("positive") + "/recordings", "--out", dir.file("again")});
+  REQUIRE(run_program(again, dir.path() / "again.txt") == 0);
+  const auto a = read_json(dir.file("again") + "/diagnosis.json");
+  const auto p = read_json(dir.file("positive") + "/diagnosis/diagnosis.json");
+  CHECK(a["budget"]["runs_executed_now"] == 0);
+  CHECK(a["ranking"] == p["ranking"]);
+  CHECK(a["fit"] == p["fit"]);
+}
+
+TEST_CASE("diagnose refuses a budget below its minimum and an unknown fit condition",
+          "[diagnosis][bad_input]") {
+  test::TempDir dir;
+  const std::string cli = FURROW_CLI_PATH;
+  const std::string base =
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
+  dir.write("up.csv",
+            "# format: 1\n# kind: furrow\n# condition: uphill\n# slope_deg: 15\n# speed_kmh: 5\n"
+            "# spring_precompression_mm: 30\ntravel_mm,depth_mm\n150,1\n400,2\n");
+  CHECK(run_program({cli, "diagnose", "--scenario", base, "--recordings", dir.file("up.csv"),
+                     "--budget", "5", "--out", dir.file("o")},
+                    dir.path() / "b.txt") == 2);
+  CHECK_THAT(test::read_text(dir.path() / "b.txt"),
+             Catch::Contains("--budget 5 is below the minimum 11 runs"));
+  CHECK(run_program({cli, "diagnose", "--scenario", base, "--recordings", dir.file("up.csv"),
+                     "--fit-on", "sideways", "--out", dir.file("o")},
+                    dir.path() / "f.txt") == 2);
+  CHECK_THAT(test::read_text(dir.path() / "f.txt"),
+             Catch::Contains("--fit-on sideways: no such condition; the recordings have: uphill"));
+}

@@ -1,0 +1,61 @@
+// The registry of candidate mechanisms (diagnosis/mechanism.h), built from a base scenario.
+#include "diagnosis/mechanism.h"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+
+using namespace furrow;
+
+namespace {
+
+const diagnosis::Mechanism& find(const std::vector<diagnosis::Mechanism>& r,
+                                 const std::string& id) {
+  const auto it = std::find_if(r.begin(), r.end(), [&](const auto& m) { return m.id == id; });
+  REQUIRE(it != r.end());
+  return *it;
+}
+
+}  // namespace
+
+TEST_CASE("the registry reads its base values from the scenario and sets real keys",
+          "[diagnosis]") {
+  const auto cfg = scenarios::load_furrow_config(
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml",
+      {"planter.linkage_friction_nm=4"});
+  const auto reg = diagnosis::standard_mechanisms(cfg);
+  CHECK(reg.size() == 7);
+  for (const auto& m : reg) {
+    INFO(m.id);
+    CHECK(m.lo <= m.base);
+    CHECK(m.base <= m.hi);
+    CHECK(m.probe != m.base);  // a signature needs a step
+    CHECK(m.lo <= m.probe);
+    CHECK(m.probe <= m.hi);
+    CHECK_FALSE(m.expected.empty());
+  }
+  // The study's clay–65Mn surface energy (models/materials/clay_study.yaml, interactions[1]).
+  const auto& adhesion = find(reg, "clay_steel_adhesion");
+  CHECK(adhesion.base == 2.798);
+  CHECK(find(reg, "rolling_resistance").base == 0.104);
+  CHECK(find(reg, "linkage_friction").base == 4.0);  // the --set above
+
+  std::vector<std::string> scen, mat;
+  diagnosis::mechanism_settings(adhesion, 10.0, scen, mat);
+  CHECK(mat == std::vector<std::string>{"interactions[1].surface_energy_jm2=10"});
+  CHECK(scen.empty());
+  scen.clear();
+  mat.clear();
+  // Bond strength is a factor on both strengths (Table 16: 2.75e6 Pa and 23080 Pa).
+  diagnosis::mechanism_settings(find(reg, "bond_strength"), 2.0, scen, mat);
+  CHECK(mat == std::vector<std::string>{"interactions[0].bond.normal_strength_pa=5500000",
+                                        "interactions[0].bond.shear_strength_pa=46160"});
+  // A fixed key keeps the base scenario's value while the mechanism is at its base.
+  const auto& speed = find(reg, "speed_fluctuation");
+  scen.clear();
+  diagnosis::mechanism_settings(speed, speed.base, scen, mat);
+  CHECK(scen == std::vector<std::string>{"towing.fluctuation_kmh=0", "towing.fluctuation_hz=0"});
+  scen.clear();
+  diagnosis::mechanism_settings(speed, 1.0, scen, mat);
+  CHECK(scen == std::vector<std::string>{"towing.fluctuation_kmh=1", "towing.fluctuation_hz=5"});
+}
