@@ -122,18 +122,13 @@ int DiagnoseCommands::run() const {
     const diagnosis::CheckOutcome c = diagnosis::check_diagnosis(o.truth, o.diagnosis);
     std::cout << c.text << (c.passed ? "harness case passed\n" : "harness case FAILED\n");
     return c.passed ? 0 : 1;
-  } catch (const scenarios::ConfigError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const io::RecordingError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::invalid_argument& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    // Bad input (a scenario key, a recording, an option) is 2; a run that failed is 1.
+    const bool input = dynamic_cast<const scenarios::ConfigError*>(&e) != nullptr ||
+                       dynamic_cast<const io::RecordingError*>(&e) != nullptr ||
+                       dynamic_cast<const std::invalid_argument*>(&e) != nullptr;
+    return input ? 2 : 1;
   }
 }
 

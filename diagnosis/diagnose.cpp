@@ -454,7 +454,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     progress << "diagnose: " << L.id << " fitted on";
     for (const std::string& f : fitted) progress << " " << f;
     progress << ": " << L.parameter << " = " << num(pfit.theta, 4) << " [" << num(pfit.lo, 4)
-             << ", " << num(pfit.hi, 4) << "] " << L.unit << "\n";
+             << ", " << num(pfit.hi, 4) << "]" << (L.unit == "1" ? "" : " " + L.unit) << "\n";
     for (const std::string& c : order)
       for (int s = 0; s < plan.seeds; ++s)
         final_runs.push_back({c, base.bin.seed + s, lead, pfit.theta});
@@ -477,7 +477,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                 {"theta", pfit.theta},
                 {"interval", {pfit.lo, pfit.hi}},
                 {"interval_note", "Δχ² ≤ " + num(pfit.scale, 3) +
-                                      " about the minimum (68 %, scaled by the misfit χ²/dof)"},
+                                      " about the minimum (95 %: 3.84 × max(1, χ²/dof))"},
                 {"at_range_bound", pfit.at_bound},
                 {"chi2", pfit.chi2},
                 {"features", pfit.n},
@@ -738,7 +738,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   sum << "diagnosis: " << ranking.verdict << "\n";
   if (lead >= 0) {
     sum << "  fitted " << mech[lead].parameter << " = " << num(pfit.theta, 4) << " ["
-        << num(pfit.lo, 4) << ", " << num(pfit.hi, 4) << "] " << mech[lead].unit << "\n";
+        << num(pfit.lo, 4) << ", " << num(pfit.hi, 4) << "]"
+        << (mech[lead].unit == "1" ? "" : " " + mech[lead].unit) << "\n";
     for (const auto& e : improvement)
       sum << "  " << e["condition"].get<std::string>() << " (" << e["set"].get<std::string>()
           << ") " << e["channel"].get<std::string>() << ": RMS z "

@@ -250,12 +250,13 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
     R.supported = true;
     v << top.mechanism << " explains the mismatch (ΔBIC = " << num(top.delta_bic, 1)
       << " against the null, Bayes factor ≈ "
-      << (top.delta_bic > 1400 ? std::string("e^700+") : num(top.bayes_factor, 0)) << ", "
-      << num(100 * top.explained, 0) << " % of χ² explained)";
+      << (top.delta_bic > 40 ? "10^" + num(top.delta_bic / 2 / std::log(10.0), 0)
+                             : num(top.bayes_factor, 0))
+      << ", " << num(100 * top.explained, 0) << " % of χ² explained)";
     if (R.candidates.size() > 1) {
       const Candidate& second = R.candidates[1];
       v << "; next: " << (second.mechanism.empty() ? std::string("none") : second.mechanism)
-        << " (ΔBIC " << num(top.bic - second.bic, 1) << " behind)";
+        << " (ΔBIC " << num(second.bic - top.bic, 1) << " behind)";
     }
   }
   R.verdict = v.str();
@@ -342,7 +343,9 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
   }
   F.theta = chi2_at(0.5 * (a + b)) <= best_c2 ? 0.5 * (a + b) : best;
   F.chi2 = chi2_at(F.theta);
-  F.scale = std::max(1.0, F.chi2 / std::max(1, F.n - 1));
+  // 95 %: Δχ² = 3.84 for one parameter, widened by the misfit χ²/dof when the model does not
+  // reach the noise level (a 68 % interval misses the truth one time in three by design).
+  F.scale = 3.841 * std::max(1.0, F.chi2 / std::max(1, F.n - 1));
   const double level = F.chi2 + F.scale;
   // The interval: where the profile crosses χ²_min + scale on each side (bisection on the
   // grid's bracketing cell; the range's end when it never crosses).

@@ -93,7 +93,8 @@ struct FitPoint {
 
 struct ParameterFit {
   double theta = 0.0;  ///< best fit, parameter unit
-  double lo = 0.0;     ///< interval: Δχ² ≤ max(1, χ²_min / dof) (68 %, scaled by the misfit)
+  /// 95 % interval: Δχ² ≤ 3.84 max(1, χ²_min / dof) (profile likelihood, scaled by the misfit)
+  double lo = 0.0;
   double hi = 0.0;
   double chi2 = 0.0;
   int n = 0;           ///< scored features used

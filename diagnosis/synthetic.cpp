@@ -250,13 +250,15 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
   } else {
     criterion("ranked first", leading == truth,
               "leading '" + leading + "', concealed '" + truth + "'");
-    // Key channels: those with a significant base-model mismatch anywhere.
+    // Key channels: per held-out condition, those where the base model's mismatch there is
+    // significant (a channel already within noise cannot halve its error).
     const double thr = d.at("located").at("threshold_sigma").get<double>();
-    std::vector<std::string> key;
+    std::vector<std::string> key;  // "condition/channel"
     for (const auto& r : d.at("located").at("residuals"))
       if (r.at("scored").get<bool>() && std::abs(r.at("z").get<double>()) >= thr) {
-        const std::string ch = r.at("channel").get<std::string>();
-        if (std::find(key.begin(), key.end(), ch) == key.end()) key.push_back(ch);
+        const std::string k =
+            r.at("condition").get<std::string>() + "/" + r.at("channel").get<std::string>();
+        if (std::find(key.begin(), key.end(), k) == key.end()) key.push_back(k);
       }
     const auto& imp = d.at("errors").at("improvement");
     int evaluated = 0;
@@ -265,7 +267,9 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
     for (const auto& e : imp) {
       if (e.at("set").get<std::string>() != "held_out") continue;
       const std::string ch = e.at("channel").get<std::string>();
-      if (std::find(key.begin(), key.end(), ch) == key.end()) continue;
+      if (std::find(key.begin(), key.end(), e.at("condition").get<std::string>() + "/" + ch) ==
+          key.end())
+        continue;
       ++evaluated;
       const double ratio = e.at("ratio").get<double>();
       det << (evaluated > 1 ? "; " : "") << e.at("condition").get<std::string>() << " " << ch

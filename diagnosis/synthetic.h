@@ -53,9 +53,9 @@ struct CheckOutcome {
 };
 
 /// Scores diagnosis.json against truth.json: the concealed mechanism ranked first (or, for
-/// "none", no missing physics supported); the held-out error of every key channel (one with
-/// a significant mismatch in the base model) at most half; the truth within the fitted
-/// interval.
+/// "none", no missing physics supported); the held-out error (RMS z) of every key channel
+/// (one whose base-model mismatch in that held-out condition is significant) at most half of
+/// the base model's; the truth within the fitted interval.
 CheckOutcome check_diagnosis(const std::filesystem::path& truth_json,
                              const std::filesystem::path& diagnosis_json);
 

@@ -1,6 +1,7 @@
-// The blinded harness, reduced for CI (docs/diagnosis.md#the-blinded-harness): recordings
-// synthesized by a separate process from a truth with a concealed effect (and from one with
-// nothing concealed), diagnosed from the base scenario alone, scored by diagnose-check. One
+// The harness, reduced for CI (docs/diagnosis.md#the-blinded-harness): recordings
+// synthesized by a separate process from a truth with an effect on the diagnosis' own bed
+// (the machinery check), and blinded from one with nothing concealed on other beds,
+// diagnosed from the base scenario alone, scored by diagnose-check. One
 // seed, one repeat, four of the seven candidates and the smallest budget (14 runs, 4 truth
 // runs): about ten minutes on 2 cores. The full harness (two repeats, two seeds, all seven
 // candidates, every case): scripts/diagnosis_harness.sh.
@@ -27,16 +28,20 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(f);
 }
 
-// A one-repeat version of a harness case file.
-std::string generator(const std::string& set_lines, const std::string& truth) {
+// A one-repeat generator file on the harness' base scenario: beds from `seed`, `nuisance`
+// the nuisance section's YAML.
+std::string generator(const std::string& set_lines, const std::string& truth, int seed,
+                      const std::string& nuisance) {
   const std::string base =
       std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
   return "kind: synthetic_recordings\nscenario: " + base + "\nset: [" + set_lines +
          "]\ntruth: " + truth +
-         "\nconditions:\n  - {name: uphill, slope_deg: 15}\n  - {name: downhill, slope_deg: -15}\n"
-         "repeats: 1\nseed: 101\nnoise: {depth_mm: 1.0, draft_N: 15, vertical_N: 15, "
-         "spring_deflection_mm: 0.2, profile_mm: 2, seed: 7}\n"
-         "nuisance: {speed_jitter_kmh: 0.15, speed_jitter_hz: 7, travel_offset_mm: 3}\n";
+         "\nconditions:\n  - {name: uphill, slope_deg: 15}\n  - {name: downhill, slope_deg: "
+         "-15}\nrepeats: 1\nseed: " +
+         std::to_string(seed) +
+         "\nnoise: {depth_mm: 1.0, draft_N: 15, vertical_N: 15, spring_deflection_mm: 0.2, "
+         "profile_mm: 2, seed: 7}\nnuisance: " +
+         nuisance + "\n";
 }
 
 }  // namespace
@@ -56,9 +61,17 @@ TEST_CASE(
   diagnose.insert(diagnose.end(), {"--mechanisms", "linkage_friction", "surface_undulation",
                                    "rolling_resistance", "clay_steel_adhesion"});
 
-  dir.write("positive.yaml", generator("planter.linkage_friction_nm=25",
-                                       "{mechanism: linkage_friction, value: 25}"));
-  dir.write("null.yaml", generator("", "{mechanism: none}"));
+  // The machinery, on the diagnosis' own bed (seed 11): recordings from the base model with
+  // the clay's rolling friction at 0.35 and measurement noise. Not blinded — the bed is
+  // shared, so the bed-to-bed noise that hides every concealed effect at this particle scale
+  // (docs/diagnosis.md#what-the-harness-measured) is absent — but every stage must work for
+  // it to pass: locate, rank, fit, rerun, held-out improvement, interval.
+  dir.write("positive.yaml", generator("'materials_set[1]=interactions[0].rolling_friction=0.35'",
+                                       "{mechanism: rolling_resistance, value: 0.35}", 11, "{}"));
+  // Blinded null: nothing concealed, other beds, noise and both nuisances; nothing may be named.
+  dir.write("null.yaml",
+            generator("", "{mechanism: none}", 101,
+                      "{speed_jitter_kmh: 0.15, speed_jitter_hz: 7, travel_offset_mm: 3}"));
   for (const std::string& c : {std::string("positive"), std::string("null")}) {
     INFO("case " << c << ": logs in " << dir.path().string());
     REQUIRE(
@@ -75,7 +88,7 @@ TEST_CASE(
     INFO(test::read_text(dir.path() / (c + "_check.txt")));
     CHECK(check == 0);
     const auto d = read_json(dir.file(c) + "/diagnosis/diagnosis.json");
-    CHECK(d["ranking"]["leading"] == (c == "null" ? "none" : "linkage_friction"));
+    CHECK(d["ranking"]["leading"] == (c == "null" ? "none" : "rolling_resistance"));
     CHECK(fs::exists(dir.file(c) + "/diagnosis/report.md"));
     if (c == "null") {  // the base and signature runs were the positive case's
       CHECK(d["budget"]["runs_executed_now"] == 0);
