@@ -30,7 +30,7 @@ using nlohmann::ordered_json;
 BudgetPlan plan_budget(int budget, int C, int Cf, int M) {
   auto cost = [&](int seeds, int levels) { return 2 * seeds * C + M * C + levels * Cf; };
   BudgetPlan p;
-  p.minimum = cost(1, 2);
+  p.minimum = cost(2, 2);
   if (budget == 0) {
     p.seeds = 2;
     p.fit_levels = 3;
@@ -38,12 +38,12 @@ BudgetPlan plan_budget(int budget, int C, int Cf, int M) {
     if (budget < p.minimum)
       throw std::invalid_argument(
           "--budget " + std::to_string(budget) + " is below the minimum " +
-          std::to_string(p.minimum) + " runs: " + std::to_string(C) + " base + " +
+          std::to_string(p.minimum) + " runs: " + std::to_string(2 * C) + " base (2 seeds) + " +
           std::to_string(M * C) + " signature (" + std::to_string(M) + " mechanisms × " +
           std::to_string(C) + " conditions) + 2 fit (× " + std::to_string(Cf) +
-          " fitted conditions) + " + std::to_string(C) +
+          " fitted conditions) + " + std::to_string(2 * C) +
           " final runs; allowed: >= the minimum, or fewer mechanisms (--mechanisms)");
-    p.seeds = 1;
+    p.seeds = 2;
     p.fit_levels = 2;
     while (p.seeds < 3 && cost(p.seeds + 1, p.fit_levels) <= budget) ++p.seeds;
     while (p.fit_levels < 5 && cost(p.seeds, p.fit_levels + 1) <= budget) ++p.fit_levels;
@@ -346,7 +346,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s), "
            << plan.fit_levels << " fit levels, up to " << plan.runs << " runs\n";
 
-  const FeatureSet recorded = combine_recordings(recs, fset);
+  FeatureSet recorded = combine_recordings(recs, fset);
 
   // --- base runs: each condition at `seeds` bed realisations (the simulation's own noise)
   std::vector<RunSpec> base_runs;
@@ -365,6 +365,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   }
   const FeatureSet sim_base = run_features(pb.dirs, base_runs, all_idx, fset);
   const FeatureSet sim_base_s0 = run_features(pb.dirs, base_runs, first_idx, fset);
+  // A recording is one realisation of its bed too: its error is at least the simulation's
+  // bed-to-bed spread over its repeats (a single field pass cannot show its own bed noise).
+  for (Feature& f : recorded)
+    for (const Feature& s : sim_base)
+      if (s.name == f.name)
+        f.se = std::max(f.se, s.spread / std::sqrt(static_cast<double>(f.repeats)));
   const Located located = locate(recorded, sim_base, o.threshold_sigma);
   progress << "diagnose: located (χ² " << fixed(located.chi2, 1) << " on " << located.n
            << " features, p = " << num(located.p) << "):\n";

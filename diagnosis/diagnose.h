@@ -48,8 +48,10 @@ struct BudgetPlan {
   int minimum = 0;  ///< the smallest budget that can run at all
 };
 /// C conditions (Cf fitted), M mechanisms. budget 0: seeds 2, levels 3. Otherwise the
-/// largest plan within it: seeds first (to 3), then levels (to 5). ConfigError-like
-/// std::invalid_argument below the minimum, saying what it is.
+/// largest plan within it: seeds first (2 at least, to 3), then levels (to 5);
+/// std::invalid_argument below the minimum (2 seeds, 2 levels), saying what it is. Two seeds
+/// at least: one bed cannot tell the diagnosis how much another bed differs, and without that
+/// every mismatch looks significant (with one, the blinded null case named a mechanism).
 BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms);
 
 struct DiagnosisResult {

@@ -171,6 +171,7 @@ FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s) 
                      ch.unit, sd, std::max(sd / std::sqrt(2.0 * (B * W - 1)), floor_se), 1, true});
     }
   }
+  for (Feature& f : out) f.spread = f.se;
   return out;
 }
 
@@ -223,6 +224,7 @@ FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const Feat
     if (auto it = ratio.find(f.channel); it != ratio.end() && it->second.second > 0)
       scale = std::max(1.0, it->second.first / it->second.second);
     f.se = std::sqrt(se2 * scale / n);
+    f.spread = std::sqrt(se2 * scale);
     f.repeats = static_cast<int>(g.size());
     out.push_back(std::move(f));
   }

@@ -43,6 +43,10 @@ struct Feature {
   /// false for summaries (the steady mean) that repeat scored features: reported, but not
   /// counted twice in a χ².
   bool scored = true;
+  /// The spread of one realisation (one bed, one pass) about the condition's mean, unit: the
+  /// batch-means error scaled by the between-repeat spread (= se × √repeats). What another
+  /// single realisation of the same condition may differ by.
+  double spread = 0.0;
 };
 
 using FeatureSet = std::vector<Feature>;

@@ -98,4 +98,6 @@ TEST_CASE("repeats are averaged and their spread scales the error", "[diagnosis]
   CHECK(get(f, "up.depth.w1").value == Approx(40.0));
   CHECK(get(f, "up.depth.w1").repeats == 2);
   CHECK(get(f, "up.depth.w1").se == Approx(3.0));
+  // One realisation's spread: the mean's error × √2 (what another single bed may differ by).
+  CHECK(get(f, "up.depth.w1").spread == Approx(3.0 * std::sqrt(2.0)));
 }

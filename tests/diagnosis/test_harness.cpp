@@ -2,7 +2,7 @@
 // synthesized by a separate process from a truth with an effect on the diagnosis' own bed
 // (the machinery check), and blinded from one with nothing concealed on other beds,
 // diagnosed from the base scenario alone, scored by diagnose-check. One
-// seed, one repeat, four of the seven candidates and the smallest budget (14 runs, 4 truth
+// repeat, two seeds, four of the seven candidates and the smallest budget (18 runs, 4 truth
 // runs): about ten minutes on 2 cores. The full harness (two repeats, two seeds, all seven
 // candidates, every case): scripts/diagnosis_harness.sh.
 #include "scenarios/child_process.h"
@@ -47,17 +47,17 @@ std::string generator(const std::string& set_lines, const std::string& truth, in
 }  // namespace
 
 TEST_CASE(
-    "the reduced blinded harness: a concealed mechanism is named, fitted and improves the "
-    "held-out fit; the null case names none",
+    "the reduced harness: a mechanism on the diagnosis' bed is named, fitted and improves "
+    "the held-out fit; the blinded null case names none",
     "[harness][diagnosis]") {
   test::TempDir dir;
   const std::string cli = FURROW_CLI_PATH;
   const std::string base =
       std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
   const fs::path runs = dir.path() / "runs";  // shared: the null case reuses the base runs
-  // One seed, two fit levels, four candidates: 2 base + 8 signature + 2 fit + 2 final runs.
+  // Two seeds, two fit levels, four candidates: 4 base + 8 signature + 2 fit + 4 final runs.
   std::vector<std::string> diagnose = {cli, "diagnose", "--scenario", base, "--fit-on", "uphill"};
-  diagnose.insert(diagnose.end(), {"--jobs", "2", "--runs", runs.string(), "--budget", "14"});
+  diagnose.insert(diagnose.end(), {"--jobs", "2", "--runs", runs.string(), "--budget", "18"});
   diagnose.insert(diagnose.end(), {"--mechanisms", "linkage_friction", "surface_undulation",
                                    "rolling_resistance", "clay_steel_adhesion"});
 
@@ -92,7 +92,7 @@ TEST_CASE(
     CHECK(fs::exists(dir.file(c) + "/diagnosis/report.md"));
     if (c == "null") {  // the base and signature runs were the positive case's
       CHECK(d["budget"]["runs_executed_now"] == 0);
-      CHECK(d["budget"]["runs_reused"].get<int>() == 10);  // 2 base + 8 signature
+      CHECK(d["budget"]["runs_reused"].get<int>() == 12);  // 4 base + 8 signature
     }
   }
   // Resumed: a second diagnosis of the same recordings reruns nothing and says the same.
@@ -120,7 +120,7 @@ TEST_CASE("diagnose refuses a budget below its minimum and an unknown fit condit
                      "--budget", "5", "--out", dir.file("o")},
                     dir.path() / "b.txt") == 2);
   CHECK_THAT(test::read_text(dir.path() / "b.txt"),
-             Catch::Contains("--budget 5 is below the minimum 11 runs"));
+             Catch::Contains("--budget 5 is below the minimum 13 runs"));
   CHECK(run_program({cli, "diagnose", "--scenario", base, "--recordings", dir.file("up.csv"),
                      "--fit-on", "sideways", "--out", dir.file("o")},
                     dir.path() / "f.txt") == 2);

@@ -130,16 +130,16 @@ TEST_CASE("a parameter fitted from runs along its range recovers the truth", "[d
 }
 
 TEST_CASE("the budget buys seeds, then fit levels, and refuses too few runs", "[diagnosis]") {
-  // 2 conditions, 1 fitted, 7 mechanisms: minimum 2·1·2 + 14 + 2 = 20.
+  // 2 conditions, 1 fitted, 7 mechanisms: minimum 2·2·2 (base and final, 2 seeds) + 14 + 2 = 24.
   const BudgetPlan d = plan_budget(0, 2, 1, 7);
   CHECK(d.seeds == 2);
   CHECK(d.fit_levels == 3);
   CHECK(d.runs == 8 + 14 + 3);
-  CHECK(d.minimum == 20);
+  CHECK(d.minimum == 24);
   const BudgetPlan b = plan_budget(24, 2, 1, 7);
   CHECK(b.seeds == 2);
   CHECK(b.fit_levels == 2);
   CHECK(plan_budget(40, 2, 1, 7).seeds == 3);
   CHECK(plan_budget(40, 2, 1, 7).fit_levels == 5);
-  CHECK_THROWS_WITH(plan_budget(19, 2, 1, 7), Catch::Contains("below the minimum 20 runs"));
+  CHECK_THROWS_WITH(plan_budget(23, 2, 1, 7), Catch::Contains("below the minimum 24 runs"));
 }
