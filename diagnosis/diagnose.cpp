@@ -456,6 +456,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       if (idx.size() == fitted.size())
         pts.push_back({t, run_features(pf.dirs, fit_runs, idx, fset)});
     }
+    // A run at another θ is, past the first few grains, another realisation of the bed (the
+    // dynamics are chaotic): its features scatter about the smooth response by the bed-to-bed
+    // spread, not by one run's batch error. Without this the first same-bed test fitted
+    // 0.301 [0.275, 0.323] to a truth of 0.35.
+    for (FitPoint& p : pts)
+      for (Feature& f : p.simulated)
+        for (const Feature& b : sim_base)
+          if (b.name == f.name) f.se = std::max(f.se, b.spread);
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
     progress << "diagnose: " << L.id << " fitted on";
     for (const std::string& f : fitted) progress << " " << f;
