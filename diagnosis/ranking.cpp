@@ -236,7 +236,7 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
         break;
       }
     if (p_null > settings.max_null_p)
-      v << "no missing physics is supported: the recordings agree with the model within noise "
+      v << "no missing physics is supported: the mismatch as a whole is within noise "
            "(χ² = "
         << num(null.chi2, 1) << " on " << scored.size() << " features, p = " << num(p_null, 3)
         << ")";

@@ -25,7 +25,11 @@ endif()
 # barriers then burns the cores the other process needs (measured: two runs of 35 s and 65 s
 # took 276 s and 299 s side by side, 62 s for both with the passive policy; CI timed out).
 set(FURROW_TEST_ENV "OMP_WAIT_POLICY=PASSIVE")
-catch_discover_tests(furrowsim_tests TEST_SPEC "~[validation]"
+# --warn NoTests: a name ctest cannot pass back whole (a ';' splits it as a CMake list) would
+# match no test case and pass silently; with it, that is a failure. Seven tests were found
+# never running that way.
+catch_discover_tests(furrowsim_tests TEST_SPEC "~[validation]" EXTRA_ARGS --warn NoTests
                      PROPERTIES LABELS unit ENVIRONMENT "${FURROW_TEST_ENV}")
 catch_discover_tests(furrowsim_tests TEST_SPEC "[validation]" TEST_PREFIX "validation:"
+                     EXTRA_ARGS --warn NoTests
                      PROPERTIES LABELS validation ENVIRONMENT "${FURROW_TEST_ENV}")

@@ -300,7 +300,7 @@ TEST_CASE("Standard rolling friction stops a rolling sphere in the energy-balanc
   CHECK(res.standard_torque_err < 1e-9);
 }
 
-TEST_CASE("EPSD rolling friction stops a rolling sphere; torque bounded by μ_r R* F_n",
+TEST_CASE("EPSD rolling friction stops a rolling sphere — torque bounded by μ_r R* F_n",
           "[dem][analytic][rolling]") {
   const double mu_r = 0.1, v0 = 0.5, r = 0.01;
   const double mass = sphere_mass(r, kSoil.density);

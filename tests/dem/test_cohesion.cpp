@@ -120,7 +120,7 @@ PullRecord pull(const PullCase& c) {
 
 }  // namespace
 
-TEST_CASE("a bond adds to JKR while intact; after it breaks only JKR acts, until tear-off",
+TEST_CASE("a bond adds to JKR while intact — after it breaks only JKR acts, until tear-off",
           "[dem][bond][jkr]") {
   // S_n = 10¹⁰ N/m³, σ_c = 3×10⁴ Pa: the bond breaks at a stretch σ_c/S_n = 3 µm (gap 1 µm),
   // inside the JKR tear-off gap (|δ_c| ≈ 10.8 µm), so JKR still holds after the break.

@@ -47,8 +47,8 @@ std::string generator(const std::string& set_lines, const std::string& truth, in
 }  // namespace
 
 TEST_CASE(
-    "the reduced harness: a mechanism on the diagnosis' bed is named, fitted and improves "
-    "the held-out fit; the blinded null case names none",
+    "the reduced harness: a mechanism on the diagnosis' bed is named and fitted and improves "
+    "the held-out fit and the blinded null case names none",
     "[harness][diagnosis]") {
   test::TempDir dir;
   const std::string cli = FURROW_CLI_PATH;

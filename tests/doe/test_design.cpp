@@ -283,7 +283,7 @@ TEST_CASE("doe: steepest path moves along the coefficients, the lead factor by t
   CHECK_THROWS_AS(steepest_path(b, f, -1.0, 4, true), DesignError);
 }
 
-TEST_CASE("doe: design types parse from their short names; unknown names list the allowed",
+TEST_CASE("doe: design types parse from their short names — unknown names list the allowed",
           "[doe]") {
   for (const char* n : {"pb", "full", "fractional", "ccf", "ccd", "bbd"})
     CHECK(to_string(parse_design_type(n)) == n);

@@ -158,8 +158,9 @@ TEST_CASE("doe: a maximum along a whole edge is reported as a set", "[doe]") {
   CHECK(r.best.coded[1] == Approx(0.0).margin(1e-4));  // nearest the centre on the edge
 }
 
-TEST_CASE("doe: rolling BBD to the measured 197.97 mm: a 3-dimensional set; the pick satisfies KKT",
-          "[doe]") {
+TEST_CASE(
+    "doe: rolling BBD to the measured 197.97 mm: a 3-dimensional set — the pick satisfies KKT",
+    "[doe]") {
   const ResponseSurfaceFit fit = fit_response_surface(
       read_data_table(kData + "rolling_bbd_runs.tsv"), "rolling_distance_mm", {}, FitOptions{});
   OptimiseOptions o;

@@ -54,7 +54,7 @@ furrow::scenarios::CalibrationRunOptions options(const fs::path& out) {
 
 }  // namespace
 
-TEST_CASE("calibrate: design runs, fit, optimum, verification; a new target reruns no case",
+TEST_CASE("calibrate: design runs, fit, optimum, verification — a new target reruns no case",
           "[calibration]") {
   TempDir dir;
   const fs::path out = dir.path() / "out";

@@ -89,7 +89,7 @@ CutResult run_cut(bool cohesive) {
 }  // namespace
 
 TEST_CASE(
-    "a bonded, cohesive clay block stands as a vertical cut; without bonds and JKR it "
+    "a bonded, cohesive clay block stands as a vertical cut — without bonds and JKR it "
     "slumps",
     "[scenario][bond][jkr]") {
   const CutResult cohesive = run_cut(true);

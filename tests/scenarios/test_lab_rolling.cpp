@@ -74,7 +74,7 @@ TEST_CASE("rolling: without cohesion the ball stops where the energy balance put
 
 TEST_CASE(
     "rolling: JKR with the net-load option obeys the energy balance on the incline and "
-    "the flat; the repulsive-load law holds the ball",
+    "the flat — the repulsive-load law holds the ball",
     "[lab][rolling][jkr]") {
   const double g = 9.81;
   const RollingSummary net = roll({"contact.cohesion=jkr", "contact.jkr_friction_load=net"});
