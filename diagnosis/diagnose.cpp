@@ -367,10 +367,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   const FeatureSet sim_base_s0 = run_features(pb.dirs, base_runs, first_idx, fset);
   // A recording is one realisation of its bed too: its error is at least the simulation's
   // bed-to-bed spread over its repeats (a single field pass cannot show its own bed noise).
+  const auto sim_by_name = by_name(sim_base);
   for (Feature& f : recorded)
-    for (const Feature& s : sim_base)
-      if (s.name == f.name)
-        f.se = std::max(f.se, s.spread / std::sqrt(static_cast<double>(f.repeats)));
+    if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
+      f.se = std::max(f.se, it->second->spread / std::sqrt(static_cast<double>(f.repeats)));
   const Located located = locate(recorded, sim_base, o.threshold_sigma);
   progress << "diagnose: located (χ² " << fixed(located.chi2, 1) << " on " << located.n
            << " features, p = " << num(located.p) << "):\n";
@@ -403,8 +403,6 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     // Per-run noise (one bed): the signature's error is that of a difference of two runs.
     sigs.push_back(
         signature(mech[m].id, mech[m].probe - mech[m].base, sim_base_s0, probe_features[m]));
-    const double step = mech[m].probe - mech[m].base;
-    (void)step;
     bounds.push_back({mech[m].lo - mech[m].base, mech[m].hi - mech[m].base});
   }
   const Ranking ranking = rank_mechanisms(located.residuals, sigs, bounds, o.rank);
@@ -462,8 +460,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     // 0.301 [0.275, 0.323] to a truth of 0.35.
     for (FitPoint& p : pts)
       for (Feature& f : p.simulated)
-        for (const Feature& b : sim_base)
-          if (b.name == f.name) f.se = std::max(f.se, b.spread);
+        if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
+          f.se = std::max(f.se, it->second->spread);
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
     progress << "diagnose: " << L.id << " fitted on";
     for (const std::string& f : fitted) progress << " " << f;

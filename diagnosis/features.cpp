@@ -1,5 +1,7 @@
 #include "diagnosis/features.h"
 
+#include "doe/data_table.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -244,34 +246,17 @@ RunRecordings run_recordings(const fs::path& run_dir, const std::string& conditi
   c.spring_precompression_mm = sum.at("spring_precompression_mm").get<double>();
   c.soil_set = "simulation";
 
-  std::ifstream f(run_dir / "series.csv");
-  if (!f) throw io::RecordingError((run_dir / "series.csv").string() + ": cannot be read");
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> header;
-  {
-    std::istringstream is(line);
-    std::string h;
-    while (std::getline(is, h, ',')) header.push_back(h);
-  }
-  auto index = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end())
-      throw io::RecordingError((run_dir / "series.csv").string() + ": no column " + name);
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t it = index("time_s"), ix = index("tip_x_m"), id = index("depth_m"),
-                    idr = index("draft_N"), iv = index("vertical_N"),
-                    isp = index("spring_compression_m"), ivx = index("opener_vx_m/s");
-  std::vector<std::vector<double>> rows;
-  while (std::getline(f, line)) {
-    std::vector<double> row;
-    std::istringstream is(line);
-    std::string cell;
-    while (std::getline(is, cell, ',')) row.push_back(std::strtod(cell.c_str(), nullptr));
-    if (row.size() == header.size()) rows.push_back(std::move(row));
-  }
-  if (rows.size() < 2)
+  // series.csv through the DOE table reader (header row, numeric columns; a cell that is not
+  // a number is an error naming the file, line and column).
+  const doe::DataTable t = doe::read_data_table((run_dir / "series.csv").string());
+  const auto& time = t.numeric("time_s");
+  const auto& tip_x = t.numeric("tip_x_m");
+  const auto& depth = t.numeric("depth_m");
+  const auto& draft = t.numeric("draft_N");
+  const auto& vertical = t.numeric("vertical_N");
+  const auto& spring = t.numeric("spring_compression_m");
+  const auto& vx = t.numeric("opener_vx_m/s");
+  if (t.rows() < 2)
     throw io::RecordingError((run_dir / "series.csv").string() + ": fewer than 2 rows");
   // Resample on a regular travel grid: the first row at or past each grid point of the
   // tip's furthest travel so far (where the tip stands still or slips back it is not
@@ -284,20 +269,20 @@ RunRecordings run_recordings(const fs::path& run_dir, const std::string& conditi
   r.columns = {{"travel_mm", {}}, {"time_s", {}},     {"depth_mm", {}},
                {"draft_N", {}},   {"vertical_N", {}}, {"spring_deflection_mm", {}},
                {"speed_kmh", {}}};
-  const double x0 = std::ceil(rows.front()[ix] * 1e3 / spacing_mm) * spacing_mm;
-  double next = x0;
-  for (const auto& row : rows) {
-    const double xm = row[ix] * 1e3;
+  double next = std::ceil(tip_x.front() * 1e3 / spacing_mm) * spacing_mm;
+  for (std::size_t k = 0; k < t.rows(); ++k) {
+    const double xm = tip_x[k] * 1e3;
     while (xm >= next - 1e-9) {
-      const double vals[] = {next,    row[it],        row[id] * 1e3, row[idr],
-                             row[iv], row[isp] * 1e3, row[ivx] * 3.6};
-      for (std::size_t k = 0; k < 7; ++k) r.columns[k].values.push_back(vals[k]);
+      const double vals[] = {next,        time[k],         depth[k] * 1e3, draft[k],
+                             vertical[k], spring[k] * 1e3, vx[k] * 3.6};
+      for (std::size_t j = 0; j < 7; ++j) r.columns[j].values.push_back(vals[j]);
       next += spacing_mm;
     }
   }
   io::validate_recording(r);
 
   std::ifstream p(run_dir / "profile.csv");
+  std::string line;
   io::Recording pr;
   pr.source = (run_dir / "profile.csv").string();
   pr.id = r.id + "_profile";
