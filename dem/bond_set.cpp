@@ -296,6 +296,17 @@ std::size_t BondSet::create(const ParticleState& s, const Domain& d, double time
   return found.size();
 }
 
+void BondSet::scale_strength(std::size_t k, double factor) {
+  if (k >= size())
+    throw std::invalid_argument("BondSet::scale_strength: bond " + std::to_string(k) + " of " +
+                                std::to_string(size()));
+  if (!(factor > 0.0) || !std::isfinite(factor))
+    throw std::invalid_argument("BondSet::scale_strength: factor " + std::to_string(factor) +
+                                " is not allowed: it must be a finite number > 0");
+  params_[k].normal_strength *= factor;
+  params_[k].shear_strength *= factor;
+}
+
 void BondSet::reorder(const std::vector<std::uint32_t>& order) {
   const std::size_t n = order.size();
   if (n < particle_count_)

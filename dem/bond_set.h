@@ -161,6 +161,11 @@ class BondSet {
     v("breaks", s.breaks_);
   }
 
+  /// Multiplies bond k's strengths σ_c and τ_c by `factor` (> 0, finite; +∞ strengths stay
+  /// +∞): a bond-by-bond strength field, e.g. a compacted layer below a depth. Its stiffness
+  /// and state are untouched. Throws std::invalid_argument on a bad factor or k ≥ size().
+  void scale_strength(std::size_t k, double factor);
+
   /// Whether particles i and j (current indices) share an intact bond. Walks i's bonds.
   [[nodiscard]] bool bonded(std::uint32_t i, std::uint32_t j) const;
 

@@ -81,6 +81,8 @@ class Solver {
   // --- bonds ---
   /// The bonds, or nullptr when the run has none (settings().bonds empty).
   [[nodiscard]] const BondSet* bonds() const { return bonds_ ? &*bonds_ : nullptr; }
+  /// The same, to adjust bond parameters between steps (BondSet::scale_strength).
+  [[nodiscard]] BondSet* bonds() { return bonds_ ? &*bonds_ : nullptr; }
   /// Forms bonds now between the particles within the bonds' contact radius (pairs already
   /// bonded, or bonded once and broken, are skipped). Returns the number formed. Throws
   /// std::logic_error if the run has no bond settings.

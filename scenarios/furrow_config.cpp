@@ -92,11 +92,12 @@ FurrowConfig load_furrow_config(const std::string& path,
   read_mesh_shape(opener, path, names, cfg.opener);
 
   // --- the soil bin
-  const ConfigMap bin = root.map(
-      "bin", {"length_mm", "width_mm", "depth_mm", "periodic_y", "particle_material",
-              "walls_material", "particle_scale", "size_classes", "settle_s", "relax_s", "packing",
-              "overfill", "rayleigh_fraction", "cache_dir", "undulation_amplitude_mm",
-              "undulation_wavelength_mm", "undulation_phase_deg"});
+  const ConfigMap bin =
+      root.map("bin", {"length_mm", "width_mm", "depth_mm", "periodic_y", "particle_material",
+                       "walls_material", "particle_scale", "size_classes", "settle_s", "relax_s",
+                       "packing", "overfill", "rayleigh_fraction", "cache_dir",
+                       "undulation_amplitude_mm", "undulation_wavelength_mm",
+                       "undulation_phase_deg", "pan_depth_mm", "pan_strength_factor"});
   SoilBinSpec& b = cfg.bin;
   b.length = bin.number("length_mm", Range::open_closed(0.0, 1e5), 500.0) * kMm;
   b.width = bin.number("width_mm", Range::open_closed(0.0, 1e5), 160.0) * kMm;
@@ -145,6 +146,14 @@ FurrowConfig load_furrow_config(const std::string& path,
     u.wavelength = bin.number("undulation_wavelength_mm", Range::above(0.0), 200.0) * kMm;
     u.phase = bin.number("undulation_phase_deg", Range::any(), 0.0) * kDeg;
   }
+
+  // A compacted layer below pan_depth_mm: stronger bonds there (applied when they form).
+  cfg.pan.depth = bin.number("pan_depth_mm", Range::above(0.0), 60.0) * kMm;
+  cfg.pan.strength_factor = bin.number("pan_strength_factor", Range::at_least(1.0), 1.0);
+  if (cfg.pan.strength_factor > 1.0 && !(cfg.pan.depth < b.depth))
+    bin.at("pan_depth_mm", "")
+        .fail("the pan lies below the bin's floor",
+              "a value in (0, " + format_number(b.depth / kMm) + ") mm (bin.depth_mm)");
 
   // --- travel: where the tip starts, and the steady region along x
   const ConfigMap travel =
@@ -205,6 +214,10 @@ FurrowConfig load_furrow_config(const std::string& path,
       cfg.bonds = read_bond_options(bonds);
     }
   }
+  if (cfg.pan.strength_factor > 1.0 && !cfg.bonds)
+    bin.at("pan_strength_factor", "")
+        .fail("a plough pan strengthens bonds, and this run has none",
+              "1 (off), or bonds.enabled: true with bond parameters for the clay pair");
   cfg.skin_fraction = root.map("neighbor", {"skin_fraction"})
                           .number("skin_fraction", Range::open_closed(0.0, 2.0), 0.3);
 

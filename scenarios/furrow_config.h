@@ -54,6 +54,15 @@ struct SurfaceUndulationSpec {
   [[nodiscard]] double surface(double x) const;
 };
 
+/// A compacted layer (plough pan) below a depth (a candidate missing physics for the
+/// diagnosis; off by default): the bonds formed at the run's start whose midpoint lies below
+/// z = −depth get their normal and shear strengths multiplied by strength_factor. Not part
+/// of the bed's cache key (bonds form in the run).
+struct PloughPanSpec {
+  double depth = 0.06;           ///< m, the pan's top below the levelled surface, > 0
+  double strength_factor = 1.0;  ///< >= 1; 1: off
+};
+
 /// Periodic checkpoints of the whole coupled state (docs/reliability.md); they do not change
 /// the results.
 struct CheckpointSpec {
@@ -88,6 +97,7 @@ struct FurrowConfig {
   MeshSpec opener;  ///< the opener mesh; its body frame origin is mounted at model.tip
   SoilBinSpec bin;
   SurfaceUndulationSpec undulation;  ///< bin.undulation_*: cut at the run's start, not cached
+  PloughPanSpec pan;                 ///< bin.pan_*: applied to the bonds at the run's start
 
   double start_x = 0.0;          ///< m, tip x at t = 0, inside the bin
   double steady_start = 0.0;     ///< m, tip x where the steady region (statistics) begins

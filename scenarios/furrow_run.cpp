@@ -140,6 +140,7 @@ std::string FurrowSummary::to_json() const {
   j["interface_energy_error_J"] = interface_work_machine_J - interface_work_soil_J;
   j["particles"] = particles;
   j["undulation_removed"] = undulation_removed;
+  j["pan_bonds"] = pan_bonds;
   j["bonds_formed"] = bonds_formed;
   j["bonds_broken"] = bonds_broken;
   j["dem_dt_s"] = dem_dt_s;
@@ -309,6 +310,14 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
   }
 
   dem::Solver solver(std::move(st), std::move(materials), std::move(bed.state));
+  // The plough pan strengthens the bonds just formed (at t = 0, in the constructor) below
+  // its depth, before the first step can break any.
+  if (dem::BondSet* bonds = solver.bonds()) {
+    sum.pan_bonds = apply_plough_pan(*bonds, solver.state(), cfg.pan);
+    if (!quiet && sum.pan_bonds > 0)
+      std::fprintf(stderr, "furrow: plough pan: %zu bonds below %.0f mm strengthened x%g\n",
+                   sum.pan_bonds, cfg.pan.depth * 1e3, cfg.pan.strength_factor);
+  }
   coupling::DemSoil soil(solver, 0, mount);
   coupling::CoSimulator cosim(machine, soil);
 

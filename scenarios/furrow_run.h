@@ -32,6 +32,7 @@ struct FurrowSummary {
   double interface_work_soil_J = 0.0, interface_work_machine_J = 0.0;
   std::size_t particles = 0, bonds_formed = 0, bonds_broken = 0;
   std::size_t undulation_removed = 0;  ///< particles cut away by bin.undulation_* (0: off)
+  std::size_t pan_bonds = 0;           ///< bonds strengthened by the plough pan, bin.pan_* (0: off)
   double dem_dt_s = 0.0;
   int substeps = 0;
   double coupling_step_s = 0.0;

@@ -144,6 +144,24 @@ std::size_t cut_undulation(dem::ParticleState& state, const SurfaceUndulationSpe
   return removed;
 }
 
+std::size_t apply_plough_pan(dem::BondSet& bonds, const dem::ParticleState& state,
+                             const PloughPanSpec& pan) {
+  if (pan.strength_factor == 1.0) return 0;
+  bonds.check_state_size(state, "apply_plough_pan");
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    if (!bonds.intact(k)) continue;
+    // z is never periodic, so the plain mean is the bond's midpoint height.
+    const double z =
+        0.5 * (state.position[bonds.index_i(k)].z() + state.position[bonds.index_j(k)].z());
+    if (z < -pan.depth) {
+      bonds.scale_strength(k, pan.strength_factor);
+      ++n;
+    }
+  }
+  return n;
+}
+
 PreparedBed prepare_soil_bin(const FurrowConfig& cfg, bool quiet) {
   const auto t0 = std::chrono::steady_clock::now();
   auto seconds = [&] {

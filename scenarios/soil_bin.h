@@ -11,6 +11,7 @@
 // and renamed, so an interrupted preparation never leaves a half-written bed behind.
 #pragma once
 
+#include "dem/bond_set.h"
 #include "dem/particle_state.h"
 #include "scenarios/furrow_config.h"
 
@@ -42,5 +43,11 @@ PreparedBed prepare_soil_bin(const FurrowConfig& cfg, bool quiet);
 /// lies above u.surface(x) (the remaining ones keep their order). Returns how many were
 /// removed; with u.amplitude = 0 the state is left untouched and 0 is returned.
 std::size_t cut_undulation(dem::ParticleState& state, const SurfaceUndulationSpec& u);
+
+/// The plough pan: multiplies the strengths of every intact bond whose endpoints' mean z
+/// lies below −pan.depth by pan.strength_factor (state: the particles the bonds index).
+/// Returns how many bonds it strengthened; with strength_factor = 1 nothing is touched.
+std::size_t apply_plough_pan(dem::BondSet& bonds, const dem::ParticleState& state,
+                             const PloughPanSpec& pan);
 
 }  // namespace furrow::scenarios

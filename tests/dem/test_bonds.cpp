@@ -903,3 +903,30 @@ TEST_CASE("bond forces are bit-identical at 1 and 2 threads", "[bond][unit]") {
 }
 
 }  // namespace
+
+TEST_CASE("a bond's strengths scaled by 1.5 break it in tension at 1.5 sigma_c A", "[bond][unit]") {
+  const ScopedThreads one(1);
+  BondedPair b(clay_pair());
+  b.bonds.scale_strength(0, 1.5);
+  CHECK(b.bonds.params(0).normal_strength == 1.5 * kSigma);
+  CHECK(b.bonds.params(0).shear_strength == 1.5 * kTau);
+  CHECK(b.bonds.params(0).normal_stiffness == kSn);  // stiffness untouched
+  // As in the pure-tension case above: σ = S_n v dt k reaches 1.5 σ_c between increments
+  // (at k = 1500.75), so the bond breaks at step 1501 instead of 1001.
+  const double dt = 1e-6;
+  const double v = 1.5 * kSigma / (1500.75 * kSn * dt);
+  b.s.velocity[0] = Vec3(v, 0, 0);
+  int steps = 0;
+  while (b.bonds.intact_count() == 1 && steps < 3000) {
+    b.step(dt);
+    ++steps;
+  }
+  REQUIRE(b.bonds.broken_count() == 1);
+  CHECK(steps == 1501);
+  CHECK(b.bonds.breaks().at(0).normal_stress >= 1.5 * kSigma);
+  // Bad factors and bond indices are refused.
+  CHECK_THROWS_AS(b.bonds.scale_strength(0, 0.0), std::invalid_argument);
+  CHECK_THROWS_AS(b.bonds.scale_strength(0, -2.0), std::invalid_argument);
+  CHECK_THROWS_AS(b.bonds.scale_strength(0, kInf), std::invalid_argument);
+  CHECK_THROWS_AS(b.bonds.scale_strength(1, 2.0), std::invalid_argument);
+}

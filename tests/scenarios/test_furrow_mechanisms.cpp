@@ -1,8 +1,10 @@
 // The furrow scenario's switchable "missing physics" keys (issue 8): linkage friction and
 // damping reach the machine model, the surface undulation is cut into the bed exactly as
-// s(x) says and stays out of the bed's cache key, and bad values are refused naming the key.
+// s(x) says and stays out of the bed's cache key, the plough pan strengthens exactly the
+// bonds below its depth, and bad values are refused naming the key.
 #include <catch2/catch.hpp>
 
+#include "dem/bond_set.h"
 #include "dem/particle_state.h"
 #include "scenarios/config_reader.h"
 #include "scenarios/furrow_config.h"
@@ -51,17 +53,21 @@ TEST_CASE("furrow: the mechanism keys are off by default and reach the model whe
   CHECK(base.undulation.amplitude == 0.0);
   CHECK(base.undulation.wavelength == Approx(0.2));
   CHECK(base.undulation.phase == 0.0);
+  CHECK(base.pan.strength_factor == 1.0);
 
   const auto set = scenarios::load_furrow_config(
-      uphill(), {"planter.linkage_friction_nm=20", "planter.linkage_damping_nms=3.5",
-                 "bin.undulation_amplitude_mm=15", "bin.undulation_wavelength_mm=250",
-                 "bin.undulation_phase_deg=90"});
+      uphill(),
+      {"planter.linkage_friction_nm=20", "planter.linkage_damping_nms=3.5",
+       "bin.undulation_amplitude_mm=15", "bin.undulation_wavelength_mm=250",
+       "bin.undulation_phase_deg=90", "bin.pan_depth_mm=40", "bin.pan_strength_factor=3"});
   CHECK(set.model.linkage_friction.coulomb_torque == 20.0);
   CHECK(set.model.linkage_friction.viscous == 3.5);
   CHECK(set.undulation.amplitude == Approx(0.015));
   CHECK(set.undulation.wavelength == Approx(0.25));
   CHECK(set.undulation.phase == Approx(0.5 * std::numbers::pi));
-  // The undulation is cut at the run's start: the cached flat bed is the same one.
+  CHECK(set.pan.depth == Approx(0.04));
+  CHECK(set.pan.strength_factor == 3.0);
+  // The undulation and the pan act at the run's start: the cached flat bed is the same one.
   CHECK(scenarios::soil_bin_key(set) == scenarios::soil_bin_key(base));
   // The resolved configuration records them, so a checkpoint of one cannot resume the other.
   CHECK(set.resolved_yaml != base.resolved_yaml);
@@ -105,6 +111,46 @@ TEST_CASE("furrow: the surface undulation removes exactly the particles above s(
   }
 }
 
+TEST_CASE("furrow: the plough pan multiplies the strengths of the bonds below its depth only",
+          "[furrow][mechanisms]") {
+  const dem::ParticleState bed = lattice();
+  dem::BondPairSettings clay;
+  clay.enabled = true;
+  clay.normal_stiffness = 4.71e7;
+  clay.shear_stiffness = 2.32e6;
+  clay.normal_strength = 2.75e6;
+  clay.shear_strength = 23080.0;
+  dem::BondSettings bs;
+  bs.contact_radius_ratio = 1.01;
+  bs.material_count = 1;
+  bs.pairs = {clay};
+  dem::Domain d;
+  d.lo = {0.0, -0.05, -0.1};
+  d.hi = {0.5, 0.05, 0.1};
+  dem::BondSet bonds(bs);
+  REQUIRE(bonds.create(bed, d, 0.0) > 1000);
+
+  scenarios::PloughPanSpec off;  // factor 1
+  CHECK(scenarios::apply_plough_pan(bonds, bed, off) == 0);
+
+  scenarios::PloughPanSpec pan;
+  pan.depth = 0.042;  // between lattice layers (centres at −5, −15, … mm): no bond on it
+  pan.strength_factor = 2.5;
+  const std::size_t n = scenarios::apply_plough_pan(bonds, bed, pan);
+  std::size_t below = 0;
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    const double z =
+        0.5 * (bed.position[bonds.index_i(k)].z() + bed.position[bonds.index_j(k)].z());
+    const bool in_pan = z < -pan.depth;
+    below += in_pan ? 1 : 0;
+    REQUIRE(bonds.params(k).normal_strength == (in_pan ? 2.5 : 1.0) * clay.normal_strength);
+    REQUIRE(bonds.params(k).shear_strength == (in_pan ? 2.5 : 1.0) * clay.shear_strength);
+  }
+  CHECK(n == below);
+  CHECK(n > 0);
+  CHECK(n < bonds.size());
+}
+
 TEST_CASE("furrow: bad mechanism values are refused with the key and what is allowed",
           "[furrow][mechanisms]") {
   fails({"planter.linkage_friction_nm=-1"}, "planter.linkage_friction_nm", "[0, inf)");
@@ -116,4 +162,9 @@ TEST_CASE("furrow: bad mechanism values are refused with the key and what is all
         "[0, 60)");
   fails({"bin.undulation_wavelength_mm=0"}, "bin.undulation_wavelength_mm", "(0, inf)");
   fails({"bin.undulation_wavelength_mm=-100"}, "bin.undulation_wavelength_mm", "(0, inf)");
+  fails({"bin.pan_strength_factor=0.5"}, "bin.pan_strength_factor", "[1, inf)");
+  fails({"bin.pan_depth_mm=0"}, "bin.pan_depth_mm", "(0, inf)");
+  fails({"bin.pan_strength_factor=2", "bin.pan_depth_mm=95"}, "bin.pan_depth_mm", "(0, 90)");
+  fails({"bin.pan_strength_factor=2", "bonds.enabled=false"}, "bin.pan_strength_factor",
+        "has none");
 }
