@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
 BudgetPlan plan_budget(int budget, int C, int Cf, int M) {
-  auto cost = [&](int seeds, int levels) { return 2 * seeds * C + M * C + levels * Cf; };
+  auto cost = [&](int seeds, int levels) { return 2 * seeds * C + M * C * seeds + levels * Cf; };
   BudgetPlan p;
   p.minimum = cost(2, 2);
   if (budget == 0) {
@@ -39,8 +39,8 @@ BudgetPlan plan_budget(int budget, int C, int Cf, int M) {
       throw std::invalid_argument(
           "--budget " + std::to_string(budget) + " is below the minimum " +
           std::to_string(p.minimum) + " runs: " + std::to_string(2 * C) + " base (2 seeds) + " +
-          std::to_string(M * C) + " signature (" + std::to_string(M) + " mechanisms × " +
-          std::to_string(C) + " conditions) + 2 fit (× " + std::to_string(Cf) +
+          std::to_string(2 * M * C) + " signature (" + std::to_string(M) + " mechanisms × " +
+          std::to_string(C) + " conditions × 2 seeds) + 2 fit (× " + std::to_string(Cf) +
           " fitted conditions) + " + std::to_string(2 * C) +
           " final runs; allowed: >= the minimum, or fewer mechanisms (--mechanisms)");
     p.seeds = 2;
@@ -354,32 +354,30 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (int s = 0; s < plan.seeds; ++s) base_runs.push_back({c, base.bin.seed + s, -1, 0.0});
   const PhaseResult pb =
       run_phase("base", o, base_runs, mech, conds, mbase, base.resolved_yaml, progress);
-  std::vector<std::size_t> all_idx(base_runs.size()), first_idx;
+  std::vector<std::size_t> all_idx(base_runs.size());
   for (std::size_t k = 0; k < base_runs.size(); ++k) {
     all_idx[k] = k;
     if (pb.dirs[k].empty())
       throw std::runtime_error(
           "the base run of " + base_runs[k].condition + " failed: see " +
           (pb.root / "cases" / scenarios::case_dir_name(k, base_runs.size()) / "log.txt").string());
-    if (base_runs[k].seed == base.bin.seed) first_idx.push_back(k);
   }
-  const FeatureSet sim_base = run_features(pb.dirs, base_runs, all_idx, fset);
-  const FeatureSet sim_base_s0 = run_features(pb.dirs, base_runs, first_idx, fset);
-  // A recording is one realisation of its bed too: its error is at least the simulation's
-  // bed-to-bed spread over its repeats (a single field pass cannot show its own bed noise).
+  FeatureSet sim_base = run_features(pb.dirs, base_runs, all_idx, fset);
+  pool_bed_noise(recorded, sim_base);
   const auto sim_by_name = by_name(sim_base);
-  for (Feature& f : recorded)
-    if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
-      f.se = std::max(f.se, it->second->spread / std::sqrt(static_cast<double>(f.repeats)));
   const Located located = locate(recorded, sim_base, o.threshold_sigma);
   progress << "diagnose: located (χ² " << fixed(located.chi2, 1) << " on " << located.n
            << " features, p = " << num(located.p) << "):\n";
   for (const std::string& s : located.statements) progress << "  " << s << "\n";
 
-  // --- signatures: each mechanism at its probe value, every condition, the first seed
+  // --- signatures: each mechanism at its probe value, every condition, every seed; each bed's
+  // probe is paired with that bed's base run and the pairs averaged (one bed's signature is
+  // as noisy as the residual it must explain: the harness' rolling case lost ΔBIC to it)
   std::vector<RunSpec> sig_runs;
   for (int m = 0; m < M; ++m)
-    for (const std::string& c : order) sig_runs.push_back({c, base.bin.seed, m, mech[m].probe});
+    for (const std::string& c : order)
+      for (int s = 0; s < plan.seeds; ++s)
+        sig_runs.push_back({c, base.bin.seed + s, m, mech[m].probe});
   const PhaseResult ps =
       run_phase("signatures", o, sig_runs, mech, conds, mbase, base.resolved_yaml, progress);
   std::vector<Signature> sigs;
@@ -395,14 +393,25 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         idx.push_back(k);
       }
     if (!ok) {
-      notes.push_back(mech[m].id + ": its signature run failed (see " + ps.root.string() +
+      notes.push_back(mech[m].id + ": a signature run failed (see " + ps.root.string() +
                       "/cases/*/log.txt), so it is not ranked");
       continue;
     }
     probe_features[m] = run_features(ps.dirs, sig_runs, idx, fset);
-    // Per-run noise (one bed): the signature's error is that of a difference of two runs.
-    sigs.push_back(
-        signature(mech[m].id, mech[m].probe - mech[m].base, sim_base_s0, probe_features[m]));
+    std::vector<Signature> per_bed;
+    for (int s = 0; s < plan.seeds; ++s) {
+      const std::uint64_t seed = base.bin.seed + static_cast<std::uint64_t>(s);
+      std::vector<std::size_t> bi, pi;
+      for (std::size_t k = 0; k < base_runs.size(); ++k)
+        if (base_runs[k].seed == seed) bi.push_back(k);
+      for (std::size_t k : idx)
+        if (sig_runs[k].seed == seed) pi.push_back(k);
+      // Per-run noise (one bed): each pair's error is that of a difference of two runs.
+      per_bed.push_back(signature(mech[m].id, mech[m].probe - mech[m].base,
+                                  run_features(pb.dirs, base_runs, bi, fset),
+                                  run_features(ps.dirs, sig_runs, pi, fset)));
+    }
+    sigs.push_back(average_signatures(per_bed));
     bounds.push_back({mech[m].lo - mech[m].base, mech[m].hi - mech[m].base});
   }
   const Ranking ranking = rank_mechanisms(located.residuals, sigs, bounds, o.rank);
@@ -445,7 +454,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         if (std::find(fitted.begin(), fitted.end(), x.condition) != fitted.end()) out.push_back(x);
       return out;
     };
-    pts.push_back({L.base, restrict(sim_base_s0)});
+    pts.push_back({L.base, restrict(sim_base)});
     pts.push_back({L.probe, restrict(probe_features[lead])});
     for (double t : levels) {
       std::vector<std::size_t> idx;
@@ -456,12 +465,13 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     }
     // A run at another θ is, past the first few grains, another realisation of the bed (the
     // dynamics are chaotic): its features scatter about the smooth response by the bed-to-bed
-    // spread, not by one run's batch error. Without this the first same-bed test fitted
-    // 0.301 [0.275, 0.323] to a truth of 0.35.
+    // spread, not by one run's batch error (the base and probe points average every seed's
+    // beds: spread / √seeds). Without this the first same-bed test fitted 0.301 [0.275,
+    // 0.323] to a truth of 0.35.
     for (FitPoint& p : pts)
       for (Feature& f : p.simulated)
         if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
-          f.se = std::max(f.se, it->second->spread);
+          f.se = std::max(f.se, it->second->spread / std::sqrt(static_cast<double>(f.repeats)));
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
     progress << "diagnose: " << L.id << " fitted on";
     for (const std::string& f : fitted) progress << " " << f;

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <numeric>
@@ -190,9 +191,17 @@ FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const Feat
       if (g.empty()) order.push_back(f.name);
       g.push_back(&f);
     }
-  // Per channel: the between-repeat variance over the mean squared batch-means error,
-  // pooled over that channel's features with repeats.
-  std::map<std::string, std::pair<double, int>> ratio;  // channel → (Σ ratio × dof, Σ dof)
+  // Per channel and kind of feature: the between-repeat variance over the mean squared
+  // batch-means error, pooled over those features with repeats (both conditions). Kinds, not
+  // the whole channel: a fluctuation or an entry transient scatters between beds in its own
+  // way, and pooled with the level windows its ratio inflated every window's error (the
+  // harness' pan case: draft windows ± 130-360 N against a 23 N bed-to-bed sd of the mean).
+  std::map<std::string, std::pair<double, int>> ratio;  // pool → (Σ ratio × dof, Σ dof)
+  auto pool = [](const Feature& f) {
+    const bool window = f.segment.size() > 1 && f.segment[0] == 'w' &&
+                        std::isdigit(static_cast<unsigned char>(f.segment[1]));
+    return f.channel + "/" + (window ? std::string("window") : f.segment);
+  };
   for (const auto& [name, g] : groups) {
     if (g.size() < 2) continue;
     double m = 0.0, se2 = 0.0;
@@ -206,7 +215,7 @@ FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const Feat
     double var = 0.0;
     for (const Feature* f : g) var += (f->value - m) * (f->value - m);
     var /= count - 1.0;
-    auto& [sum, dof] = ratio[g.front()->channel];
+    auto& [sum, dof] = ratio[pool(*g.front())];
     sum += var / se2 * static_cast<double>(g.size() - 1);
     dof += static_cast<int>(g.size() - 1);
   }
@@ -223,7 +232,7 @@ FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const Feat
     f.value = m / n;
     se2 /= n;
     double scale = 1.0;
-    if (auto it = ratio.find(f.channel); it != ratio.end() && it->second.second > 0)
+    if (auto it = ratio.find(pool(f)); it != ratio.end() && it->second.second > 0)
       scale = std::max(1.0, it->second.first / it->second.second);
     f.se = std::sqrt(se2 * scale / n);
     f.spread = std::sqrt(se2 * scale);
@@ -231,6 +240,27 @@ FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const Feat
     out.push_back(std::move(f));
   }
   return out;
+}
+
+void pool_bed_noise(FeatureSet& recorded, FeatureSet& simulated) {
+  std::map<std::string, Feature*> sim;
+  for (Feature& f : simulated) sim[f.name] = &f;
+  for (Feature& r : recorded) {
+    const auto it = sim.find(r.name);
+    if (it == sim.end()) continue;
+    Feature& s = *it->second;
+    const double R = r.repeats, S = s.repeats;
+    if (r.repeats >= 2 && s.repeats >= 2) {
+      const double v =
+          ((R - 1.0) * r.spread * r.spread + (S - 1.0) * s.spread * s.spread) / (R + S - 2.0);
+      r.spread = s.spread = std::sqrt(v);
+      r.se = std::sqrt(v / R);
+      s.se = std::sqrt(v / S);
+    } else if (r.repeats == 1) {
+      r.se = std::max(r.se, s.spread);
+      r.spread = std::max(r.spread, s.spread);
+    }
+  }
 }
 
 RunRecordings run_recordings(const fs::path& run_dir, const std::string& condition,

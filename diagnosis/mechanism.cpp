@@ -90,6 +90,24 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
                    {{interaction_key(cc, "rolling_friction"), true, 0.0, 1.0}},
                    {}});
   }
+  if (base.bonds) {
+    // The pan's depth is the field's (a penetrometer finds it), not fitted: the base
+    // scenario's bin.pan_depth_mm, which stays inert while the factor is 1.
+    out.push_back({"plough_pan",
+                   "a compacted layer (plough pan)",
+                   "bond strength factor below " + scenarios::value_text(base.pan.depth * 1e3) +
+                       " mm (bin.pan_depth_mm)",
+                   "1",
+                   base.pan.strength_factor,
+                   1.0,
+                   6.0,
+                   base.pan.strength_factor + 0.4 * (6.0 - base.pan.strength_factor),
+                   "a hard layer the tip must cut: the opener rides shallower and the spring "
+                   "compresses more, draft and the upward soil force rise, the furrow floor is "
+                   "flatter; the depth fluctuation falls when the tip rides on the pan",
+                   {{"bin.pan_strength_factor", false, 0.0, 1.0}},
+                   {}});
+  }
   out.push_back({"linkage_friction",
                  "friction in the depth-control linkage",
                  "Coulomb friction torque at the lower link's frame pin",

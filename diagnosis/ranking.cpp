@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace furrow::diagnosis {
 
@@ -142,6 +143,48 @@ Signature signature(const std::string& mechanism, double step, const FeatureSet&
          {(q.value - b.value) / step, std::sqrt(b.se * b.se + q.se * q.se) / std::abs(step)}});
   }
   return s;
+}
+
+Signature average_signatures(const std::vector<Signature>& per_bed) {
+  if (per_bed.empty()) throw std::invalid_argument("average_signatures: no signature");
+  if (per_bed.size() == 1) return per_bed.front();
+  const double n = static_cast<double>(per_bed.size());
+  Signature out;
+  out.mechanism = per_bed.front().mechanism;
+  out.step = per_bed.front().step;
+  std::vector<std::string> groups;                      // per output slope: its channel key
+  std::map<std::string, std::pair<double, int>> ratio;  // channel: Σ (empirical / model), count
+  for (const auto& [name, sl] : per_bed.front().slope) {
+    std::vector<std::pair<double, double>> v{sl};
+    for (std::size_t b = 1; b < per_bed.size(); ++b) {
+      const auto& other = per_bed[b].slope;
+      const auto it =
+          std::find_if(other.begin(), other.end(), [&](const auto& e) { return e.first == name; });
+      if (it == other.end()) break;
+      v.push_back(it->second);
+    }
+    if (v.size() != per_bed.size()) continue;
+    double mean = 0.0, var_model = 0.0;
+    for (const auto& [x, se] : v) {
+      mean += x / n;
+      var_model += se * se / (n * n);
+    }
+    double var_emp = 0.0;  // between-bed variance of the mean
+    for (const auto& [x, se] : v) var_emp += (x - mean) * (x - mean) / ((n - 1.0) * n);
+    const std::size_t dot = name.find('.');
+    const std::string group = name.substr(0, name.find('.', dot + 1));
+    if (var_model > 0.0) {
+      auto& r = ratio[group];
+      r.first += var_emp / var_model;
+      ++r.second;
+    }
+    out.slope.push_back({name, {mean, std::sqrt(var_model)}});
+    groups.push_back(group);
+  }
+  for (std::size_t k = 0; k < out.slope.size(); ++k)
+    if (const auto it = ratio.find(groups[k]); it != ratio.end() && it->second.second > 0)
+      out.slope[k].second.second *= std::sqrt(std::max(1.0, it->second.first / it->second.second));
+  return out;
 }
 
 Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Signature>& sigs,

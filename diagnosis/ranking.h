@@ -52,6 +52,14 @@ struct Signature {
 Signature signature(const std::string& mechanism, double step, const FeatureSet& base,
                     const FeatureSet& probe);
 
+/// The mean of one mechanism's signatures on several beds, each paired with its own bed's
+/// base run (the beds' own differences cancel in each pair): per feature, the mean slope and
+/// its error √(Σ se²) / n, scaled up per channel ("<condition>.<channel>") when the beds'
+/// slopes scatter more than their errors say (the pooled ratio of the between-bed variance of
+/// the mean to the modelled one; never scaled down). Features missing from a bed are dropped.
+/// One signature is returned as it is.
+Signature average_signatures(const std::vector<Signature>& per_bed);
+
 struct Candidate {
   std::string mechanism;   ///< "" for the null: no missing physics
   double delta_theta = 0;  ///< fitted θ − base, parameter unit (linear in the signature)

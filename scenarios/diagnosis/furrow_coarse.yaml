@@ -32,6 +32,11 @@ bin:
   walls_material: steel_65Mn
   particle_scale: 5
   settle_s: 0.2
+  # The field's compacted layer lies this deep (a penetrometer's finding): the plough_pan
+  # candidate strengthens the bonds below it. Inert while pan_strength_factor is 1. The
+  # opener runs 10-25 mm deep at this scale (docs/coupling.md#convergence), so a pan it
+  # meets lies that shallow.
+  pan_depth_mm: 15
 
 travel:
   start_mm: 150

@@ -101,3 +101,53 @@ TEST_CASE("repeats are averaged and their spread scales the error", "[diagnosis]
   // One realisation's spread: the mean's error × √2 (what another single bed may differ by).
   CHECK(get(f, "up.depth.w1").spread == Approx(3.0 * std::sqrt(2.0)));
 }
+
+TEST_CASE("the repeat spread is pooled per kind of feature, not over the whole channel",
+          "[diagnosis]") {
+  // Two repeats with the same level (40 mm, the ±2 mm batch pattern) but one with a fast
+  // ±6 mm ripple: the windows' medians hardly move, the fluctuation differs a lot. The
+  // fluctuation's scatter widens the fluctuation's error, not the windows'.
+  auto pat = [](double x) {
+    return static_cast<int>(std::floor((x - 280) / 20)) % 2 == 0 ? 2.0 : -2.0;
+  };
+  const std::vector<io::Recording> recs = {
+      recording("up", 1, [&](double x) { return 40 + pat(x); }), recording("up", 2, [&](double x) {
+        return 40 + pat(x) + (static_cast<int>(std::floor(x)) % 2 == 0 ? 6.0 : -6.0);
+      })};
+  const auto one = diagnosis::recording_features(recs[0], settings());
+  const auto f = diagnosis::combine_recordings(recs, settings());
+  const auto& w1 = get(f, "up.depth.w1");
+  const auto& fl = get(f, "up.depth.fluctuation");
+  // the windows: within 1.5× their single-run error over √2 (scale ≈ 1, not inflated)
+  CHECK(w1.se < 1.5 * get(one, "up.depth.w1").se / std::sqrt(2.0));
+  // the fluctuation: the repeats differ by several of its errors, and its error says so
+  const double d = std::abs(
+      get(diagnosis::recording_features(recs[1], settings()), "up.depth.fluctuation").value -
+      get(one, "up.depth.fluctuation").value);
+  CHECK(d > 5.0 * get(one, "up.depth.fluctuation").se);
+  CHECK(fl.se == Approx(d / 2.0).epsilon(0.2));  // two repeats: the sd of their mean is |d|/2
+}
+
+TEST_CASE("recorded and simulated bed noise are pooled like a two-sample test", "[diagnosis]") {
+  auto feat = [](const std::string& name, double se, double spread, int repeats) {
+    diagnosis::Feature f{name, "up", "depth", "w1", "mm", 10.0, se, repeats, true};
+    f.spread = spread;
+    return f;
+  };
+  // Three passes (spread 2) and two beds (spread 4): v = (2·4 + 1·16) / 3 = 8.
+  diagnosis::FeatureSet rec = {feat("a", 2.0 / std::sqrt(3.0), 2.0, 3), feat("only", 1.0, 1.0, 3),
+                               feat("one", 0.5, 0.5, 1)};
+  diagnosis::FeatureSet sim = {feat("a", 4.0 / std::sqrt(2.0), 4.0, 2), feat("one", 2.0, 3.0, 2),
+                               feat("bed", 1.0, 1.0, 1)};
+  diagnosis::pool_bed_noise(rec, sim);
+  CHECK(rec[0].se == Approx(std::sqrt(8.0 / 3.0)));
+  CHECK(sim[0].se == Approx(2.0));
+  CHECK(rec[0].spread == Approx(std::sqrt(8.0)));
+  CHECK(sim[0].spread == Approx(std::sqrt(8.0)));
+  CHECK(rec[1].se == 1.0);  // no simulated partner: left alone
+  // One pass cannot show its bed noise: at least the simulation's spread; the simulation
+  // keeps its own error.
+  CHECK(rec[2].se == 3.0);
+  CHECK(sim[1].se == 2.0);
+  CHECK(sim[2].se == 1.0);
+}

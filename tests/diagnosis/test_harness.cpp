@@ -2,8 +2,8 @@
 // synthesized by a separate process from a truth with an effect on the diagnosis' own bed
 // (the machinery check), and blinded from one with nothing concealed on other beds,
 // diagnosed from the base scenario alone, scored by diagnose-check. One
-// repeat, two seeds, four of the seven candidates and the smallest budget (18 runs, 4 truth
-// runs): about ten minutes on 2 cores. The full harness (two repeats, two seeds, all seven
+// repeat, two seeds, four of the eight candidates and the smallest budget (26 runs, 4 truth
+// runs): about ten minutes on 2 cores. The full harness (two repeats, two seeds, all eight
 // candidates, every case): scripts/diagnosis_harness.sh.
 #include "scenarios/child_process.h"
 #include "support/read_text.h"
@@ -55,9 +55,10 @@ TEST_CASE(
   const std::string base =
       std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
   const fs::path runs = dir.path() / "runs";  // shared: the null case reuses the base runs
-  // Two seeds, two fit levels, four candidates: 4 base + 8 signature + 2 fit + 4 final runs.
+  // Two seeds, two fit levels, four candidates: 4 base + 16 signature (every seed) + 2 fit +
+  // 4 final runs.
   std::vector<std::string> diagnose = {cli, "diagnose", "--scenario", base, "--fit-on", "uphill"};
-  diagnose.insert(diagnose.end(), {"--jobs", "2", "--runs", runs.string(), "--budget", "18"});
+  diagnose.insert(diagnose.end(), {"--jobs", "2", "--runs", runs.string(), "--budget", "26"});
   diagnose.insert(diagnose.end(), {"--mechanisms", "linkage_friction", "surface_undulation",
                                    "rolling_resistance", "clay_steel_adhesion"});
 
@@ -93,13 +94,13 @@ TEST_CASE(
       CHECK(check == 0);  // every criterion of the null case: nothing named
       // The base and signature runs were the positive case's.
       CHECK(d["budget"]["runs_executed_now"] == 0);
-      CHECK(d["budget"]["runs_reused"].get<int>() == 12);  // 4 base + 8 signature
+      CHECK(d["budget"]["runs_reused"].get<int>() == 20);  // 4 base + 16 signature
     } else {
       // The machinery case is held to what it reaches (docs/diagnosis.md#what-the-harness-
       // measured): rolling first and every held-out channel's error reduced. The checker's
       // stricter criteria — halved, and 0.35 inside the 95 % interval — it does not reach
-      // (draft 1.91 → 1.02, ratio 0.53; fitted 0.302 [0.269, 0.326]); they stay in its
-      // output above, not asserted.
+      // (fitted 0.304 [0.277, 0.326] with signatures averaged over both beds); they stay in
+      // its output above, not asserted.
       int held_out = 0;
       for (const auto& e : d["errors"]["improvement"])
         if (e["set"] == "held_out") {
@@ -135,7 +136,7 @@ TEST_CASE("diagnose refuses a budget below its minimum and an unknown fit condit
                      "--budget", "5", "--out", dir.file("o")},
                     dir.path() / "b.txt") == 2);
   CHECK_THAT(test::read_text(dir.path() / "b.txt"),
-             Catch::Contains("--budget 5 is below the minimum 13 runs"));
+             Catch::Contains("--budget 5 is below the minimum 22 runs"));
   CHECK(run_program({cli, "diagnose", "--scenario", base, "--recordings", dir.file("up.csv"),
                      "--fit-on", "sideways", "--out", dir.file("o")},
                     dir.path() / "f.txt") == 2);

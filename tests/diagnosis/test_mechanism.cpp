@@ -24,7 +24,7 @@ TEST_CASE("the registry reads its base values from the scenario and sets real ke
       std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml",
       {"planter.linkage_friction_nm=4"});
   const auto reg = diagnosis::standard_mechanisms(cfg);
-  CHECK(reg.size() == 7);
+  CHECK(reg.size() == 8);
   for (const auto& m : reg) {
     INFO(m.id);
     CHECK(m.lo <= m.base);
@@ -50,6 +50,18 @@ TEST_CASE("the registry reads its base values from the scenario and sets real ke
   diagnosis::mechanism_settings(find(reg, "bond_strength"), 2.0, scen, mat);
   CHECK(mat == std::vector<std::string>{"interactions[0].bond.normal_strength_pa=5500000",
                                         "interactions[0].bond.shear_strength_pa=46160"});
+  // The plough pan: a strength factor below the scenario's pan depth (not fitted).
+  const auto& pan = find(reg, "plough_pan");
+  CHECK(pan.base == 1.0);
+  CHECK(pan.parameter.find("15 mm") != std::string::npos);  // furrow_coarse.yaml's depth
+  scen.clear();
+  mat.clear();
+  diagnosis::mechanism_settings(pan, 3.0, scen, mat);
+  CHECK(scen == std::vector<std::string>{"bin.pan_strength_factor=3"});
+  CHECK(mat.empty());
+  // The key must be one the furrow scenario accepts (a bad key or value would throw here).
+  CHECK_NOTHROW(scenarios::load_furrow_config(
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml", scen));
   // A fixed key keeps the base scenario's value while the mechanism is at its base.
   const auto& speed = find(reg, "speed_fluctuation");
   scen.clear();

@@ -130,16 +130,61 @@ TEST_CASE("a parameter fitted from runs along its range recovers the truth", "[d
 }
 
 TEST_CASE("the budget buys seeds, then fit levels, and refuses too few runs", "[diagnosis]") {
-  // 2 conditions, 1 fitted, 7 mechanisms: minimum 2·2·2 (base and final, 2 seeds) + 14 + 2 = 24.
+  // 2 conditions, 1 fitted, 7 mechanisms: minimum 2·2·2 (base and final, 2 seeds) + 7·2·2
+  // (signatures on every seed) + 2 = 38.
   const BudgetPlan d = plan_budget(0, 2, 1, 7);
   CHECK(d.seeds == 2);
   CHECK(d.fit_levels == 3);
-  CHECK(d.runs == 8 + 14 + 3);
-  CHECK(d.minimum == 24);
-  const BudgetPlan b = plan_budget(24, 2, 1, 7);
+  CHECK(d.runs == 8 + 28 + 3);
+  CHECK(d.minimum == 38);
+  const BudgetPlan b = plan_budget(38, 2, 1, 7);
   CHECK(b.seeds == 2);
   CHECK(b.fit_levels == 2);
-  CHECK(plan_budget(40, 2, 1, 7).seeds == 3);
-  CHECK(plan_budget(40, 2, 1, 7).fit_levels == 5);
-  CHECK_THROWS_WITH(plan_budget(23, 2, 1, 7), Catch::Contains("below the minimum 24 runs"));
+  CHECK(b.runs == 38);
+  // A third seed costs 2·2 + 14 runs: 56 buys it, 55 buys levels instead (to 5 at 41).
+  CHECK(plan_budget(56, 2, 1, 7).seeds == 3);
+  CHECK(plan_budget(56, 2, 1, 7).fit_levels == 2);
+  CHECK(plan_budget(55, 2, 1, 7).seeds == 2);
+  CHECK(plan_budget(55, 2, 1, 7).fit_levels == 5);
+  CHECK(plan_budget(40, 2, 1, 7).fit_levels == 4);
+  CHECK_THROWS_WITH(plan_budget(37, 2, 1, 7), Catch::Contains("below the minimum 38 runs"));
+}
+
+TEST_CASE("signatures on several beds average, and their scatter widens the error", "[diagnosis]") {
+  auto sig = [](std::vector<std::pair<std::string, std::pair<double, double>>> slope) {
+    return Signature{"m", 2.0, std::move(slope)};
+  };
+  // Two beds that agree within their errors: the mean, error √(Σ se²) / n; a feature one
+  // bed lacks is dropped.
+  const Signature a = average_signatures({sig({{"up.depth.w1", {1.0, 0.2}},
+                                               {"up.draft.w1", {10.0, 3.0}},
+                                               {"up.draft.w2", {8.0, 3.0}},
+                                               {"up.depth.w2", {5.0, 0.2}}}),
+                                          sig({{"up.depth.w1", {1.2, 0.2}},
+                                               {"up.draft.w1", {12.0, 3.0}},
+                                               {"up.draft.w2", {9.0, 3.0}}})});
+  REQUIRE(a.slope.size() == 3);
+  CHECK(a.step == 2.0);
+  CHECK(a.slope[0].first == "up.depth.w1");
+  CHECK(a.slope[0].second.first == Approx(1.1));
+  // between-bed variance of the mean 0.01 < modelled 0.02: not scaled
+  CHECK(a.slope[0].second.second == Approx(std::sqrt(0.08) / 2.0));
+  CHECK(a.slope[1].second.first == Approx(11.0));
+  CHECK(a.slope[1].second.second == Approx(std::sqrt(18.0) / 2.0));
+  // Beds that disagree by far more than their errors: the channel's errors grow by the
+  // pooled ratio (draft: empirical variances of the mean 100 and 64 against a modelled 4.5).
+  const Signature b = average_signatures(
+      {sig({{"up.draft.w1", {0.0, 3.0}}, {"up.draft.w2", {0.0, 3.0}}, {"up.depth.w1", {1.0, 0.2}}}),
+       sig({{"up.draft.w1", {20.0, 3.0}},
+            {"up.draft.w2", {16.0, 3.0}},
+            {"up.depth.w1", {1.0, 0.2}}})});
+  REQUIRE(b.slope.size() == 3);
+  const double ratio = (100.0 / 4.5 + 64.0 / 4.5) / 2.0;
+  CHECK(b.slope[0].second.first == Approx(10.0));
+  CHECK(b.slope[0].second.second == Approx(std::sqrt(4.5 * ratio)));
+  CHECK(b.slope[1].second.second == Approx(std::sqrt(4.5 * ratio)));
+  CHECK(b.slope[2].second.second == Approx(std::sqrt(0.08) / 2.0));  // depth: its own channel
+  // One bed is returned as it is; none is an error.
+  CHECK(average_signatures({sig({{"x.y.z", {3.0, 1.0}}})}).slope[0].second.second == 1.0);
+  CHECK_THROWS_AS(average_signatures({}), std::invalid_argument);
 }

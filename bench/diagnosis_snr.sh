@@ -1,0 +1,90 @@
+#!/usr/bin/env bash
+# Signal against bed noise for the diagnosis (docs/diagnosis.md#signal-and-bed-noise): at each
+# particle scale, the uphill furrow of scenarios/diagnosis/furrow_coarse.yaml is run on several
+# beds (seeds) for the base model and for concealed mechanisms at the harness' magnitudes. For
+# each steady-state channel it prints the bed-to-bed sd of the base and, per mechanism, the
+# mean effect (mechanism − base, paired by bed) in units of that sd: the z a single recorded
+# pass could reach against one simulated bed. The diagnosis can only name what stands above it.
+#
+#   bench/diagnosis_snr.sh                       scales 5 and 4, seeds 11-14, 2 runs at once
+#   SCALES="5" SEEDS="11 12 13" bench/diagnosis_snr.sh
+#   OUT=DIR (default out/bench_snr), JOBS=N (default: the core count)
+# Resumable: a run whose summary.json exists is not rerun.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+BIN=build/app/furrowsim
+[ -x "$BIN" ] || scripts/build.sh
+OUT=${OUT:-out/bench_snr}
+JOBS=${JOBS:-$(nproc)}
+SCALES=${SCALES:-"5 4"}
+SEEDS=${SEEDS:-"11 12 13 14"}
+BASE=scenarios/diagnosis/furrow_coarse.yaml
+# name|--set arguments (the harness' case magnitudes, scenarios/diagnosis/case_*.yaml)
+VARIANTS=(
+  "base|"
+  "rolling_0.3|materials_set[1]=interactions[0].rolling_friction=0.3"
+  "adhesion_14|materials_set[1]=interactions[1].surface_energy_jm2=14"
+  "pan_2.5x|bin.pan_strength_factor=2.5"
+)
+mkdir -p "$OUT"
+jobs_file="$OUT/jobs.txt"
+: >"$jobs_file"
+for scale in $SCALES; do
+  for seed in $SEEDS; do
+    for v in "${VARIANTS[@]}"; do
+      name=${v%%|*}
+      sets=${v#*|}
+      dir="$OUT/scale$scale/$name/seed$seed"
+      [ -f "$dir/summary.json" ] && continue
+      args="--set seed=$seed --set bin.particle_scale=$scale"
+      for s in $sets; do args+=" --set $s"; done
+      echo "$dir $args" >>"$jobs_file"
+    done
+  done
+done
+# Beds are cached per (scale, seed): run one variant per bed first so two runs never settle
+# the same bed at once.
+run_one() {
+  local dir=$1
+  shift
+  mkdir -p "$dir"
+  # shellcheck disable=SC2068
+  "$BIN" run "$BASE" --out "$dir" --threads 1 --quiet $@ >"$dir.log" 2>&1 ||
+    echo "FAILED: $dir (log $dir.log)" >&2
+}
+export -f run_one
+export BIN BASE
+grep '/base/' "$jobs_file" | xargs -r -P "$JOBS" -L 1 bash -c 'run_one "$@"' _ || true
+grep -v '/base/' "$jobs_file" | xargs -r -P "$JOBS" -L 1 bash -c 'run_one "$@"' _ || true
+
+python3 - "$OUT" "$SCALES" "$SEEDS" "${VARIANTS[@]%%|*}" <<'PY'
+import json, os, statistics as st, sys
+out, scales, seeds, variants = sys.argv[1], sys.argv[2].split(), sys.argv[3].split(), sys.argv[4:]
+channels = [("depth_mean_mm", "mm"), ("draft_mean_N", "N"), ("vertical_mean_N", "N"),
+            ("spring_force_mean_N", "N")]
+def load(scale, v, seed):
+    p = os.path.join(out, f"scale{scale}", v, f"seed{seed}", "summary.json")
+    return json.load(open(p)) if os.path.exists(p) else None
+for scale in scales:
+    base = {s: load(scale, "base", s) for s in seeds}
+    ok = [s for s in seeds if base[s]]
+    if len(ok) < 2:
+        print(f"scale {scale}: fewer than 2 base runs"); continue
+    walls = [base[s]["wall_time_s"] for s in ok]
+    print(f"\nscale {scale}: {base[ok[0]]['particles']} particles, base run "
+          f"{st.mean(walls):.0f} s on 1 thread (mean of {len(ok)})")
+    print("%-22s" % "channel" + "".join("%21s" % c for c, _ in channels))
+    sd = {}
+    row = "%-22s" % "base mean ± bed sd"
+    for c, u in channels:
+        vals = [base[s][c] for s in ok]
+        sd[c] = st.stdev(vals)
+        row += "%21s" % f"{st.mean(vals):.1f}±{sd[c]:.1f}"
+    print(row)
+    for v in variants[1:]:
+        row = "%-22s" % (v + " Δ/sd")
+        for c, _ in channels:
+            d = [load(scale, v, s)[c] - base[s][c] for s in ok if load(scale, v, s)]
+            row += "%21s" % (f"{st.mean(d) / sd[c]:+.2f} (n={len(d)})" if d and sd[c] > 0 else "-")
+        print(row)
+PY

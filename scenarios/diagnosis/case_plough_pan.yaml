@@ -1,0 +1,26 @@
+# Blinded harness: a concealed compacted layer (plough pan). Below 15 mm (the depth the base
+# scenario states, as a penetrometer would find it) the truth's clay aggregates are bonded 2.5
+# times as strongly as above; the base model's bed is uniform (factor 1). Pans typically
+# resist 2-4 times the topsoil. The registry probes at 3, not at the truth.
+kind: synthetic_recordings
+scenario: furrow_coarse.yaml
+set:
+  - "bin.pan_strength_factor=2.5"
+truth: {mechanism: plough_pan, value: 2.5}
+conditions:
+  - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
+  - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}
+repeats: 3                 # three passes per condition, as a field trial repeats them
+seed: 101                  # the truth's beds (101-103); the diagnosis uses 11, 12, ...
+noise:                     # white measurement noise, one sd per sample
+  depth_mm: 1.0
+  draft_N: 15
+  vertical_N: 15
+  spring_deflection_mm: 0.2
+  profile_mm: 2
+  seed: 7
+nuisance:                  # not a candidate: a small 7 Hz speed ripple and a travel registration error
+  speed_jitter_kmh: 0.15
+  speed_jitter_hz: 7
+  travel_offset_mm: 3
+spacing_mm: 5
