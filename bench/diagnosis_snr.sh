@@ -3,14 +3,16 @@
 # particle scale, the uphill furrow of scenarios/diagnosis/furrow_coarse.yaml is run on several
 # beds (seeds) for the base model and for concealed mechanisms at the harness' magnitudes. For
 # each steady-state channel it prints the bed-to-bed sd of the base and, per mechanism, the
-# mean effect (mechanism − base, paired by bed) in units of that sd: the z a single recorded
-# pass could reach against one simulated bed. The diagnosis can only name what stands above it.
+# mean effect (mechanism − base, paired by seed) in units of that sd, and the mechanism's own
+# sd. One pass against one bed reaches z ≈ effect / (√2 sd); R passes against S beds
+# effect / (sd √(1/R + 1/S)). The diagnosis can only name what stands above that.
 #
-#   bench/diagnosis_snr.sh                       scales 5 and 4, seeds 11-14, 2 runs at once
+#   bench/diagnosis_snr.sh                       scales 5 and 4, seeds 11-14, JOBS runs at once
 #   SCALES="5" SEEDS="11 12 13" bench/diagnosis_snr.sh
 #   OUT=DIR (default out/bench_snr), JOBS=N (default: the core count)
 # Resumable: a run whose summary.json exists is not rerun.
 set -euo pipefail
+set -f  # no globbing: the --set values hold brackets (materials_set[1]=...)
 cd "$(dirname "$0")/.."
 BIN=build/app/furrowsim
 [ -x "$BIN" ] || scripts/build.sh
@@ -42,14 +44,14 @@ for scale in $SCALES; do
     done
   done
 done
-# Beds are cached per (scale, seed): run one variant per bed first so two runs never settle
-# the same bed at once.
+# Beds are cached per (scale, seed): the base runs go first so two runs never settle the same
+# bed at once (a failed base run leaves its bed to its variants; rolling friction, part of the
+# bed's cache key, settles its own bed from the seed). OUT must not contain spaces.
 run_one() {
   local dir=$1
   shift
   mkdir -p "$dir"
-  # shellcheck disable=SC2068
-  "$BIN" run "$BASE" --out "$dir" --threads 1 --quiet $@ >"$dir.log" 2>&1 ||
+  "$BIN" run "$BASE" --out "$dir" --threads 1 --quiet "$@" >"$dir.log" 2>&1 ||
     echo "FAILED: $dir (log $dir.log)" >&2
 }
 export -f run_one
@@ -86,5 +88,10 @@ for scale in scales:
         for c, _ in channels:
             d = [load(scale, v, s)[c] - base[s][c] for s in ok if load(scale, v, s)]
             row += "%21s" % (f"{st.mean(d) / sd[c]:+.2f} (n={len(d)})" if d and sd[c] > 0 else "-")
+        print(row)
+        row = "%-22s" % ("  its own sd / base sd")
+        for c, _ in channels:
+            vals = [load(scale, v, s)[c] for s in ok if load(scale, v, s)]
+            row += "%21s" % (f"{st.stdev(vals) / sd[c]:.2f}" if len(vals) > 1 and sd[c] > 0 else "-")
         print(row)
 PY

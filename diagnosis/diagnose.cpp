@@ -347,6 +347,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
            << plan.fit_levels << " fit levels, up to " << plan.runs << " runs\n";
 
   FeatureSet recorded = combine_recordings(recs, fset);
+  const FeatureSet recorded_own = recorded;  // before pooling with a simulation's noise
 
   // --- base runs: each condition at `seeds` bed realisations (the simulation's own noise)
   std::vector<RunSpec> base_runs;
@@ -371,8 +372,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   for (const std::string& s : located.statements) progress << "  " << s << "\n";
 
   // --- signatures: each mechanism at its probe value, every condition, every seed; each bed's
-  // probe is paired with that bed's base run and the pairs averaged (one bed's signature is
-  // as noisy as the residual it must explain: the harness' rolling case lost ΔBIC to it)
+  // probe is paired with that bed's base run and the pairs averaged (one bed's signature
+  // carries that bed's chaotic response in full; S beds cut it by about √S)
   std::vector<RunSpec> sig_runs;
   for (int m = 0; m < M; ++m)
     for (const std::string& c : order)
@@ -484,8 +485,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     std::vector<std::size_t> idx;
     for (std::size_t k = 0; k < final_runs.size(); ++k)
       if (!pfinal.dirs[k].empty()) idx.push_back(k);
-    const FeatureSet sim_after = run_features(pfinal.dirs, final_runs, idx, fset);
-    after_res = residuals(recorded, sim_after);
+    // Pooled with the final runs as the base runs were with the recordings, so that before
+    // and after measure the error alike.
+    FeatureSet sim_after = run_features(pfinal.dirs, final_runs, idx, fset);
+    FeatureSet recorded_after = recorded_own;
+    pool_bed_noise(recorded_after, sim_after);
+    after_res = residuals(recorded_after, sim_after);
     after = channel_errors(after_res);
     ordered_json prof = ordered_json::array();
     for (std::size_t k = 0; k < pfit.grid_theta.size(); k += 8)

@@ -194,8 +194,7 @@ FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const Feat
   // Per channel and kind of feature: the between-repeat variance over the mean squared
   // batch-means error, pooled over those features with repeats (both conditions). Kinds, not
   // the whole channel: a fluctuation or an entry transient scatters between beds in its own
-  // way, and pooled with the level windows its ratio inflated every window's error (the
-  // harness' pan case: draft windows ± 130-360 N against a 23 N bed-to-bed sd of the mean).
+  // way, and pooled over the whole channel one kind's ratio set every other kind's error.
   std::map<std::string, std::pair<double, int>> ratio;  // pool → (Σ ratio × dof, Σ dof)
   auto pool = [](const Feature& f) {
     const bool window = f.segment.size() > 1 && f.segment[0] == 'w' &&

@@ -66,9 +66,9 @@ FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s);
 /// Features of a set of recordings: per condition, each feature averaged over the repeats.
 /// Its standard error: with one repeat, the batch-means one; with n ≥ 2, the batch-means one
 /// scaled by the between-repeat spread (pooled per channel and kind — the windows w1…wn, the
-/// entry, the steady median, the fluctuation, each profile region — over all conditions, so that
-/// two repeats still give a usable estimate), divided by √n, never below the batch-means one
-/// / √n.
+/// entry, the steady median, the fluctuation, each profile region — over all conditions: the
+/// windows of two conditions and two repeats give 4 degrees of freedom, the other kinds 2),
+/// divided by √n, never below the batch-means one / √n.
 FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const FeatureSettings& s);
 
 /// A finished `furrowsim run` (furrow) directory as a furrow recording: series.csv resampled
@@ -89,9 +89,12 @@ std::map<std::string, const Feature*> by_name(const FeatureSet& f);
 /// recorded passes and the simulated beds are realisations of one population of beds: with
 /// R ≥ 2 recorded and S ≥ 2 simulated realisations of a feature, its per-realisation variance
 /// is the two-sample pooled one, v = ((R−1) spread_r² + (S−1) spread_s²) / (R + S − 2), each
-/// side's error √(v/R) or √(v/S) and both spreads √v. (A first version took the larger of the
-/// recording's error and the simulation's spread / √R: a maximum of two noisy estimates, which
-/// overstated σ — the blinded null case's χ² was 13.9 on 28 features.) With one recorded pass,
+/// side's error √(v/R) or √(v/S) and both spreads √v — one side's error may fall below its
+/// own estimate when the other side scatters less. (A first version took the larger of the
+/// recording's error and the simulation's spread / √R, the maximum of two noisy estimates.)
+/// Recorded passes also carry measurement noise, which the pool spreads over both sides:
+/// with fewer passes than beds (R < S) the residual's σ is then somewhat understated (small
+/// where measurement noise is small next to bed noise, as in the harness). With one recorded pass,
 /// which cannot show its own bed noise, the recording's error is at least the simulation's
 /// spread and the simulation keeps its own; with one simulated bed the recording keeps its own.
 /// Features only one side has are left alone.

@@ -2,6 +2,7 @@
 
 #include "scenarios/calibration_config.h"  // value_text
 
+#include <algorithm>
 #include <string>
 
 namespace furrow::diagnosis {
@@ -100,8 +101,9 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
                    "1",
                    base.pan.strength_factor,
                    1.0,
-                   6.0,
-                   base.pan.strength_factor + 0.4 * (6.0 - base.pan.strength_factor),
+                   std::max(6.0, 2.0 * base.pan.strength_factor),
+                   base.pan.strength_factor + 0.4 * (std::max(6.0, 2.0 * base.pan.strength_factor) -
+                                                     base.pan.strength_factor),
                    "a hard layer the tip must cut: the opener rides shallower and the spring "
                    "compresses more, draft and the upward soil force rise, the furrow floor is "
                    "flatter; the depth fluctuation falls when the tip rides on the pan",

@@ -171,8 +171,8 @@ Signature average_signatures(const std::vector<Signature>& per_bed) {
     }
     double var_emp = 0.0;  // between-bed variance of the mean
     for (const auto& [x, se] : v) var_emp += (x - mean) * (x - mean) / ((n - 1.0) * n);
-    const std::size_t dot = name.find('.');
-    const std::string group = name.substr(0, name.find('.', dot + 1));
+    // "<condition>.<channel>": channel and segment have no dot, a condition name may.
+    const std::string group = name.substr(0, name.rfind('.'));
     if (var_model > 0.0) {
       auto& r = ratio[group];
       r.first += var_emp / var_model;

@@ -118,8 +118,12 @@ TEST_CASE("the repeat spread is pooled per kind of feature, not over the whole c
   const auto f = diagnosis::combine_recordings(recs, settings());
   const auto& w1 = get(f, "up.depth.w1");
   const auto& fl = get(f, "up.depth.fluctuation");
-  // the windows: within 1.5× their single-run error over √2 (scale ≈ 1, not inflated)
-  CHECK(w1.se < 1.5 * get(one, "up.depth.w1").se / std::sqrt(2.0));
+  // the windows: their medians agree exactly, so their error is the runs' batch-means one
+  // (scale 1; pooled over the whole channel the fluctuation's ratio would raise it)
+  const auto two = diagnosis::recording_features(recs[1], settings());
+  CHECK(get(two, "up.depth.w1").value == get(one, "up.depth.w1").value);
+  const double se1 = get(one, "up.depth.w1").se, se2 = get(two, "up.depth.w1").se;
+  CHECK(w1.se == Approx(std::sqrt((se1 * se1 + se2 * se2) / 2.0 / 2.0)));
   // the fluctuation: the repeats differ by several of its errors, and its error says so
   const double d = std::abs(
       get(diagnosis::recording_features(recs[1], settings()), "up.depth.fluctuation").value -
@@ -148,6 +152,12 @@ TEST_CASE("recorded and simulated bed noise are pooled like a two-sample test", 
   // One pass cannot show its bed noise: at least the simulation's spread; the simulation
   // keeps its own error.
   CHECK(rec[2].se == 3.0);
+  CHECK(rec[2].spread == 3.0);
   CHECK(sim[1].se == 2.0);
+  CHECK(sim[2].se == 1.0);
+  // One simulated bed: the recording keeps its own error.
+  diagnosis::FeatureSet rec2 = {feat("bed", 0.4, 0.7, 3)};
+  diagnosis::pool_bed_noise(rec2, sim);
+  CHECK(rec2[0].se == 0.4);
   CHECK(sim[2].se == 1.0);
 }

@@ -3,7 +3,7 @@
 // (the machinery check), and blinded from one with nothing concealed on other beds,
 // diagnosed from the base scenario alone, scored by diagnose-check. One
 // repeat, two seeds, four of the eight candidates and the smallest budget (26 runs, 4 truth
-// runs): about ten minutes on 2 cores. The full harness (two repeats, two seeds, all eight
+// runs): about ten minutes on 2 cores. The full harness (three repeats, two seeds, all eight
 // candidates, every case): scripts/diagnosis_harness.sh.
 #include "scenarios/child_process.h"
 #include "support/read_text.h"
@@ -97,10 +97,12 @@ TEST_CASE(
       CHECK(d["budget"]["runs_reused"].get<int>() == 20);  // 4 base + 16 signature
     } else {
       // The machinery case is held to what it reaches (docs/diagnosis.md#what-the-harness-
-      // measured): rolling first and every held-out channel's error reduced. The checker's
-      // stricter criteria — halved, and 0.35 inside the 95 % interval — it does not reach
-      // (fitted 0.304 [0.277, 0.326] with signatures averaged over both beds); they stay in
-      // its output above, not asserted.
+      // measured): rolling first, every held-out channel's error reduced, and the checker's
+      // halving of the held-out key channel (downhill draft RMS z 1.91 → 0.79, ratio 0.42,
+      // since before and after pool their noise alike). The truth inside the 95 % interval it
+      // does not reach (fitted 0.304 [0.277, 0.326]); that stays in its output, not asserted.
+      CHECK_THAT(test::read_text(dir.path() / (c + "_check.txt")),
+                 Catch::Contains("PASS held-out error halved"));
       int held_out = 0;
       for (const auto& e : d["errors"]["improvement"])
         if (e["set"] == "held_out") {

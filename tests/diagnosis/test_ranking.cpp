@@ -184,6 +184,11 @@ TEST_CASE("signatures on several beds average, and their scatter widens the erro
   CHECK(b.slope[0].second.second == Approx(std::sqrt(4.5 * ratio)));
   CHECK(b.slope[1].second.second == Approx(std::sqrt(4.5 * ratio)));
   CHECK(b.slope[2].second.second == Approx(std::sqrt(0.08) / 2.0));  // depth: its own channel
+  // A condition name with a dot ("field.2023") keeps its channels apart.
+  const Signature c = average_signatures(
+      {sig({{"field.2023.draft.w1", {0.0, 3.0}}, {"field.2023.depth.w1", {1.0, 0.2}}}),
+       sig({{"field.2023.draft.w1", {20.0, 3.0}}, {"field.2023.depth.w1", {1.0, 0.2}}})});
+  CHECK(c.slope[1].second.second == Approx(std::sqrt(0.08) / 2.0));
   // One bed is returned as it is; none is an error.
   CHECK(average_signatures({sig({{"x.y.z", {3.0, 1.0}}})}).slope[0].second.second == 1.0);
   CHECK_THROWS_AS(average_signatures({}), std::invalid_argument);
