@@ -94,16 +94,17 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
   if (base.bonds) {
     // The pan's depth is the field's (a penetrometer finds it), not fitted: the base
     // scenario's bin.pan_depth_mm, which stays inert while the factor is 1.
+    const double k = base.pan.strength_factor;
+    const double k_hi = std::max(6.0, 2.0 * k);  // the range covers any base
     out.push_back({"plough_pan",
                    "a compacted layer (plough pan)",
                    "bond strength factor below " + scenarios::value_text(base.pan.depth * 1e3) +
                        " mm (bin.pan_depth_mm)",
                    "1",
-                   base.pan.strength_factor,
+                   k,
                    1.0,
-                   std::max(6.0, 2.0 * base.pan.strength_factor),
-                   base.pan.strength_factor + 0.4 * (std::max(6.0, 2.0 * base.pan.strength_factor) -
-                                                     base.pan.strength_factor),
+                   k_hi,
+                   k + 0.4 * (k_hi - k),
                    "a hard layer the tip must cut: the opener rides shallower and the spring "
                    "compresses more, draft and the upward soil force rise, the furrow floor is "
                    "flatter; the depth fluctuation falls when the tip rides on the pan",
