@@ -381,6 +381,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         sig_runs.push_back({c, base.bin.seed + s, m, mech[m].probe});
   const PhaseResult ps =
       run_phase("signatures", o, sig_runs, mech, conds, mbase, base.resolved_yaml, progress);
+  // Each seed's base features, the left side of every mechanism's pair on that bed.
+  std::vector<FeatureSet> base_per_seed;
+  for (int s = 0; s < plan.seeds; ++s) {
+    std::vector<std::size_t> bi;
+    for (std::size_t k = 0; k < base_runs.size(); ++k)
+      if (base_runs[k].seed == base.bin.seed + static_cast<std::uint64_t>(s)) bi.push_back(k);
+    base_per_seed.push_back(run_features(pb.dirs, base_runs, bi, fset));
+  }
   std::vector<Signature> sigs;
   std::vector<std::pair<double, double>> bounds;
   std::vector<std::string> notes;
@@ -402,14 +410,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     std::vector<Signature> per_bed;
     for (int s = 0; s < plan.seeds; ++s) {
       const std::uint64_t seed = base.bin.seed + static_cast<std::uint64_t>(s);
-      std::vector<std::size_t> bi, pi;
-      for (std::size_t k = 0; k < base_runs.size(); ++k)
-        if (base_runs[k].seed == seed) bi.push_back(k);
+      std::vector<std::size_t> pi;
       for (std::size_t k : idx)
         if (sig_runs[k].seed == seed) pi.push_back(k);
       // Per-run noise (one bed): each pair's error is that of a difference of two runs.
       per_bed.push_back(signature(mech[m].id, mech[m].probe - mech[m].base,
-                                  run_features(pb.dirs, base_runs, bi, fset),
+                                  base_per_seed[static_cast<std::size_t>(s)],
                                   run_features(ps.dirs, sig_runs, pi, fset)));
     }
     sigs.push_back(average_signatures(per_bed));
