@@ -10,6 +10,8 @@
 #   bench/diagnosis_snr.sh                       scales 5 and 4, seeds 11-14, JOBS runs at once
 #   SCALES="5" SEEDS="11 12 13" bench/diagnosis_snr.sh
 #   OUT=DIR (default out/bench_snr), JOBS=N (default: the core count)
+#   EXTRA="key=value ..." more --set overrides for every run, e.g. a longer bin and steady
+#     region: EXTRA="bin.length_mm=600 travel.steady_end_mm=570" (use its own OUT)
 # Resumable: a run whose summary.json exists is not rerun.
 set -euo pipefail
 set -f  # no globbing: the --set values hold brackets (materials_set[1]=...)
@@ -20,6 +22,7 @@ OUT=${OUT:-out/bench_snr}
 JOBS=${JOBS:-$(nproc)}
 SCALES=${SCALES:-"5 4"}
 SEEDS=${SEEDS:-"11 12 13 14"}
+EXTRA=${EXTRA:-}
 BASE=scenarios/diagnosis/furrow_coarse.yaml
 # name|--set arguments (the harness' case magnitudes, scenarios/diagnosis/case_*.yaml)
 VARIANTS=(
@@ -39,7 +42,7 @@ for scale in $SCALES; do
       dir="$OUT/scale$scale/$name/seed$seed"
       [ -f "$dir/summary.json" ] && continue
       args="--set seed=$seed --set bin.particle_scale=$scale"
-      for s in $sets; do args+=" --set $s"; done
+      for s in $sets $EXTRA; do args+=" --set $s"; done
       echo "$dir $args" >>"$jobs_file"
     done
   done

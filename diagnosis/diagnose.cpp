@@ -43,9 +43,14 @@ BudgetPlan plan_budget(int budget, int C, int Cf, int M) {
           std::to_string(C) + " conditions × 2 seeds) + 2 fit (× " + std::to_string(Cf) +
           " fitted conditions) + " + std::to_string(2 * C) +
           " final runs; allowed: >= the minimum, or fewer mechanisms (--mechanisms)");
+    // A third level first (a quadratic through two points and the base has no misfit to
+    // measure), then beds: at the harness' fidelity the passes scatter between beds by as much
+    // as a mechanism moves them (docs/diagnosis.md#signal-and-bed-noise), so beds are what
+    // buy confidence; then the remaining levels.
     p.seeds = 2;
     p.fit_levels = 2;
-    while (p.seeds < 3 && cost(p.seeds + 1, p.fit_levels) <= budget) ++p.seeds;
+    if (cost(p.seeds, 3) <= budget) p.fit_levels = 3;
+    while (p.seeds < kMaxSeeds && cost(p.seeds + 1, p.fit_levels) <= budget) ++p.seeds;
     while (p.fit_levels < 5 && cost(p.seeds, p.fit_levels + 1) <= budget) ++p.fit_levels;
   }
   p.runs = cost(p.seeds, p.fit_levels);

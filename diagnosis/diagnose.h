@@ -47,8 +47,11 @@ struct BudgetPlan {
   int runs = 0;     ///< the plan's total, if a mechanism is fitted
   int minimum = 0;  ///< the smallest budget that can run at all
 };
+/// The most seeds (bed realisations) a budget buys.
+inline constexpr int kMaxSeeds = 8;
 /// C conditions (Cf fitted), M mechanisms. budget 0: seeds 2, levels 3. Otherwise the
-/// largest plan within it: seeds first (2 at least, to 3), then levels (to 5);
+/// largest plan within it: a third level, then seeds (2 at least, to kMaxSeeds), then levels
+/// (to 5);
 /// std::invalid_argument below the minimum (2 seeds, 2 levels), saying what it is. Two seeds
 /// at least: one bed cannot tell the diagnosis how much another bed differs, and without that
 /// every mismatch looks significant (with one, the blinded null case named a mechanism).

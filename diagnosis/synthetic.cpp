@@ -5,6 +5,7 @@
 #include "io/recording.h"
 #include "scenarios/calibration_config.h"
 #include "scenarios/config_reader.h"
+#include "scenarios/furrow_config.h"
 #include "scenarios/sweep_run.h"
 
 #include <nlohmann/json.hpp>
@@ -90,6 +91,13 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
   return c;
 }
 
+std::string truth_runs_name(const std::string& scenario, const std::vector<std::string>& set) {
+  // The resolved configuration, as the diagnosis names its phases: a changed value must not
+  // meet its old runs, while an edited comment or a reordered key reuses them. The per-run
+  // conditions and seeds are the sweep's variables, each row with its own directory within.
+  return "truth_runs-" + text_hash(scenarios::load_furrow_config(scenario, set).resolved_yaml);
+}
+
 void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
                          const std::string& executable, std::ostream& progress) {
   // The truth's runs: one sweep over (condition, repeat), the nuisance ripple on each.
@@ -135,19 +143,7 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
       runs.push_back({c, r});
     }
   scenarios::SweepRunOptions so;
-  // Named by the truth scenario's content and the overrides: an edited file or case must not
-  // meet its old runs.
-  std::string text;
-  {
-    std::ifstream f(cfg.scenario);
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    text = ss.str();
-  }
-  for (const std::string& x : s.set) text += "\n" + x;
-  std::string name = "truth_runs-";
-  name += text_hash(text);
-  so.out_dir = out_dir / name;
+  so.out_dir = out_dir / truth_runs_name(cfg.scenario, s.set);
   so.executable = executable;
   so.jobs = cfg.jobs;
   so.threads = 1;

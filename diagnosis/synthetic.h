@@ -41,7 +41,12 @@ struct SyntheticConfig {
 /// allowed.
 SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs);
 
-/// Runs the truth (OUT/truth_runs/, never read by a diagnosis), writes OUT/recordings/ (the
+/// The directory (under OUT) of the truth's runs: "truth_runs-" and a hash of the truth
+/// scenario's resolved configuration with `set` applied (every value used, not the file's
+/// text). Throws ConfigError for a scenario or override the furrow run would refuse.
+std::string truth_runs_name(const std::string& scenario, const std::vector<std::string>& set);
+
+/// Runs the truth (OUT/truth_runs-…/, never read by a diagnosis), writes OUT/recordings/ (the
 /// only thing a diagnosis gets) and OUT/truth.json (for the checker). Resumable as a sweep.
 void generate_recordings(const SyntheticConfig& cfg, const std::filesystem::path& out_dir,
                          const std::string& executable, std::ostream& progress);

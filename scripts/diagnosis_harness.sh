@@ -5,13 +5,15 @@
 #   bash scripts/diagnosis_harness.sh                 # every case in scenarios/diagnosis/
 #   bash scripts/diagnosis_harness.sh null adhesion   # some of them
 # Environment: FURROWSIM (the binary, default build/app/furrowsim), OUT (default out/harness),
-# JOBS (runs at once, default: the core count), DIAGNOSE_ARGS (extra diagnose options).
+# JOBS (runs at once, default: the core count), BUDGET (runs per diagnosis, default 123: six
+# beds, three fit levels; docs/diagnosis.md#budget-and-cost), DIAGNOSE_ARGS (extra diagnose options).
 # Every step is resumable: rerun the script after an interruption and finished runs are kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FURROWSIM=${FURROWSIM:-build/app/furrowsim}
 OUT=${OUT:-out/harness}
 JOBS=${JOBS:-$(nproc)}
+BUDGET=${BUDGET:-123}
 BASE=scenarios/diagnosis/furrow_coarse.yaml
 cases=("$@")
 if [ ${#cases[@]} -eq 0 ]; then
@@ -31,7 +33,7 @@ for c in "${cases[@]}"; do
   # The diagnosis sees the recordings and the base scenario, nothing else.
   # shellcheck disable=SC2086
   "$FURROWSIM" diagnose --scenario "$BASE" --recordings "$OUT/$c/truth/recordings" \
-    --fit-on uphill --jobs "$JOBS" --out "$OUT/$c/diagnosis" --runs "$OUT/runs" ${DIAGNOSE_ARGS:-}
+    --fit-on uphill --budget "$BUDGET" --jobs "$JOBS" --out "$OUT/$c/diagnosis" --runs "$OUT/runs" ${DIAGNOSE_ARGS:-}
   if "$FURROWSIM" diagnose-check --truth "$OUT/$c/truth/truth.json" \
     --diagnosis "$OUT/$c/diagnosis/diagnosis.json" | tee "$OUT/$c/check.txt"; then
     result=passed

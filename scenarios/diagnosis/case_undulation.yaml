@@ -9,8 +9,8 @@ truth: {mechanism: surface_undulation, value: 20}
 conditions:
   - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}
-repeats: 3                 # three passes per condition, as a field trial repeats them
-seed: 101                  # the truth's beds (101-103); the diagnosis uses 11, 12, ...
+repeats: 6                 # six passes per condition (beds 101-106), a replicated field trial
+seed: 101                  # the truth's beds (101-106); the diagnosis uses 11, 12, ...
 noise:                     # white measurement noise, one sd per sample
   depth_mm: 1.0
   draft_N: 15

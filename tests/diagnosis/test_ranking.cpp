@@ -129,7 +129,8 @@ TEST_CASE("a parameter fitted from runs along its range recovers the truth", "[d
   CHECK_THROWS_AS(fit_parameter(rec, pts, {"other"}, 0.0, 10.0), std::invalid_argument);
 }
 
-TEST_CASE("the budget buys seeds, then fit levels, and refuses too few runs", "[diagnosis]") {
+TEST_CASE("the budget buys a third level, then seeds, then levels, and refuses too few runs",
+          "[diagnosis]") {
   // 2 conditions, 1 fitted, 7 mechanisms: minimum 2·2·2 (base and final, 2 seeds) + 7·2·2
   // (signatures on every seed) + 2 = 38.
   const BudgetPlan d = plan_budget(0, 2, 1, 7);
@@ -141,12 +142,22 @@ TEST_CASE("the budget buys seeds, then fit levels, and refuses too few runs", "[
   CHECK(b.seeds == 2);
   CHECK(b.fit_levels == 2);
   CHECK(b.runs == 38);
-  // A third seed costs 2·2 + 14 runs: 56 buys it, 55 buys levels instead (to 5 at 41).
-  CHECK(plan_budget(56, 2, 1, 7).seeds == 3);
-  CHECK(plan_budget(56, 2, 1, 7).fit_levels == 2);
-  CHECK(plan_budget(55, 2, 1, 7).seeds == 2);
-  CHECK(plan_budget(55, 2, 1, 7).fit_levels == 5);
+  // A third level first (39), then a third seed (2·2 + 14 more runs: 57 buys it), else the
+  // levels (to 5 at 41).
+  CHECK(plan_budget(39, 2, 1, 7).fit_levels == 3);
+  CHECK(plan_budget(57, 2, 1, 7).seeds == 3);
+  CHECK(plan_budget(57, 2, 1, 7).fit_levels == 3);
+  CHECK(plan_budget(56, 2, 1, 7).seeds == 2);
+  CHECK(plan_budget(56, 2, 1, 7).fit_levels == 5);
   CHECK(plan_budget(40, 2, 1, 7).fit_levels == 4);
+  // A large budget buys beds up to kMaxSeeds, then levels: with 8 mechanisms a seed costs
+  // 2·2 + 16 = 20 runs, so 8 seeds and 3 levels are 163, and 165 reaches 5 levels.
+  const BudgetPlan big = plan_budget(200, 2, 1, 8);
+  CHECK(big.seeds == kMaxSeeds);
+  CHECK(big.fit_levels == 5);
+  CHECK(big.runs == 165);
+  CHECK(plan_budget(123, 2, 1, 8).seeds == 6);  // the full harness' plan
+  CHECK(plan_budget(123, 2, 1, 8).fit_levels == 3);
   CHECK_THROWS_WITH(plan_budget(37, 2, 1, 7), Catch::Contains("below the minimum 38 runs"));
 }
 
