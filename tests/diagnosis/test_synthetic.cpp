@@ -3,6 +3,7 @@
 #include "diagnosis/synthetic.h"
 #include "scenarios/config_reader.h"
 #include "support/read_text.h"
+#include "support/replace_once.h"
 #include "support/temp_dir.h"
 
 #include <catch2/catch.hpp>
@@ -12,23 +13,14 @@
 
 using namespace furrow;
 
-namespace {
-
-// `text` with the first `from` replaced by `to` (the line must be there).
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  REQUIRE(at != std::string::npos);
-  return text.replace(at, from.size(), to);
-}
-
-}  // namespace
-
 TEST_CASE("the truth's run cache is keyed by its resolved configuration", "[diagnosis]") {
   const std::string dir = std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/";
   // The harness' base, its relative model paths made absolute so that copies load elsewhere.
   std::string base = test::read_text(dir + "furrow_coarse.yaml");
-  base = replaced(base, "../../models/planter", std::string(FURROW_SOURCE_DIR) + "/models/planter");
-  base = replaced(base, "../../models/meshes", std::string(FURROW_SOURCE_DIR) + "/models/meshes");
+  base = test::replace_once(base, "../../models/planter",
+                            std::string(FURROW_SOURCE_DIR) + "/models/planter");
+  base = test::replace_once(base, "../../models/meshes",
+                            std::string(FURROW_SOURCE_DIR) + "/models/meshes");
   const test::TempDir tmp;
   const std::vector<std::string> set = {"materials_set[1]=interactions[0].rolling_friction=0.3"};
   const std::string name = diagnosis::truth_runs_name(tmp.write("a.yaml", base), set);
@@ -36,12 +28,14 @@ TEST_CASE("the truth's run cache is keyed by its resolved configuration", "[diag
 
   // The same file edited (the resolved configuration names its source, so the path stays): a
   // comment and a value written differently run the same truth, the same runs.
-  const std::string same = replaced(replaced(base, "slope_deg: 15", "slope_deg: 15.0  # edited"),
-                                    "kind: furrow", "# a new comment\nkind: furrow");
+  const std::string same =
+      test::replace_once(test::replace_once(base, "slope_deg: 15", "slope_deg: 15.0  # edited"),
+                         "kind: furrow", "# a new comment\nkind: furrow");
   CHECK(diagnosis::truth_runs_name(tmp.write("a.yaml", same), set) == name);
   // Another value, or another override, is another truth.
   CHECK(diagnosis::truth_runs_name(
-            tmp.write("a.yaml", replaced(base, "slope_deg: 15", "slope_deg: 10")), set) != name);
+            tmp.write("a.yaml", test::replace_once(base, "slope_deg: 15", "slope_deg: 10")), set) !=
+        name);
   CHECK(diagnosis::truth_runs_name(tmp.write("a.yaml", base),
                                    {"materials_set[1]=interactions[0].rolling_friction=0.25"}) !=
         name);

@@ -3,6 +3,7 @@
 
 #include "scenarios/config_reader.h"
 #include "tests/scenarios/config_test_util.h"
+#include "tests/support/replace_once.h"
 
 #include <array>
 #include <cmath>
@@ -21,6 +22,7 @@ using furrow::scenarios::parse_config_text;
 using furrow::scenarios::Range;
 using furrow::scenarios::test::config_error_of;
 using furrow::scenarios::test::TempDir;
+using furrow::test::replace_once;
 
 namespace {
 
@@ -77,12 +79,6 @@ Demo load_demo(const TempDir& dir, const std::string& text,
   return read_demo(std::move(src));
 }
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  REQUIRE(pos != std::string::npos);
-  return text.replace(pos, from.size(), to);
-}
-
 }  // namespace
 
 TEST_CASE("valid document reads with its values and defaults", "[config]") {
@@ -128,7 +124,7 @@ TEST_CASE("resolved YAML holds every value read, defaults included, and reads ba
 TEST_CASE("unknown key: file, line, column, path, value, allowed keys, suggestion", "[config]") {
   TempDir dir;
   const auto e = config_error_of(
-      [&] { load_demo(dir, replace(kDemo, "  duration_s: 0.5", "  duraton_s: 0.5")); });
+      [&] { load_demo(dir, replace_once(kDemo, "  duration_s: 0.5", "  duraton_s: 0.5")); });
   CHECK(e.line() == 2);
   CHECK(e.column() == 3);
   CHECK(e.key_path() == "time.duraton_s");
@@ -141,7 +137,7 @@ TEST_CASE("unknown key: file, line, column, path, value, allowed keys, suggestio
 
   // A key that lacks its unit suffix is pointed to the suffixed one.
   const auto e2 =
-      config_error_of([&] { load_demo(dir, replace(kDemo, "radius_mm: 3", "radius: 3")); });
+      config_error_of([&] { load_demo(dir, replace_once(kDemo, "radius_mm: 3", "radius: 3")); });
   CHECK(e2.key_path() == "classes[1].radius");
   CHECK(e2.line() == 9);
   CHECK_THAT(e2.what(), Contains("did you mean 'radius_mm'?"));
@@ -175,7 +171,8 @@ TEST_CASE("duplicate keys are detected", "[config]") {
   }
   SECTION("duplicate inside a flow map in a list") {
     const auto e = config_error_of([&] {
-      load_demo(dir, replace(kDemo, "{radius_mm: 3, weight: 2}", "{radius_mm: 3, radius_mm: 4}"));
+      load_demo(dir,
+                replace_once(kDemo, "{radius_mm: 3, weight: 2}", "{radius_mm: 3, radius_mm: 4}"));
     });
     CHECK(e.key_path() == "classes[1].radius_mm");
     CHECK(e.line() == 9);
@@ -192,7 +189,7 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
   TempDir dir;
   SECTION("string where a number is expected") {
     const auto e = config_error_of(
-        [&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: fast")); });
+        [&] { load_demo(dir, replace_once(kDemo, "duration_s: 0.5", "duration_s: fast")); });
     CHECK(e.key_path() == "time.duration_s");
     CHECK_THAT(e.what(), Contains("demo.yaml:2:15"));
     CHECK_THAT(e.what(), Contains("not a number"));
@@ -201,12 +198,12 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
   }
   SECTION("quoted number is a string") {
     const auto e = config_error_of(
-        [&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: \"0.5\"")); });
+        [&] { load_demo(dir, replace_once(kDemo, "duration_s: 0.5", "duration_s: \"0.5\"")); });
     CHECK_THAT(e.what(), Contains("'0.5' (a quoted string)"));
   }
   SECTION("scalar where a list is expected") {
     const auto e =
-        config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "9.81")); });
+        config_error_of([&] { load_demo(dir, replace_once(kDemo, "[0, 0, -9.81]", "9.81")); });
     CHECK(e.key_path() == "gravity");
     CHECK(e.line() == 5);
     CHECK_THAT(e.what(), Contains("wrong type"));
@@ -214,16 +211,16 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
     CHECK_THAT(e.what(), Contains("a list of 3 numbers"));
   }
   SECTION("2-element list where 3 are required") {
-    const auto e =
-        config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "[0, -9.81]")); });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, replace_once(kDemo, "[0, 0, -9.81]", "[0, -9.81]")); });
     CHECK(e.key_path() == "gravity");
     CHECK_THAT(e.what(), Contains("wrong length"));
     CHECK_THAT(e.what(), Contains("a list of 2 elements [0, -9.81]"));
     CHECK_THAT(e.what(), Contains("a list of 3 numbers"));
   }
   SECTION("list element of the wrong type") {
-    const auto e =
-        config_error_of([&] { load_demo(dir, replace(kDemo, "[0, 0, -9.81]", "[0, x, -9.81]")); });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, replace_once(kDemo, "[0, 0, -9.81]", "[0, x, -9.81]")); });
     CHECK(e.key_path() == "gravity[1]");
     CHECK_THAT(e.what(), Contains("demo.yaml:5:14"));
     CHECK_THAT(e.what(), Contains("'x'"));
@@ -236,18 +233,18 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
     CHECK_THAT(e.what(), Contains("a map with keys: duration_s, dt_s, fraction"));
   }
   SECTION("map where a scalar is expected") {
-    const auto e =
-        config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: {n: 1}")); });
+    const auto e = config_error_of(
+        [&] { load_demo(dir, replace_once(kDemo, "count: 100", "count: {n: 1}")); });
     CHECK(e.key_path() == "count");
     CHECK_THAT(e.what(), Contains("a map {n: 1}"));
     CHECK_THAT(e.what(), Contains("an integer in [1, 1000]"));
   }
   SECTION("non-integer where an integer is expected; exact 1e2 is fine") {
     const auto e =
-        config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: 1.5")); });
+        config_error_of([&] { load_demo(dir, replace_once(kDemo, "count: 100", "count: 1.5")); });
     CHECK_THAT(e.what(), Contains("not an integer"));
     CHECK_THAT(e.what(), Contains("'1.5'"));
-    CHECK(load_demo(dir, replace(kDemo, "count: 100", "count: 1e2")).count == 100);
+    CHECK(load_demo(dir, replace_once(kDemo, "count: 100", "count: 1e2")).count == 100);
   }
   SECTION("yaml-cpp's 'yes' is not a boolean here") {
     const auto e = config_error_of([&] { load_demo(dir, kDemo + "flag: yes\n"); });
@@ -257,7 +254,7 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
   }
   SECTION("enum value not in the list") {
     const auto e =
-        config_error_of([&] { load_demo(dir, replace(kDemo, "mode: fast", "mode: fats")); });
+        config_error_of([&] { load_demo(dir, replace_once(kDemo, "mode: fast", "mode: fats")); });
     CHECK(e.key_path() == "mode");
     CHECK_THAT(e.what(), Contains("'fats'"));
     CHECK_THAT(e.what(), Contains("one of: slow, fast"));
@@ -265,11 +262,12 @@ TEST_CASE("wrong types name the value and the expected type", "[config]") {
   }
   SECTION("keyword-or-number") {
     const auto e = config_error_of(
-        [&] { load_demo(dir, replace(kDemo, "  fraction", "  dt_s: quick\n  fraction")); });
+        [&] { load_demo(dir, replace_once(kDemo, "  fraction", "  dt_s: quick\n  fraction")); });
     CHECK(e.key_path() == "time.dt_s");
     CHECK_THAT(e.what(), Contains("'quick'"));
     CHECK_THAT(e.what(), Contains("'auto' or a number in (0, inf)"));
-    CHECK(load_demo(dir, replace(kDemo, "  fraction", "  dt_s: 1e-5\n  fraction")).dt_s == 1e-5);
+    CHECK(load_demo(dir, replace_once(kDemo, "  fraction", "  dt_s: 1e-5\n  fraction")).dt_s ==
+          1e-5);
   }
 }
 
@@ -277,7 +275,7 @@ TEST_CASE("non-finite numbers are rejected", "[config]") {
   TempDir dir;
   for (const std::string bad : {".nan", ".NaN", ".inf", "-.inf", "+.Inf", "1e999"}) {
     CAPTURE(bad);
-    const auto e = config_error_of([&] { load_demo(dir, replace(kDemo, "-9.81", bad)); });
+    const auto e = config_error_of([&] { load_demo(dir, replace_once(kDemo, "-9.81", bad)); });
     CHECK(e.key_path() == "gravity[2]");
     CHECK(e.line() == 5);
     CHECK(e.column() == 17);
@@ -286,7 +284,7 @@ TEST_CASE("non-finite numbers are rejected", "[config]") {
     CHECK_THAT(e.what(), Contains("a finite number"));
   }
   const auto e = config_error_of(
-      [&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: .inf")); });
+      [&] { load_demo(dir, replace_once(kDemo, "duration_s: 0.5", "duration_s: .inf")); });
   CHECK_THAT(e.what(), Contains("not a finite number"));
   CHECK_THAT(e.what(), Contains("(0, 10000]"));
 }
@@ -295,27 +293,28 @@ TEST_CASE("range bounds: inclusive and exclusive ends are enforced and stated", 
   TempDir dir;
   SECTION("(0, 1e4]: 0 is out, 1e4 is in, just above is out") {
     const auto e = config_error_of(
-        [&] { load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: 0")); });
+        [&] { load_demo(dir, replace_once(kDemo, "duration_s: 0.5", "duration_s: 0")); });
     CHECK(e.key_path() == "time.duration_s");
     CHECK_THAT(e.what(), Contains("out of range"));
     CHECK_THAT(e.what(), Contains("got '0'"));
     CHECK_THAT(e.what(), Contains("a number in (0, 10000]"));
-    CHECK(load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: 1e4")).duration_s == 1e4);
-    CHECK_THROWS_AS(load_demo(dir, replace(kDemo, "duration_s: 0.5", "duration_s: 10000.001")),
+    CHECK(load_demo(dir, replace_once(kDemo, "duration_s: 0.5", "duration_s: 1e4")).duration_s ==
+          1e4);
+    CHECK_THROWS_AS(load_demo(dir, replace_once(kDemo, "duration_s: 0.5", "duration_s: 10000.001")),
                     ConfigError);
   }
   SECTION("[0, 1]: both ends are in") {
-    CHECK(load_demo(dir, replace(kDemo, "fraction: 0.25", "fraction: 0")).fraction == 0);
-    CHECK(load_demo(dir, replace(kDemo, "fraction: 0.25", "fraction: 1")).fraction == 1);
+    CHECK(load_demo(dir, replace_once(kDemo, "fraction: 0.25", "fraction: 0")).fraction == 0);
+    CHECK(load_demo(dir, replace_once(kDemo, "fraction: 0.25", "fraction: 1")).fraction == 1);
     const auto e = config_error_of(
-        [&] { load_demo(dir, replace(kDemo, "fraction: 0.25", "fraction: -0.1")); });
+        [&] { load_demo(dir, replace_once(kDemo, "fraction: 0.25", "fraction: -0.1")); });
     CHECK_THAT(e.what(), Contains("demo.yaml:3:13"));
     CHECK_THAT(e.what(), Contains("'-0.1'"));
     CHECK_THAT(e.what(), Contains("a number in [0, 1]"));
   }
   SECTION("integer range") {
     const auto e =
-        config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100", "count: 1001")); });
+        config_error_of([&] { load_demo(dir, replace_once(kDemo, "count: 100", "count: 1001")); });
     CHECK_THAT(e.what(), Contains("demo.yaml:4:8"));
     CHECK_THAT(e.what(), Contains("'1001'"));
     CHECK_THAT(e.what(), Contains("an integer in [1, 1000]"));
@@ -337,7 +336,7 @@ TEST_CASE("range bounds: inclusive and exclusive ends are enforced and stated", 
 TEST_CASE("missing required keys name the path, the map and what is expected", "[config]") {
   TempDir dir;
   const auto e =
-      config_error_of([&] { load_demo(dir, replace(kDemo, "  duration_s: 0.5\n", "")); });
+      config_error_of([&] { load_demo(dir, replace_once(kDemo, "  duration_s: 0.5\n", "")); });
   CHECK(e.key_path() == "time.duration_s");
   CHECK(e.line() == 2);  // the 'time' map starts at its first remaining key
   CHECK_THAT(e.what(), Contains("missing required key 'duration_s' in 'time'"));
@@ -350,7 +349,7 @@ TEST_CASE("missing required keys name the path, the map and what is expected", "
   CHECK(e2.key_path() == "time.duration_s");
   CHECK_THAT(e2.what(), Contains("demo.yaml:1:1"));
 
-  const auto e3 = config_error_of([&] { load_demo(dir, replace(kDemo, "count: 100\n", "")); });
+  const auto e3 = config_error_of([&] { load_demo(dir, replace_once(kDemo, "count: 100\n", "")); });
   CHECK(e3.key_path() == "count");
   CHECK_THAT(e3.what(), Contains("at the top level"));
 
@@ -478,8 +477,9 @@ TEST_CASE("keys and values from --set are checked like file values, origin --set
   CHECK_THAT(e3.what(), Contains("not a finite number"));
 
   // Values not touched by --set keep their file location.
-  const auto e4 = config_error_of(
-      [&] { load_demo(dir, replace(kDemo, "count: 100", "count: 0"), {"time.duration_s=1"}); });
+  const auto e4 = config_error_of([&] {
+    load_demo(dir, replace_once(kDemo, "count: 100", "count: 0"), {"time.duration_s=1"});
+  });
   CHECK_THAT(e4.what(), Contains("demo.yaml:4:8"));
   CHECK(e4.line() == 4);
 }

@@ -8,6 +8,7 @@
 #include "scenarios/penetrometer_config.h"
 #include "scenarios/penetrometer_run.h"
 #include "tests/scenarios/config_test_util.h"
+#include "tests/support/replace_once.h"
 
 #include <nlohmann/json.hpp>
 
@@ -27,6 +28,7 @@ using furrow::scenarios::load_penetrometer_config;
 using furrow::scenarios::PenetrometerConfig;
 using furrow::scenarios::test::config_error_of;
 using furrow::scenarios::test::TempDir;
+using furrow::test::replace_once;
 
 namespace {
 
@@ -47,12 +49,6 @@ const std::string kReduced =
     "cone: {final_depth_mm: 30, report_depth_mm: 20, force_window_mm: 5, start_gap_mm: 5}\n"
     "measured: {value_kPa: 310.7, source: study}\n"
     "output: {vtk: false, hdf5: false, plots: true, series_interval_s: 0.005}\n";
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto pos = text.find(from);
-  REQUIRE(pos != std::string::npos);
-  return text.replace(pos, from.size(), to);
-}
 
 }  // namespace
 
@@ -118,15 +114,15 @@ TEST_CASE("penetrometer config errors name the key and what is allowed",
   {
     const auto e = config_error_of([&] {
       load_penetrometer_config(
-          dir.write("a.yaml", replace(kReduced, "depth_mm: 60", "depth_mm: 35")));
+          dir.write("a.yaml", replace_once(kReduced, "depth_mm: 60", "depth_mm: 35")));
     });
     CHECK(e.key_path() == "tank.depth_mm");
     CHECK_THAT(std::string(e.what()), Contains("too shallow") && Contains("depth_mm >= 36"));
   }
   {
     const auto e = config_error_of([&] {
-      load_penetrometer_config(
-          dir.write("b.yaml", replace(kReduced, "report_depth_mm: 20", "report_depth_mm: 45")));
+      load_penetrometer_config(dir.write(
+          "b.yaml", replace_once(kReduced, "report_depth_mm: 20", "report_depth_mm: 45")));
     });
     CHECK(e.key_path() == "cone.report_depth_mm");
     CHECK_THAT(std::string(e.what()), Contains("report_depth_mm <= final_depth_mm"));
@@ -134,14 +130,14 @@ TEST_CASE("penetrometer config errors name the key and what is allowed",
   {
     const auto e = config_error_of([&] {
       load_penetrometer_config(
-          dir.write("c.yaml", replace(kReduced, "final_depth_mm: 30", "final_depth_mm: 180")));
+          dir.write("c.yaml", replace_once(kReduced, "final_depth_mm: 30", "final_depth_mm: 180")));
     });
     CHECK(e.key_path() == "cone.final_depth_mm");
   }
   {
     const auto e = config_error_of([&] {
       load_penetrometer_config(
-          dir.write("d.yaml", replace(kReduced, "width_mm: 50", "width_mm: 12")));
+          dir.write("d.yaml", replace_once(kReduced, "width_mm: 50", "width_mm: 12")));
     });
     CHECK(e.key_path() == "tank.width_mm");
   }
