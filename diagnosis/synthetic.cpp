@@ -258,11 +258,16 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
       }
     const auto& imp = d.at("errors").at("improvement");
     int evaluated = 0;
+    int held_out = 0;
     bool halved = true;
     std::ostringstream det;
+    std::ostringstream all;  // every held-out channel, said when none is a key channel
     for (const auto& e : imp) {
       if (e.at("set").get<std::string>() != "held_out") continue;
       const std::string ch = e.at("channel").get<std::string>();
+      all << (held_out++ > 0 ? "; " : "") << e.at("condition").get<std::string>() << " " << ch
+          << " " << e.at("rms_z_before").get<double>() << " -> "
+          << e.at("rms_z_after").get<double>();
       if (std::find(key.begin(), key.end(), e.at("condition").get<std::string>() + "/" + ch) ==
           key.end())
         continue;
@@ -273,10 +278,16 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
           << e.at("rms_z_after").get<double>() << " (ratio " << ratio << ")";
       if (ratio > 0.5) halved = false;
     }
-    criterion("held-out error halved", evaluated > 0 && halved,
-              evaluated > 0 ? det.str()
-                            : "no held-out key channel evaluated (no fit, or no "
-                              "significant mismatch)");
+    // With a fit but no key channel the criterion cannot be tested on this case: still not a
+    // pass (nothing was shown to halve), but said apart from "no fit", with the numbers.
+    std::string halved_detail = det.str();
+    if (evaluated == 0)
+      halved_detail = held_out == 0 ? std::string("no fit, so no held-out errors")
+                                    : "not testable: no held-out channel's base-model mismatch "
+                                      "reaches " +
+                                          scenarios::format_number(thr) + "σ (held-out RMS z " +
+                                          all.str() + ")";
+    criterion("held-out error halved", evaluated > 0 && halved, halved_detail);
     bool within = false;
     std::string fit_detail = "no fit";
     if (!d.at("fit").is_null() && d.at("fit").at("mechanism").get<std::string>() == truth) {
