@@ -264,18 +264,17 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
     std::ostringstream all;  // every held-out channel, said when none is a key channel
     for (const auto& e : imp) {
       if (e.at("set").get<std::string>() != "held_out") continue;
+      // Each entry read once; the same "condition channel" and "before -> after" in both texts.
       const std::string ch = e.at("channel").get<std::string>();
-      all << (held_out++ > 0 ? "; " : "") << e.at("condition").get<std::string>() << " " << ch
-          << " " << e.at("rms_z_before").get<double>() << " -> "
-          << e.at("rms_z_after").get<double>();
-      if (std::find(key.begin(), key.end(), e.at("condition").get<std::string>() + "/" + ch) ==
-          key.end())
-        continue;
+      const std::string cond = e.at("condition").get<std::string>();
+      std::ostringstream change;
+      change << e.at("rms_z_before").get<double>() << " -> " << e.at("rms_z_after").get<double>();
+      all << (held_out++ > 0 ? "; " : "") << cond << " " << ch << " " << change.str();
+      if (std::find(key.begin(), key.end(), cond + "/" + ch) == key.end()) continue;
       ++evaluated;
       const double ratio = e.at("ratio").get<double>();
-      det << (evaluated > 1 ? "; " : "") << e.at("condition").get<std::string>() << " " << ch
-          << " RMS z " << e.at("rms_z_before").get<double>() << " -> "
-          << e.at("rms_z_after").get<double>() << " (ratio " << ratio << ")";
+      det << (evaluated > 1 ? "; " : "") << cond << " " << ch << " RMS z " << change.str()
+          << " (ratio " << ratio << ")";
       if (ratio > 0.5) halved = false;
     }
     // With a fit but no key channel the criterion cannot be tested on this case: still not a
