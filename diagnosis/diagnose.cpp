@@ -159,13 +159,17 @@ scenarios::SweepConfig phase_sweep(const DiagnoseOptions& o, const std::vector<R
 }
 
 struct PhaseResult {
-  fs::path root;               ///< the phase's sweep directory
-  std::vector<fs::path> dirs;  ///< per run; empty path when the run failed
-  int ran = 0, skipped = 0, failed = 0;
+  std::vector<fs::path> dirs;            ///< per run; empty path when the run failed
+  std::vector<fs::path> logs;            ///< per run, its log (kept for a failed run too)
+  int ran = 0, skipped = 0, failed = 0;  ///< distinct runs
 };
 
-// `base_config`: the base scenario's resolved configuration, so that an edited scenario
-// file gives new phase directories rather than reusing runs of its old content.
+// Each run lives in RUNS/run-<hash>/, the hash of its own identity: the base scenario's path
+// and resolved configuration (`base_config`) and the run's whole `--set` list (the
+// diagnosis' overrides, its condition, seed and every mechanism's setting). So any phase of
+// any diagnosis on the same base reuses a run made before, whatever plan it was part of (a
+// bigger budget reruns none of a smaller one's runs), and an edited scenario file, or a
+// changed value, gives new runs. Identical runs within a phase run once.
 PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
                       const std::vector<RunSpec>& runs, const std::vector<Mechanism>& mech,
                       const std::map<std::string, ConditionInfo>& conds, std::size_t mbase,
@@ -173,29 +177,34 @@ PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
   PhaseResult out;
   if (runs.empty()) return out;
   const scenarios::SweepConfig sweep = phase_sweep(o, runs, mech, conds, mbase);
-  std::string identity = sweep.scenarios.front().path + "\n" + base_config;
-  for (const std::string& x : sweep.set) identity += "\n" + x;
-  for (const scenarios::SweepCase& c : scenarios::enumerate_cases(sweep))
-    for (const std::string& x : c.sets) identity += "\n" + x;
+  const std::vector<scenarios::SweepCase> cases = scenarios::enumerate_cases(sweep);
+  const fs::path store = o.runs_dir.empty() ? o.out_dir / "runs" : o.runs_dir;
   scenarios::SweepRunOptions so;
-  so.out_dir =
-      (o.runs_dir.empty() ? o.out_dir / "runs" : o.runs_dir) / (name + "-" + text_hash(identity));
+  so.out_dir = store;
   so.executable = o.executable;
   so.jobs = o.jobs;
   so.threads = o.threads;
   so.force = o.force;
   so.prefix = "[" + name + "] ";
-  std::vector<std::size_t> all(runs.size());
-  for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
-  out.root = so.out_dir;
-  const scenarios::SweepRunResult r = scenarios::run_sweep_cases(sweep, all, so, progress);
+  std::map<fs::path, std::size_t> first;  // directory -> the first run that has it
+  std::vector<std::size_t> which, same(runs.size());
+  for (const scenarios::SweepCase& c : cases) {
+    std::string identity = sweep.scenarios.front().path + "\n" + base_config;
+    for (const std::string& x : c.sets) identity += "\n" + x;
+    // 16 digits: a store holds thousands of runs (a clash would be refused, not reused).
+    so.case_dirs.push_back(store / ("run-" + text_hash(identity, 16)));
+    const auto [it, fresh] = first.emplace(so.case_dirs.back(), c.index);
+    if (fresh) which.push_back(c.index);
+    same[c.index] = it->second;
+  }
+  const scenarios::SweepRunResult r = scenarios::run_sweep_cases(sweep, which, so, progress);
   out.ran = static_cast<int>(r.ran.size());
   out.skipped = static_cast<int>(r.skipped.size());
   out.failed = static_cast<int>(r.failed.size());
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const bool failed = std::find(r.failed.begin(), r.failed.end(), k) != r.failed.end();
-    out.dirs.push_back(failed ? fs::path()
-                              : so.out_dir / "cases" / scenarios::case_dir_name(k, runs.size()));
+    const bool failed = std::find(r.failed.begin(), r.failed.end(), same[k]) != r.failed.end();
+    out.dirs.push_back(failed ? fs::path() : so.case_dirs[k]);
+    out.logs.push_back(so.case_dirs[k] / "log.txt");
   }
   return out;
 }
@@ -364,9 +373,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   for (std::size_t k = 0; k < base_runs.size(); ++k) {
     all_idx[k] = k;
     if (pb.dirs[k].empty())
-      throw std::runtime_error(
-          "the base run of " + base_runs[k].condition + " failed: see " +
-          (pb.root / "cases" / scenarios::case_dir_name(k, base_runs.size()) / "log.txt").string());
+      throw std::runtime_error("the base run of " + base_runs[k].condition + " failed: see " +
+                               pb.logs[k].string());
   }
   FeatureSet sim_base = run_features(pb.dirs, base_runs, all_idx, fset);
   pool_bed_noise(recorded, sim_base);
@@ -400,15 +408,15 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   std::vector<FeatureSet> probe_features(M);
   for (int m = 0; m < M; ++m) {
     std::vector<std::size_t> idx;
-    bool ok = true;
+    std::string failed_log;
     for (std::size_t k = 0; k < sig_runs.size(); ++k)
       if (sig_runs[k].mechanism == m) {
-        if (ps.dirs[k].empty()) ok = false;
+        if (ps.dirs[k].empty() && failed_log.empty()) failed_log = ps.logs[k].string();
         idx.push_back(k);
       }
-    if (!ok) {
-      notes.push_back(mech[m].id + ": a signature run failed (see " + ps.root.string() +
-                      "/cases/*/log.txt), so it is not ranked");
+    if (!failed_log.empty()) {
+      notes.push_back(mech[m].id + ": a signature run failed (see " + failed_log +
+                      "), so it is not ranked");
       continue;
     }
     probe_features[m] = run_features(ps.dirs, sig_runs, idx, fset);

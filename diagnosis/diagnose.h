@@ -1,9 +1,9 @@
 // `furrowsim diagnose`: from recordings and the base furrow scenario to located mismatches,
 // ranked candidate mechanisms, the leading one fitted with an interval, and the fit before
 // and after on fitted and held-out conditions. Runs are `furrowsim run` child processes in
-// phases (base, signatures, fit, final), each a resumable sweep under
-// OUT/runs/<phase>-<hash>/: an
-// interrupted diagnosis rerun with the same inputs skips every finished run. Writes
+// phases (base, signatures, fit, final), each a sweep whose runs live in a store,
+// OUT/runs/run-<hash of the run's identity>/: any diagnosis on the same base and store skips
+// every run finished before (a resumed one, a bigger budget, other recordings). Writes
 // OUT/diagnosis.json, OUT/report.md and OUT/plots/*.{svg,png}. docs/diagnosis.md.
 #pragma once
 
@@ -22,9 +22,8 @@ struct DiagnoseOptions {
   std::filesystem::path scenario;                 ///< the base furrow scenario
   std::vector<std::filesystem::path> recordings;  ///< files or directories
   std::filesystem::path out_dir;
-  /// Where the phases' runs go (default OUT/runs): each phase in <phase>-<hash of its runs>/,
-  /// so diagnoses of other recordings on the same base can share one directory and reuse
-  /// each other's identical runs (the base and signature runs).
+  /// The store of runs (default OUT/runs): each run in run-<hash of its identity>/, so
+  /// diagnoses on the same base sharing one store reuse each other's identical runs.
   std::filesystem::path runs_dir;
   int budget = 0;          ///< runs allowed; 0: the default (2 seeds, 3 fit levels)
   int jobs = 1;            ///< runs at once

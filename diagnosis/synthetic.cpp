@@ -168,7 +168,11 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
     r.source = "";
     r.conditions.repeat = runs[k].repeat;
     r.conditions.soil_set = "field";
-    r.conditions.slope_deg = sc.slope_deg;  // as the field sheet gives it, not as resolved
+    // As the field sheet gives them, not as resolved (7 km/h is 7.0000000000000009 after a
+    // round trip through m/s).
+    r.conditions.slope_deg = sc.slope_deg;
+    r.conditions.speed_kmh = sc.speed_kmh;
+    r.conditions.spring_precompression_mm = sc.spring_precompression_mm;
     r.metadata["note"] = "synthetic (furrowsim synthesize)";
     const double offset = cfg.travel_offset_mm * uni(rng);
     for (io::RecordingColumn& col : r.columns) {

@@ -1,15 +1,16 @@
-// A short, stable name for a text (FNV-1a, 64 bit, first 8 hex digits): the diagnosis and the
-// generator name run directories by what they contain, so that changed inputs never reuse
-// old runs.
+// A short, stable name for a text (FNV-1a, 64 bit, its first `digits` hex digits, at most
+// 16): the diagnosis and the generator name run directories by what they contain, so that
+// changed inputs never reuse old runs.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <string>
 
 namespace furrow::diagnosis {
 
-inline std::string text_hash(const std::string& text) {
+inline std::string text_hash(const std::string& text, std::size_t digits = 8) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char ch : text) {
     h ^= ch;
@@ -17,7 +18,7 @@ inline std::string text_hash(const std::string& text) {
   }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return std::string(buf, 8);
+  return std::string(buf, digits < 16 ? digits : 16);
 }
 
 }  // namespace furrow::diagnosis

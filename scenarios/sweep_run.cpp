@@ -18,6 +18,7 @@
 #include <map>
 #include <numeric>
 #include <ostream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -46,11 +47,13 @@ json read_json(const fs::path& p) {
   return json::parse(in, nullptr, false);
 }
 
-// The parts of case.json that identify a case; the rest is informational.
-json identity(const json& record) {
+// The parts of case.json that identify a case; the rest is informational. A case in a shared
+// store of runs (SweepRunOptions::case_dirs) is the same run whatever its index in a sweep.
+json identity(const json& record, bool with_index = true) {
   json id;
   for (const char* k : {"index", "scenario", "set"})
-    if (record.is_object() && record.contains(k)) id[k] = record[k];
+    if (record.is_object() && record.contains(k) && (with_index || std::string(k) != "index"))
+      id[k] = record[k];
   return id;
 }
 
@@ -207,22 +210,26 @@ const char* to_string(CaseStatus s) {
   return "?";
 }
 
-CaseStatus case_status(const SweepConfig& cfg, const SweepCase& c, const fs::path& out_dir) {
-  const std::size_t count = case_count(cfg);
-  const fs::path dir = case_dir(out_dir, c.index, count);
+namespace {
+
+// The status of case `c` in `dir`; `by_index`: its index is part of its identity (a sweep's
+// own OUT/cases/NNNN), otherwise only its scenario and set (a shared store).
+CaseStatus status_in(const SweepConfig& cfg, const SweepCase& c, const fs::path& dir, bool by_index,
+                     const std::string& key) {
   std::error_code ec;
   if (!fs::exists(dir / kCaseFile, ec)) return CaseStatus::missing;
   const json recorded = read_json(dir / kCaseFile);
   const json expected = json::parse(case_record_json(cfg, c));
-  if (recorded.is_discarded() || identity(recorded) != identity(expected)) {
+  if (recorded.is_discarded() || identity(recorded, by_index) != identity(expected, by_index)) {
     throw ConfigError(
         cfg.source_path + ": " + (dir / kCaseFile).string() + " records another case (" +
-            (recorded.is_discarded() ? std::string("unreadable") : identity(recorded).dump()) +
+            (recorded.is_discarded() ? std::string("unreadable")
+                                     : identity(recorded, by_index).dump()) +
             ") than the sweep file now defines for case " + std::to_string(c.index) + " (" +
-            identity(expected).dump() +
+            identity(expected, by_index).dump() +
             "): the sweep file changed since that case ran; expected an output directory of "
             "this sweep (use another --out, or --force to rerun the changed cases)",
-        cfg.source_path, 0, 0, "cases/" + case_dir_name(c.index, count));
+        cfg.source_path, 0, 0, key);
   }
   const json info = read_json(dir / kRunInfoFile);
   if (info.is_object() && info.value("exit_code", 0) != 0) return CaseStatus::failed;
@@ -231,14 +238,34 @@ CaseStatus case_status(const SweepConfig& cfg, const SweepCase& c, const fs::pat
   return CaseStatus::missing;
 }
 
+}  // namespace
+
+CaseStatus case_status(const SweepConfig& cfg, const SweepCase& c, const fs::path& out_dir) {
+  const std::size_t count = case_count(cfg);
+  return status_in(cfg, c, case_dir(out_dir, c.index, count), true,
+                   "cases/" + case_dir_name(c.index, count));
+}
+
 SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::size_t>& which,
                                const SweepRunOptions& opts, std::ostream& progress) {
   const std::vector<SweepCase> cases = enumerate_cases(cfg);
   const std::size_t count = cases.size();
   SweepRunResult result;
+  const bool store = !opts.case_dirs.empty();
+  if (store && opts.case_dirs.size() != count)
+    throw std::invalid_argument("case_dirs has " + std::to_string(opts.case_dirs.size()) +
+                                " directories for a sweep of " + std::to_string(count) + " cases");
+  auto dir_of = [&](std::size_t i) {
+    return store ? opts.case_dirs[i] : case_dir(opts.out_dir, i, count);
+  };
 
   // Check every selected directory before running anything: a changed sweep file stops
   // the run here, not after hours of cases.
+  std::set<fs::path> seen;  // two children in one directory would overwrite each other
+  for (std::size_t i : which)
+    if (store && i < count && !seen.insert(dir_of(i).lexically_normal()).second)
+      throw std::invalid_argument("case " + std::to_string(i) + " shares its directory " +
+                                  dir_of(i).string() + " with another selected case");
   std::vector<std::size_t> todo;
   for (std::size_t i : which) {
     if (i >= count)
@@ -247,10 +274,11 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
                               ")");
     CaseStatus st = CaseStatus::missing;
     try {
-      st = case_status(cfg, cases[i], opts.out_dir);
+      st = store ? status_in(cfg, cases[i], dir_of(i), false, dir_of(i).string())
+                 : case_status(cfg, cases[i], opts.out_dir);
     } catch (const ConfigError&) {
       if (!opts.force) throw;
-      fs::remove_all(case_dir(opts.out_dir, i, count));
+      fs::remove_all(dir_of(i));
     }
     if (st == CaseStatus::finished) {
       result.skipped.push_back(i);
@@ -276,7 +304,7 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && running.size() < static_cast<std::size_t>(jobs)) {
       const SweepCase& c = cases[todo[next++]];
-      const fs::path dir = case_dir(opts.out_dir, c.index, count);
+      const fs::path dir = dir_of(c.index);
       fs::create_directories(dir);
       // Stale results of an earlier, unfinished or failed attempt must not count.
       fs::remove(dir / kSummaryFile);
@@ -314,7 +342,7 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
       reaped = true;
       const double secs =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
-      const fs::path dir = case_dir(opts.out_dir, it->index, count);
+      const fs::path dir = dir_of(it->index);
       json info;
       info["exit_code"] = ended->exit_code;
       info["signal"] = ended->signal;

@@ -65,6 +65,12 @@ struct SweepRunOptions {
   std::string prefix;             ///< put before each progress line, e.g. "[rank 1/2] "
   int rank = 0;                   ///< MPI rank running these cases (recorded in run_info.json)
   int ranks = 1;                  ///< MPI world size (1 when not under MPI)
+  /// Per case index, the directory the case runs in instead of OUT/cases/NNNN: a store of
+  /// runs shared by several sweeps (the diagnosis' phases, docs/diagnosis.md#runs-and-resuming).
+  /// There a case is identified by its scenario and `--set` list, not by its index, so the
+  /// same run made as another sweep's case counts as finished. Empty: OUT/cases/NNNN. The
+  /// selected cases' directories must differ (std::invalid_argument otherwise).
+  std::vector<std::filesystem::path> case_dirs;
 };
 
 struct SweepRunResult {              // case indices, each list increasing

@@ -291,6 +291,62 @@ TEST_CASE("local sweep: the table matches each case's summary.json and a rerun r
   CHECK(third.skipped == std::vector<std::size_t>{0, 2});
 }
 
+TEST_CASE("a shared store of runs: a case is found by its set, whatever its index", "[sweep]") {
+  TempDir dir;
+  const fs::path store = dir.path() / "store";
+  // Each slope's run has its own directory, named here by the slope (the diagnosis names it
+  // by a hash of the run's identity).
+  auto options = [&](const SweepConfig& cfg) {
+    auto o = local_options(dir.path() / "unused");
+    for (const auto& c : furrow::scenarios::enumerate_cases(cfg))
+      o.case_dirs.push_back(store / ("slope" + c.sets.back().substr(c.sets.back().find('=') + 1)));
+    return o;
+  };
+  std::ostringstream progress;
+  const SweepConfig a = furrow::scenarios::load_sweep_config(
+      dir.write("a.yaml", planter_sweep("[3]", "[10, -10]")), 2);
+  const auto first = furrow::scenarios::run_sweep_cases(a, all_cases(a), options(a), progress);
+  INFO(progress.str());
+  REQUIRE(first.ran == std::vector<std::size_t>{0, 1});
+  CHECK(fs::exists(store / "slope10" / "summary.json"));
+  CHECK(fs::exists(store / "slope-10" / "summary.json"));
+  CHECK_FALSE(fs::exists(dir.path() / "unused" / "cases"));
+  const auto mtime = fs::last_write_time(store / "slope10" / "summary.json");
+
+  // Another sweep holding both runs at other indices, and one new: only the new one runs.
+  const SweepConfig b = furrow::scenarios::load_sweep_config(
+      dir.write("b.yaml", planter_sweep("[3]", "[-10, -5, 10]")), 2);
+  const auto second = furrow::scenarios::run_sweep_cases(b, all_cases(b), options(b), progress);
+  CHECK(second.ran == std::vector<std::size_t>{1});
+  CHECK(second.skipped == std::vector<std::size_t>{0, 2});
+  CHECK(fs::last_write_time(store / "slope10" / "summary.json") == mtime);
+
+  // A directory that holds another run (here: another speed) is refused, naming it; --force
+  // reruns it.
+  const SweepConfig c =
+      furrow::scenarios::load_sweep_config(dir.write("c.yaml", planter_sweep("[6]", "[10]")), 2);
+  const std::string msg = config_error_of([&] {
+                            furrow::scenarios::run_sweep_cases(c, {0}, options(c), progress);
+                          }).what();
+  CHECK(msg.find((store / "slope10" / "case.json").string()) != std::string::npos);
+  CHECK(msg.find("towing.speed_kmh=6") != std::string::npos);
+  auto forced = options(c);
+  forced.force = true;
+  CHECK(furrow::scenarios::run_sweep_cases(c, {0}, forced, progress).ran ==
+        std::vector<std::size_t>{0});
+  CHECK(read_json(store / "slope10" / "case.json")["set"].dump().find("towing.speed_kmh=6") !=
+        std::string::npos);
+
+  // Two selected cases in one directory would overwrite each other: refused before any run.
+  auto same = options(a);
+  same.case_dirs[1] = same.case_dirs[0];
+  CHECK_THROWS_AS(furrow::scenarios::run_sweep_cases(a, all_cases(a), same, progress),
+                  std::invalid_argument);
+  same.case_dirs.pop_back();
+  CHECK_THROWS_AS(furrow::scenarios::run_sweep_cases(a, all_cases(a), same, progress),
+                  std::invalid_argument);
+}
+
 TEST_CASE("local sweep: a failing case is reported, the others finish", "[sweep]") {
   TempDir dir;
   // 60 km/h is outside towing.speed_kmh's [0, 50]: those children exit with a ConfigError.
