@@ -209,16 +209,32 @@ PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
   return out;
 }
 
+// Each run's recordings, read from its directory once: the base and probe runs are combined
+// both over every seed and per seed.
+class RunReader {
+ public:
+  const RunRecordings& read(const fs::path& dir, const std::string& condition) {
+    auto it = cache_.find({dir, condition});
+    if (it == cache_.end())
+      it = cache_.emplace(std::pair{dir, condition}, run_recordings(dir, condition)).first;
+    return it->second;
+  }
+
+ private:
+  std::map<std::pair<fs::path, std::string>, RunRecordings> cache_;
+};
+
 // Features of the runs at `idx` (one condition each), repeats of a condition combined.
-FeatureSet run_features(const std::vector<fs::path>& dirs, const std::vector<RunSpec>& runs,
-                        const std::vector<std::size_t>& idx, const FeatureSettings& fs_) {
+FeatureSet run_features(RunReader& reader, const std::vector<fs::path>& dirs,
+                        const std::vector<RunSpec>& runs, const std::vector<std::size_t>& idx,
+                        const FeatureSettings& fs_) {
   std::vector<io::Recording> recs;
   for (std::size_t k : idx) {
     if (dirs.at(k).empty()) continue;
-    RunRecordings rr = run_recordings(dirs[k], runs[k].condition);
-    rr.furrow.conditions.repeat = static_cast<int>(recs.size()) + 1;
-    recs.push_back(std::move(rr.furrow));
-    for (io::Recording& p : rr.profile) recs.push_back(std::move(p));
+    const RunRecordings& rr = reader.read(dirs[k], runs[k].condition);
+    recs.push_back(rr.furrow);
+    recs.back().conditions.repeat = static_cast<int>(recs.size());
+    for (const io::Recording& p : rr.profile) recs.push_back(p);
   }
   if (recs.empty()) return {};
   return combine_recordings(recs, fs_);
@@ -355,6 +371,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   const int C = static_cast<int>(order.size());
   const int M = static_cast<int>(mech.size());
   const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M);
+  RunReader reader;
   progress << "diagnose: " << recs.size() << " recordings, " << C << " conditions (fit on";
   for (const std::string& f : fitted) progress << " " << f;
   progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s), "
@@ -376,7 +393,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       throw std::runtime_error("the base run of " + base_runs[k].condition + " failed: see " +
                                pb.logs[k].string());
   }
-  FeatureSet sim_base = run_features(pb.dirs, base_runs, all_idx, fset);
+  FeatureSet sim_base = run_features(reader, pb.dirs, base_runs, all_idx, fset);
   pool_bed_noise(recorded, sim_base);
   const auto sim_by_name = by_name(sim_base);
   const Located located = locate(recorded, sim_base, o.threshold_sigma);
@@ -400,7 +417,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     std::vector<std::size_t> bi;
     for (std::size_t k = 0; k < base_runs.size(); ++k)
       if (base_runs[k].seed == base.bin.seed + static_cast<std::uint64_t>(s)) bi.push_back(k);
-    base_per_seed.push_back(run_features(pb.dirs, base_runs, bi, fset));
+    base_per_seed.push_back(run_features(reader, pb.dirs, base_runs, bi, fset));
   }
   std::vector<Signature> sigs;
   std::vector<std::pair<double, double>> bounds;
@@ -419,7 +436,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                       "), so it is not ranked");
       continue;
     }
-    probe_features[m] = run_features(ps.dirs, sig_runs, idx, fset);
+    probe_features[m] = run_features(reader, ps.dirs, sig_runs, idx, fset);
     std::vector<Signature> per_bed;
     for (int s = 0; s < plan.seeds; ++s) {
       const std::uint64_t seed = base.bin.seed + static_cast<std::uint64_t>(s);
@@ -429,7 +446,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       // Per-run noise (one bed): each pair's error is that of a difference of two runs.
       per_bed.push_back(signature(mech[m].id, mech[m].probe - mech[m].base,
                                   base_per_seed[static_cast<std::size_t>(s)],
-                                  run_features(ps.dirs, sig_runs, pi, fset)));
+                                  run_features(reader, ps.dirs, sig_runs, pi, fset)));
     }
     sigs.push_back(average_signatures(per_bed));
     bounds.push_back({mech[m].lo - mech[m].base, mech[m].hi - mech[m].base});
@@ -481,7 +498,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       for (std::size_t k = 0; k < fit_runs.size(); ++k)
         if (fit_runs[k].theta == t && !pf.dirs[k].empty()) idx.push_back(k);
       if (idx.size() == fitted.size())
-        pts.push_back({t, run_features(pf.dirs, fit_runs, idx, fset)});
+        pts.push_back({t, run_features(reader, pf.dirs, fit_runs, idx, fset)});
     }
     // A run at another θ is, past the first few grains, another realisation of the bed (the
     // dynamics are chaotic): its features scatter about the smooth response by the bed-to-bed
@@ -506,7 +523,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       if (!pfinal.dirs[k].empty()) idx.push_back(k);
     // Pooled with the final runs as the base runs were with the recordings, so that before
     // and after measure the error alike.
-    FeatureSet sim_after = run_features(pfinal.dirs, final_runs, idx, fset);
+    FeatureSet sim_after = run_features(reader, pfinal.dirs, final_runs, idx, fset);
     FeatureSet recorded_after = recorded_own;
     pool_bed_noise(recorded_after, sim_after);
     after_res = residuals(recorded_after, sim_after);

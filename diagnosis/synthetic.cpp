@@ -272,6 +272,7 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
       const std::string ch = e.at("channel").get<std::string>();
       const std::string cond = e.at("condition").get<std::string>();
       std::ostringstream change;
+      change.precision(3);  // RMS z to 3 digits: the noise makes the 4th meaningless
       change << e.at("rms_z_before").get<double>() << " -> " << e.at("rms_z_after").get<double>();
       all << (held_out++ > 0 ? "; " : "") << cond << " " << ch << " " << change.str();
       if (std::find(key.begin(), key.end(), cond + "/" + ch) == key.end()) continue;

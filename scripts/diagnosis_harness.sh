@@ -5,15 +5,17 @@
 #   bash scripts/diagnosis_harness.sh                 # every case in scenarios/diagnosis/
 #   bash scripts/diagnosis_harness.sh null adhesion   # some of them
 # Environment: FURROWSIM (the binary, default build/app/furrowsim), OUT (default out/harness),
-# JOBS (runs at once, default: the core count), BUDGET (runs per diagnosis, default 123: six
-# beds, three fit levels; docs/diagnosis.md#budget-and-cost), DIAGNOSE_ARGS (extra diagnose options).
+# JOBS (runs at once, default: the core count), BUDGET (runs per diagnosis, default 183: six
+# beds and three fit levels with the cases' three conditions; docs/diagnosis.md#budget-and-cost),
+# DIAGNOSE_ARGS (extra diagnose options). Every case's runs go to one store, $OUT/runs, so the
+# base and signature runs are made once for all cases.
 # Every step is resumable: rerun the script after an interruption and finished runs are kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FURROWSIM=${FURROWSIM:-build/app/furrowsim}
 OUT=${OUT:-out/harness}
 JOBS=${JOBS:-$(nproc)}
-BUDGET=${BUDGET:-123}
+BUDGET=${BUDGET:-183}
 BASE=scenarios/diagnosis/furrow_coarse.yaml
 cases=("$@")
 if [ ${#cases[@]} -eq 0 ]; then
