@@ -10,15 +10,15 @@ conditions:
   - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: uphill_7kmh, slope_deg: 15, speed_kmh: 7, spring_precompression_mm: 30}  # held out: another speed
-repeats: 6                 # six passes per condition (beds 101-106), a replicated field trial
-seed: 101                  # the truth's beds (101-106); the diagnosis uses 11, 12, ...
+repeats: 6                 # six passes per condition, a replicated field trial
+seed: 501                  # the truth's beds (501-506): each case its own, so the cases are independent; the diagnosis uses 11, 12, ...
 noise:                     # white measurement noise, one sd per sample
   depth_mm: 1.0
   draft_N: 15
   vertical_N: 15
   spring_deflection_mm: 0.2
   profile_mm: 2
-  seed: 7
+  seed: 11
 nuisance:                  # not a candidate: a small 7 Hz speed ripple and a travel registration error
   speed_jitter_kmh: 0.15
   speed_jitter_hz: 7
