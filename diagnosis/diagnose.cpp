@@ -179,8 +179,7 @@ PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
   const scenarios::SweepConfig sweep = phase_sweep(o, runs, mech, conds, mbase);
   const std::vector<scenarios::SweepCase> cases = scenarios::enumerate_cases(sweep);
   const fs::path store = o.runs_dir.empty() ? o.out_dir / "runs" : o.runs_dir;
-  scenarios::SweepRunOptions so;
-  so.out_dir = store;
+  scenarios::SweepRunOptions so;  // no out_dir: every run has its directory in case_dirs
   so.executable = o.executable;
   so.jobs = o.jobs;
   so.threads = o.threads;
@@ -271,7 +270,7 @@ ordered_json errors_json(const std::vector<ChannelError>& e) {
 }
 
 // Depth along travel of the recorded (first repeat), base and fitted runs, per condition.
-void depth_plot(const std::string& cond, const std::vector<io::Recording>& recs,
+void depth_plot(RunReader& reader, const std::string& cond, const std::vector<io::Recording>& recs,
                 const fs::path& base_run, const fs::path& fitted_run, const fs::path& stem) {
   io::SvgPlot plot;
   plot.title = "Depth along travel, " + cond;
@@ -288,7 +287,7 @@ void depth_plot(const std::string& cond, const std::vector<io::Recording>& recs,
     }
   auto add = [&](const fs::path& dir, const std::string& label, const std::string& color) {
     if (dir.empty()) return;
-    const RunRecordings rr = run_recordings(dir, cond);
+    const RunRecordings& rr = reader.read(dir, cond);
     depth.series.push_back(
         {label, rr.furrow.column("depth_mm"), color, rr.furrow.column("travel_mm")});
     draft.series.push_back(
@@ -585,7 +584,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       if (base_runs[k].condition == c && base_runs[k].seed == base.bin.seed) b = pb.dirs[k];
     for (std::size_t k = 0; k < final_runs.size(); ++k)
       if (final_runs[k].condition == c && final_runs[k].seed == base.bin.seed) f = pfinal.dirs[k];
-    depth_plot(c, recs, b, f, o.out_dir / "plots" / ("travel_" + c));
+    depth_plot(reader, c, recs, b, f, o.out_dir / "plots" / ("travel_" + c));
   }
   {
     io::SvgPlot plot;

@@ -274,8 +274,8 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
                               ")");
     CaseStatus st = CaseStatus::missing;
     try {
-      st = store ? status_in(cfg, cases[i], dir_of(i), false, dir_of(i).string())
-                 : case_status(cfg, cases[i], opts.out_dir);
+      st = status_in(cfg, cases[i], dir_of(i), !store,
+                     store ? dir_of(i).string() : "cases/" + case_dir_name(i, count));
     } catch (const ConfigError&) {
       if (!opts.force) throw;
       fs::remove_all(dir_of(i));

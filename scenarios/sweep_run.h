@@ -57,7 +57,7 @@ CaseStatus case_status(const SweepConfig& cfg, const SweepCase& c,
                        const std::filesystem::path& out_dir);
 
 struct SweepRunOptions {
-  std::filesystem::path out_dir;  ///< OUT: cases/NNNN/ below it
+  std::filesystem::path out_dir;  ///< OUT: cases/NNNN/ below it (unused with case_dirs)
   std::string executable;         ///< the furrowsim binary the children run
   int jobs = 1;                   ///< children at once
   int threads = 1;                ///< --threads (and OMP_NUM_THREADS) of each child
