@@ -22,6 +22,7 @@ struct DiagnoseOptionsCli {
   int jobs = 0;
   int threads = 1;
   bool force = false;
+  bool no_leave_one_out = false;
   std::vector<std::string> fit_on, set, mechanisms;
   double threshold = 3.0;
   double min_delta_bic = 10.0;
@@ -63,6 +64,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
   d->add_option("--min-delta-bic", o->min_delta_bic,
                 "BIC margin over 'nothing missing' needed to name a mechanism")
       ->check(CLI::Range(0.0, 1000.0));
+  d->add_flag("--no-leave-one-out", o->no_leave_one_out,
+              "Name the leading mechanism even if leaving one recorded pass or simulated bed "
+              "out puts another first (the check is still reported)");
   d->add_flag("--force", o->force, "Rerun runs whose identity changed instead of refusing");
 
   auto* s =
@@ -106,6 +110,7 @@ int DiagnoseCommands::run() const {
       d.mechanisms = o.mechanisms;
       d.threshold_sigma = o.threshold;
       d.rank.min_delta_bic = o.min_delta_bic;
+      d.leave_one_out = !o.no_leave_one_out;
       const diagnosis::DiagnosisResult r = diagnosis::run_diagnosis(d, std::cout);
       std::cout << r.summary << "  report: " << r.report_path.string()
                 << "\n  json: " << r.json_path.string() << "\n";

@@ -1,6 +1,6 @@
 #include "diagnosis/diagnose.h"
 
-#include "diagnosis/text_hash.h"
+#include "diagnosis/run_store.h"
 
 #include "furrow_version.h"
 #include "io/plot_files.h"
@@ -188,10 +188,7 @@ PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
   std::map<fs::path, std::size_t> first;  // directory -> the first run that has it
   std::vector<std::size_t> which, same(runs.size());
   for (const scenarios::SweepCase& c : cases) {
-    std::string identity = sweep.scenarios.front().path + "\n" + base_config;
-    for (const std::string& x : c.sets) identity += "\n" + x;
-    // 16 digits: a store holds thousands of runs (a clash would be refused, not reused).
-    so.case_dirs.push_back(store / ("run-" + text_hash(identity, 16)));
+    so.case_dirs.push_back(store_run_dir(store, sweep.scenarios.front().path, base_config, c.sets));
     const auto [it, fresh] = first.emplace(so.case_dirs.back(), c.index);
     if (fresh) which.push_back(c.index);
     same[c.index] = it->second;
@@ -376,8 +373,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s), "
            << plan.fit_levels << " fit levels, up to " << plan.runs << " runs\n";
 
-  FeatureSet recorded = combine_recordings(recs, fset);
-  const FeatureSet recorded_own = recorded;  // before pooling with a simulation's noise
+  Realisations real;
+  real.recorded = recs;
 
   // --- base runs: each condition at `seeds` bed realisations (the simulation's own noise)
   std::vector<RunSpec> base_runs;
@@ -385,20 +382,30 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (int s = 0; s < plan.seeds; ++s) base_runs.push_back({c, base.bin.seed + s, -1, 0.0});
   const PhaseResult pb =
       run_phase("base", o, base_runs, mech, conds, mbase, base.resolved_yaml, progress);
-  std::vector<std::size_t> all_idx(base_runs.size());
-  for (std::size_t k = 0; k < base_runs.size(); ++k) {
-    all_idx[k] = k;
+  for (std::size_t k = 0; k < base_runs.size(); ++k)
     if (pb.dirs[k].empty())
       throw std::runtime_error("the base run of " + base_runs[k].condition + " failed: see " +
                                pb.logs[k].string());
+  // [seed]: the recordings of the runs `runs[k]` of that seed, every condition.
+  auto per_seed = [&](const PhaseResult& ph, const std::vector<RunSpec>& runs, int m) {
+    std::vector<std::vector<io::Recording>> out(static_cast<std::size_t>(plan.seeds));
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].mechanism != m) continue;
+      const RunRecordings& rr = reader.read(ph.dirs[k], runs[k].condition);
+      auto& v = out.at(static_cast<std::size_t>(runs[k].seed - base.bin.seed));
+      v.push_back(rr.furrow);
+      for (const io::Recording& p : rr.profile) v.push_back(p);
+    }
+    return out;
+  };
+  real.base = per_seed(pb, base_runs, -1);
+  {
+    // Where the base model differs, said before the signature runs (the bulk of the cost).
+    const Located pre = assess(real, fset, o.threshold_sigma, o.rank).located;
+    progress << "diagnose: located (χ² " << fixed(pre.chi2, 1) << " on " << pre.n
+             << " features, p = " << num(pre.p) << "):\n";
+    for (const std::string& s : pre.statements) progress << "  " << s << "\n";
   }
-  FeatureSet sim_base = run_features(reader, pb.dirs, base_runs, all_idx, fset);
-  pool_bed_noise(recorded, sim_base);
-  const auto sim_by_name = by_name(sim_base);
-  const Located located = locate(recorded, sim_base, o.threshold_sigma);
-  progress << "diagnose: located (χ² " << fixed(located.chi2, 1) << " on " << located.n
-           << " features, p = " << num(located.p) << "):\n";
-  for (const std::string& s : located.statements) progress << "  " << s << "\n";
 
   // --- signatures: each mechanism at its probe value, every condition, every seed; each bed's
   // probe is paired with that bed's base run and the pairs averaged (one bed's signature
@@ -410,47 +417,42 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         sig_runs.push_back({c, base.bin.seed + s, m, mech[m].probe});
   const PhaseResult ps =
       run_phase("signatures", o, sig_runs, mech, conds, mbase, base.resolved_yaml, progress);
-  // Each seed's base features, the left side of every mechanism's pair on that bed.
-  std::vector<FeatureSet> base_per_seed;
-  for (int s = 0; s < plan.seeds; ++s) {
-    std::vector<std::size_t> bi;
-    for (std::size_t k = 0; k < base_runs.size(); ++k)
-      if (base_runs[k].seed == base.bin.seed + static_cast<std::uint64_t>(s)) bi.push_back(k);
-    base_per_seed.push_back(run_features(reader, pb.dirs, base_runs, bi, fset));
-  }
-  std::vector<Signature> sigs;
-  std::vector<std::pair<double, double>> bounds;
   std::vector<std::string> notes;
-  std::vector<FeatureSet> probe_features(M);
+  std::vector<int> probe_of(static_cast<std::size_t>(M), -1);  // mechanism → its probe, or -1
   for (int m = 0; m < M; ++m) {
-    std::vector<std::size_t> idx;
     std::string failed_log;
     for (std::size_t k = 0; k < sig_runs.size(); ++k)
-      if (sig_runs[k].mechanism == m) {
-        if (ps.dirs[k].empty() && failed_log.empty()) failed_log = ps.logs[k].string();
-        idx.push_back(k);
-      }
+      if (sig_runs[k].mechanism == m && ps.dirs[k].empty() && failed_log.empty())
+        failed_log = ps.logs[k].string();
     if (!failed_log.empty()) {
       notes.push_back(mech[m].id + ": a signature run failed (see " + failed_log +
                       "), so it is not ranked");
       continue;
     }
-    probe_features[m] = run_features(reader, ps.dirs, sig_runs, idx, fset);
-    std::vector<Signature> per_bed;
-    for (int s = 0; s < plan.seeds; ++s) {
-      const std::uint64_t seed = base.bin.seed + static_cast<std::uint64_t>(s);
-      std::vector<std::size_t> pi;
-      for (std::size_t k : idx)
-        if (sig_runs[k].seed == seed) pi.push_back(k);
-      // Per-run noise (one bed): each pair's error is that of a difference of two runs.
-      per_bed.push_back(signature(mech[m].id, mech[m].probe - mech[m].base,
-                                  base_per_seed[static_cast<std::size_t>(s)],
-                                  run_features(reader, ps.dirs, sig_runs, pi, fset)));
-    }
-    sigs.push_back(average_signatures(per_bed));
-    bounds.push_back({mech[m].lo - mech[m].base, mech[m].hi - mech[m].base});
+    probe_of[static_cast<std::size_t>(m)] = static_cast<int>(real.probes.size());
+    real.probes.push_back({mech[m].id,
+                           mech[m].probe - mech[m].base,
+                           {mech[m].lo - mech[m].base, mech[m].hi - mech[m].base},
+                           per_seed(ps, sig_runs, m)});
   }
-  const Ranking ranking = rank_mechanisms(located.residuals, sigs, bounds, o.rank);
+  const Evidence ev = assess(real, fset, o.threshold_sigma, o.rank);
+  const Located& located = ev.located;
+  const FeatureSet& recorded = ev.recorded;
+  const FeatureSet& recorded_own = ev.recorded_own;
+  const FeatureSet& sim_base = ev.simulated;
+  const auto sim_by_name = by_name(sim_base);
+  Ranking ranking = ev.ranking;
+  // Always measured, required unless switched off (then only reported).
+  const Stability stability =
+      leave_one_out(real, fset, o.threshold_sigma, o.rank, ranking.candidates.front().mechanism);
+  {
+    const std::string& top = ranking.candidates.front().mechanism;
+    progress << "diagnose: leave one out: " << (top.empty() ? "none" : top) << " first in "
+             << std::count_if(stability.subsets.begin(), stability.subsets.end(),
+                              [&](const LeaveOneOut& l) { return l.leading == top; })
+             << " of " << stability.subsets.size() << " subsets\n";
+  }
+  if (o.leave_one_out) require_stability(ranking, stability);
   progress << "diagnose: " << ranking.verdict << "\n";
 
   // --- fit the leading mechanism on the fitted conditions, then rerun everything there
@@ -491,7 +493,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       return out;
     };
     pts.push_back({L.base, restrict(sim_base)});
-    pts.push_back({L.probe, restrict(probe_features[lead])});
+    pts.push_back({L.probe, restrict(ev.probe.at(static_cast<std::size_t>(probe_of[lead])))});
     for (double t : levels) {
       std::vector<std::size_t> idx;
       for (std::size_t k = 0; k < fit_runs.size(); ++k)
@@ -669,6 +671,25 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                    {"expected_signature", m.expected}});
     j["mechanisms"] = a;
   }
+  auto signature_of = [&](const std::string& id) -> const Signature* {
+    for (const Signature& sg : ev.signatures)
+      if (sg.mechanism == id) return &sg;
+    return nullptr;
+  };
+  // The first candidate's signature and the one most like it: residuals that the two explain
+  // alike cannot tell them apart (docs/diagnosis.md#statistics).
+  const Signature* lead_sig = signature_of(ranking.candidates.front().mechanism);
+  std::string twin;
+  double twin_cos = 0.0;
+  if (lead_sig)
+    for (const Signature& sg : ev.signatures)
+      if (&sg != lead_sig) {
+        const double c = signature_similarity(sg, *lead_sig, located.residuals);
+        if (std::abs(c) > std::abs(twin_cos)) {
+          twin_cos = c;
+          twin = sg.mechanism;
+        }
+      }
   {
     ordered_json a = ordered_json::array();
     int rank = 1;
@@ -686,6 +707,15 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                    {"log10_bayes_factor_vs_none", c.delta_bic / 2 / std::log(10.0)},
                    {"explained_fraction", c.explained},
                    {"at_range_bound", c.at_bound}});
+      if (const Signature* sg = signature_of(c.mechanism)) {
+        if (lead_sig && sg != lead_sig)
+          a.back()["signature_similarity_to_first"] =
+              signature_similarity(*sg, *lead_sig, located.residuals);
+        ordered_json sl = ordered_json::array();
+        for (const auto& [name, v] : sg->slope)
+          sl.push_back({{"feature", name}, {"per_unit", v.first}, {"se", v.second}});
+        a.back()["signature"] = sl;
+      }
     }
     j["ranking"] = {{"supported", ranking.supported},
                     {"leading", ranking.supported ? ranking.candidates.front().mechanism : "none"},
@@ -694,6 +724,20 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                     {"max_null_p", o.rank.max_null_p},
                     {"candidates", a},
                     {"notes", notes}};
+    if (!twin.empty())
+      j["ranking"]["most_similar_to_first"] = {{"mechanism", twin}, {"cosine", twin_cos}};
+    ordered_json subsets = ordered_json::array();
+    for (const LeaveOneOut& l : stability.subsets)
+      subsets.push_back({{"left_out", l.left_out},
+                         {"leading", l.leading.empty() ? "none" : l.leading},
+                         {"delta_bic_vs_none", l.delta_bic}});
+    j["ranking"]["leave_one_out"] = {
+        {"required", o.leave_one_out},
+        {"stable", stability.stable},
+        {"full_data_leading", ev.ranking.candidates.front().mechanism.empty()
+                                  ? "none"
+                                  : ev.ranking.candidates.front().mechanism},
+        {"subsets", subsets}};
   }
   j["fit"] = fit_json;
   j["errors"] = {{"before", errors_json(before)},
@@ -758,7 +802,20 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
          << (m ? m->expected : std::string("—")) << " |\n";
     }
   }
+  if (!twin.empty())
+    md << "\nThe signature most like the first candidate's (" << lead_sig->mechanism << ") is "
+       << twin << "'s: cosine " << fixed(twin_cos, 2) << " with each feature weighted by 1/σ²"
+       << (std::abs(twin_cos) >= 0.8 ? "; the residuals tell the two apart poorly" : "") << ".\n";
   for (const std::string& n : notes) md << "\nNote: " << n << "\n";
+  if (!stability.subsets.empty()) {
+    md << "\n### Leave one out\n\nThe ranking again with each recorded pass, then each "
+          "simulated bed, left out: a mechanism is named only if it is first in every subset"
+       << (o.leave_one_out ? "" : " (not required: `--no-leave-one-out`)")
+       << ".\n\n| left out | first | ΔBIC vs none |\n|---|---|---|\n";
+    for (const LeaveOneOut& l : stability.subsets)
+      md << "| " << l.left_out << " | " << (l.leading.empty() ? "none" : l.leading) << " | "
+         << fixed(l.delta_bic, 1) << " |\n";
+  }
   if (lead >= 0) {
     md << "\n## Fit\n\n" << mech[lead].parameter << " from runs at θ =";
     for (const auto& t : fit_json["run_thetas"]) md << " " << num(t.get<double>(), 4);

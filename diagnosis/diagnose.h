@@ -7,6 +7,7 @@
 // OUT/diagnosis.json, OUT/report.md and OUT/plots/*.{svg,png}. docs/diagnosis.md.
 #pragma once
 
+#include "diagnosis/evidence.h"
 #include "diagnosis/features.h"
 #include "diagnosis/mechanism.h"
 #include "diagnosis/ranking.h"
@@ -37,6 +38,9 @@ struct DiagnoseOptions {
   std::vector<std::string> mechanisms;  ///< registry ids to consider; empty: all
   double threshold_sigma = 3.0;
   RankSettings rank;
+  /// Name a mechanism only if it is first with each recorded pass, and each simulated bed,
+  /// left out in turn (diagnosis/evidence.h).
+  bool leave_one_out = true;
 };
 
 /// How a budget is spent: seeds per condition for the base (and final) runs, fit levels.

@@ -145,6 +145,24 @@ Signature signature(const std::string& mechanism, double step, const FeatureSet&
   return s;
 }
 
+double signature_similarity(const Signature& a, const Signature& b,
+                            const std::vector<Residual>& res) {
+  std::map<std::string, double> sa, sb;
+  for (const auto& [name, sl] : a.slope) sa[name] = sl.first;
+  for (const auto& [name, sl] : b.slope) sb[name] = sl.first;
+  double ab = 0.0, aa = 0.0, bb = 0.0;
+  for (const Residual& r : res) {
+    if (!r.scored) continue;
+    const auto ia = sa.find(r.name), ib = sb.find(r.name);
+    if (ia == sa.end() || ib == sb.end()) continue;
+    const double w = 1.0 / (r.sigma() * r.sigma());
+    ab += w * ia->second * ib->second;
+    aa += w * ia->second * ia->second;
+    bb += w * ib->second * ib->second;
+  }
+  return aa > 0.0 && bb > 0.0 ? ab / std::sqrt(aa * bb) : 0.0;
+}
+
 Signature average_signatures(const std::vector<Signature>& per_bed) {
   if (per_bed.empty()) throw std::invalid_argument("average_signatures: no signature");
   if (per_bed.size() == 1) return per_bed.front();

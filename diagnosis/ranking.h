@@ -62,6 +62,13 @@ Signature signature(const std::string& mechanism, double step, const FeatureSet&
 /// mechanism in the bed's cache key (rolling friction) settles its own bed from that seed.
 Signature average_signatures(const std::vector<Signature>& per_bed);
 
+/// How alike two signatures look to the ranking: the cosine of the angle between them with
+/// each scored residual's feature weighted by 1/σ² (σ: the residual's), over the features
+/// both have; in [−1, 1], 0 when either is zero there. Near ±1 the residuals cannot tell
+/// the two mechanisms apart whatever their ΔBIC says about the null.
+double signature_similarity(const Signature& a, const Signature& b,
+                            const std::vector<Residual>& res);
+
 struct Candidate {
   std::string mechanism;   ///< "" for the null: no missing physics
   double delta_theta = 0;  ///< fitted θ − base, parameter unit (linear in the signature)

@@ -1,7 +1,7 @@
 #include "diagnosis/synthetic.h"
 
 #include "diagnosis/features.h"
-#include "diagnosis/text_hash.h"
+#include "diagnosis/run_store.h"
 #include "io/recording.h"
 #include "scenarios/calibration_config.h"
 #include "scenarios/config_reader.h"
@@ -91,16 +91,16 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
   return c;
 }
 
-std::string truth_runs_name(const std::string& scenario, const std::vector<std::string>& set) {
-  // The resolved configuration, as the diagnosis names its phases: a changed value must not
-  // meet its old runs, while an edited comment or a reordered key reuses them. The per-run
-  // conditions and seeds are the sweep's variables, each row with its own directory within.
-  return "truth_runs-" + text_hash(scenarios::load_furrow_config(scenario, set).resolved_yaml);
-}
+namespace {
 
-void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
-                         const std::string& executable, std::ostream& progress) {
-  // The truth's runs: one sweep over (condition, repeat), the nuisance ripple on each.
+// One truth run: a condition of the generator and a repeat (its bed: seed + repeat − 1).
+struct TruthRun {
+  std::size_t condition;
+  int repeat;
+};
+
+// The truth's runs as one sweep over (condition, repeat), the nuisance ripple on each.
+scenarios::SweepConfig truth_sweep(const SyntheticConfig& cfg, std::vector<TruthRun>& runs) {
   scenarios::SweepConfig s;
   s.source_path = cfg.source_path;
   s.scenarios.push_back({"truth", cfg.scenario});
@@ -120,11 +120,6 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
     v.key = v.name = k;
     s.variables.push_back(v);
   }
-  struct Run {
-    std::size_t condition;
-    int repeat;
-  };
-  std::vector<Run> runs;
   auto index_of = [](scenarios::SweepVariable& v, const std::string& text) {
     for (std::size_t k = 0; k < v.values.size(); ++k)
       if (v.values[k] == text) return k;
@@ -132,6 +127,7 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
     v.set_values.push_back(text);
     return v.values.size() - 1;
   };
+  runs.clear();
   for (std::size_t c = 0; c < cfg.conditions.size(); ++c)
     for (int r = 1; r <= cfg.repeats; ++r) {
       const SyntheticCondition& sc = cfg.conditions[c];
@@ -139,11 +135,36 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
           {index_of(s.variables[0], scenarios::value_text(sc.slope_deg)),
            index_of(s.variables[1], scenarios::value_text(sc.speed_kmh)),
            index_of(s.variables[2], scenarios::value_text(sc.spring_precompression_mm)),
-           index_of(s.variables[3], std::to_string(cfg.seed + r - 1))});
+           index_of(s.variables[3], std::to_string(cfg.seed + static_cast<std::uint64_t>(r) - 1))});
       runs.push_back({c, r});
     }
+  return s;
+}
+
+std::vector<fs::path> truth_dirs(const SyntheticConfig& cfg, const scenarios::SweepConfig& s,
+                                 const fs::path& out_dir) {
+  // The resolved configuration, as the diagnosis keys its runs: a changed value must not meet
+  // its old runs, while an edited comment or a reordered key reuses them.
+  const std::string resolved = scenarios::load_furrow_config(cfg.scenario, cfg.set).resolved_yaml;
+  std::vector<fs::path> out;
+  for (const scenarios::SweepCase& c : scenarios::enumerate_cases(s))
+    out.push_back(store_run_dir(out_dir / "truth_runs", cfg.scenario, resolved, c.sets));
+  return out;
+}
+
+}  // namespace
+
+std::vector<fs::path> truth_run_dirs(const SyntheticConfig& cfg, const fs::path& out_dir) {
+  std::vector<TruthRun> runs;
+  return truth_dirs(cfg, truth_sweep(cfg, runs), out_dir);
+}
+
+void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
+                         const std::string& executable, std::ostream& progress) {
+  std::vector<TruthRun> runs;
+  const scenarios::SweepConfig s = truth_sweep(cfg, runs);
   scenarios::SweepRunOptions so;
-  so.out_dir = out_dir / truth_runs_name(cfg.scenario, s.set);
+  so.case_dirs = truth_dirs(cfg, s, out_dir);
   so.executable = executable;
   so.jobs = cfg.jobs;
   so.threads = 1;
@@ -151,8 +172,33 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
   std::vector<std::size_t> all(runs.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
   const auto res = scenarios::run_sweep_cases(s, all, so, progress);
-  if (!res.failed.empty())
-    throw std::runtime_error("a truth run failed: see " + so.out_dir.string() + "/cases/*/log.txt");
+  // A failed run is a lost pass, as a field trial loses one (a stone, a blocked opener): the
+  // recordings go on without it, and truth.json says which. A condition left without a pass
+  // cannot be recorded at all.
+  std::vector<bool> lost(runs.size(), false);
+  for (std::size_t k : res.failed) lost.at(k) = true;
+  nlohmann::ordered_json lost_json = nlohmann::ordered_json::array();
+  for (std::size_t c = 0; c < cfg.conditions.size(); ++c) {
+    int kept = 0;
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].condition != c) continue;
+      if (!lost[k]) {
+        ++kept;
+        continue;
+      }
+      const fs::path log = so.case_dirs[k] / "log.txt";
+      progress << "synthesize: the truth run of " << cfg.conditions[c].name << " pass "
+               << runs[k].repeat << " failed (see " << log.string()
+               << "): that pass is lost, the recordings go on without it\n";
+      lost_json.push_back({{"condition", cfg.conditions[c].name},
+                           {"repeat", runs[k].repeat},
+                           {"log", log.string()}});
+    }
+    if (kept == 0)
+      throw std::runtime_error("every truth run of condition '" + cfg.conditions[c].name +
+                               "' failed: see " + so.case_dirs.front().parent_path().string() +
+                               "/run-*/log.txt");
+  }
 
   // Recordings: resampled at the recorder's spacing, noise and registration error added.
   std::mt19937_64 rng(cfg.noise_seed);
@@ -160,9 +206,9 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
   std::uniform_real_distribution<double> uni(-1.0, 1.0);
   std::vector<io::Recording> recs;
   for (std::size_t k = 0; k < runs.size(); ++k) {
+    if (lost[k]) continue;
     const SyntheticCondition& sc = cfg.conditions[runs[k].condition];
-    const fs::path dir = so.out_dir / "cases" / scenarios::case_dir_name(k, runs.size());
-    RunRecordings rr = run_recordings(dir, sc.name, cfg.spacing_mm);
+    RunRecordings rr = run_recordings(so.case_dirs[k], sc.name, cfg.spacing_mm);
     io::Recording& r = rr.furrow;
     r.id = sc.name + "_" + std::to_string(runs[k].repeat);
     r.source = "";
@@ -210,6 +256,7 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
   t["scenario"] = cfg.scenario;
   t["set"] = cfg.set;
   t["seeds"] = {cfg.seed, cfg.seed + cfg.repeats - 1};
+  t["lost_passes"] = lost_json;
   t["noise"] = {{"depth_mm", cfg.noise_depth_mm},
                 {"draft_N", cfg.noise_draft_N},
                 {"vertical_N", cfg.noise_vertical_N},

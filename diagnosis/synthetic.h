@@ -41,13 +41,19 @@ struct SyntheticConfig {
 /// allowed.
 SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs);
 
-/// The directory (under OUT) of the truth's runs: "truth_runs-" and a hash of the truth
-/// scenario's resolved configuration with `set` applied (every value used, not the file's
-/// text). Throws ConfigError for a scenario or override the furrow run would refuse.
-std::string truth_runs_name(const std::string& scenario, const std::vector<std::string>& set);
+/// The directories of the truth's runs, one per (condition, repeat) in generator order:
+/// OUT/truth_runs/run-<hash of the run's identity> (diagnosis/run_store.h: the truth
+/// scenario's path, its resolved configuration with the generator's `set`, and the run's own
+/// condition, seed and nuisance), so a changed value or seed makes new runs and an edited
+/// comment reuses the old ones. Throws ConfigError for a scenario or override the furrow run
+/// would refuse.
+std::vector<std::filesystem::path> truth_run_dirs(const SyntheticConfig& cfg,
+                                                  const std::filesystem::path& out_dir);
 
-/// Runs the truth (OUT/truth_runs-…/, never read by a diagnosis), writes OUT/recordings/ (the
-/// only thing a diagnosis gets) and OUT/truth.json (for the checker). Resumable as a sweep.
+/// Runs the truth (OUT/truth_runs/, never read by a diagnosis), writes OUT/recordings/ (the
+/// only thing a diagnosis gets) and OUT/truth.json (for the checker). A truth run that fails
+/// is a lost pass (said in the progress and in truth.json's `lost_passes`); every run of a
+/// condition failing is an error. Resumable: finished runs are kept.
 void generate_recordings(const SyntheticConfig& cfg, const std::filesystem::path& out_dir,
                          const std::string& executable, std::ostream& progress);
 

@@ -1,5 +1,5 @@
-// The synthesize step's run cache (diagnosis/synthetic.h): named by what the truth runs, not by
-// how its file is written.
+// The synthesize step's store of truth runs (diagnosis/synthetic.h): each run named by what it
+// runs, not by how its file is written; and the checker.
 #include "diagnosis/synthetic.h"
 #include "scenarios/config_reader.h"
 #include "support/read_text.h"
@@ -7,13 +7,19 @@
 #include "support/temp_dir.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <filesystem>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 using namespace furrow;
 
-TEST_CASE("the truth's run cache is keyed by its resolved configuration", "[diagnosis]") {
+TEST_CASE("each truth run is kept by its identity: resolved configuration, condition and seed",
+          "[diagnosis]") {
   const std::string dir = std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/";
   // The harness' base, its relative model paths made absolute so that copies load elsewhere.
   std::string base = test::read_text(dir + "furrow_coarse.yaml");
@@ -22,27 +28,57 @@ TEST_CASE("the truth's run cache is keyed by its resolved configuration", "[diag
   base = test::replace_once(base, "../../models/meshes",
                             std::string(FURROW_SOURCE_DIR) + "/models/meshes");
   const test::TempDir tmp;
-  const std::vector<std::string> set = {"materials_set[1]=interactions[0].rolling_friction=0.3"};
-  const std::string name = diagnosis::truth_runs_name(tmp.write("a.yaml", base), set);
-  CHECK(name.rfind("truth_runs-", 0) == 0);
+  diagnosis::SyntheticConfig cfg;
+  cfg.scenario = tmp.write("a.yaml", base);
+  cfg.set = {"materials_set[1]=interactions[0].rolling_friction=0.3"};
+  cfg.conditions = {{"uphill", 15.0, 5.0, 30.0}, {"downhill", -15.0, 5.0, 30.0}};
+  cfg.repeats = 2;
+  cfg.seed = 101;
+  const std::vector<std::filesystem::path> dirs = diagnosis::truth_run_dirs(cfg, "OUT");
+  REQUIRE(dirs.size() == 4);  // (uphill, downhill) × (101, 102), in generator order
+  for (const auto& d : dirs) {
+    CHECK(d.parent_path() == std::filesystem::path("OUT/truth_runs"));
+    CHECK(d.filename().string().rfind("run-", 0) == 0);
+  }
+  CHECK(std::set<std::filesystem::path>(dirs.begin(), dirs.end()).size() == 4);
 
+  auto with = [&](auto change) {
+    diagnosis::SyntheticConfig c = cfg;
+    change(c);
+    return diagnosis::truth_run_dirs(c, "OUT");
+  };
   // The same file edited (the resolved configuration names its source, so the path stays): a
   // comment and a value written differently run the same truth, the same runs.
   const std::string same =
       test::replace_once(test::replace_once(base, "slope_deg: 15", "slope_deg: 15.0  # edited"),
                          "kind: furrow", "# a new comment\nkind: furrow");
-  CHECK(diagnosis::truth_runs_name(tmp.write("a.yaml", same), set) == name);
-  // Another value, or another override, is another truth.
-  CHECK(diagnosis::truth_runs_name(
-            tmp.write("a.yaml", test::replace_once(base, "slope_deg: 15", "slope_deg: 10")), set) !=
-        name);
-  CHECK(diagnosis::truth_runs_name(tmp.write("a.yaml", base),
-                                   {"materials_set[1]=interactions[0].rolling_friction=0.25"}) !=
-        name);
-  CHECK(diagnosis::truth_runs_name(tmp.write("a.yaml", base), {}) != name);
+  CHECK(with([&](auto& c) { c.scenario = tmp.write("a.yaml", same); }) == dirs);
+  // Another value, another override or none is another truth: every run is new.
+  const auto all_new = [&](const std::vector<std::filesystem::path>& other) {
+    for (const auto& d : other)
+      if (std::find(dirs.begin(), dirs.end(), d) != dirs.end()) return false;
+    return other.size() == dirs.size();
+  };
+  CHECK(all_new(with([&](auto& c) {
+    c.scenario = tmp.write("a.yaml", test::replace_once(base, "slope_deg: 15", "slope_deg: 10"));
+  })));
+  tmp.write("a.yaml", base);  // back to the truth the remaining checks vary
+  CHECK(all_new(
+      with([](auto& c) { c.set = {"materials_set[1]=interactions[0].rolling_friction=0.25"}; })));
+  CHECK(all_new(with([](auto& c) { c.set.clear(); })));
+  // Another seed: the beds that moved are new runs, the bed both use is the same run (102).
+  const auto moved = with([](auto& c) { c.seed = 102; });
+  CHECK(moved[0] == dirs[1]);
+  CHECK(moved[2] == dirs[3]);
+  CHECK(std::find(dirs.begin(), dirs.end(), moved[1]) == dirs.end());
+  // A third pass adds runs and keeps the first two.
+  const auto more = with([](auto& c) { c.repeats = 3; });
+  REQUIRE(more.size() == 6);
+  CHECK(more[0] == dirs[0]);
+  CHECK(more[1] == dirs[1]);
+  CHECK(more[3] == dirs[2]);
   // A bad override is refused here, before any truth run starts.
-  CHECK_THROWS_AS(diagnosis::truth_runs_name(tmp.write("a.yaml", base), {"bin.no_such_key=1"}),
-                  scenarios::ConfigError);
+  CHECK_THROWS_AS(with([](auto& c) { c.set = {"bin.no_such_key=1"}; }), scenarios::ConfigError);
 }
 
 namespace {
@@ -102,4 +138,38 @@ TEST_CASE("the checker says why the held-out criterion was not met", "[diagnosis
   CHECK_THAT(
       short_of.text,
       Catch::Contains("FAIL held-out error halved: down draft RMS z 3.8 -> 2.5 (ratio 0.6579)"));
+}
+
+TEST_CASE("a truth run that fails is a lost pass; a condition without any pass is an error",
+          "[diagnosis]") {
+  const test::TempDir tmp;
+  // The real binary, except that the run on bed 102 fails, as a pass in the field may.
+  const std::string fake = tmp.write("furrowsim_fails_on_102.sh",
+                                     "#!/bin/sh\ncase \"$*\" in *seed=102*) echo 'struck a stone' "
+                                     ">&2; exit 3;; esac\nexec " +
+                                         std::string(FURROW_CLI_PATH) + " \"$@\"\n");
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  diagnosis::SyntheticConfig cfg;
+  cfg.scenario = std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
+  cfg.conditions = {{"uphill", 15.0, 5.0, 30.0}};
+  cfg.repeats = 2;
+  cfg.seed = 101;
+  cfg.jobs = 2;
+  std::ostringstream progress;
+  diagnosis::generate_recordings(cfg, tmp.path() / "out", fake, progress);
+  INFO(progress.str());
+  CHECK_THAT(progress.str(), Catch::Contains("uphill pass 2 failed"));
+  CHECK(std::filesystem::exists(tmp.path() / "out/recordings/uphill_1.csv"));
+  CHECK_FALSE(std::filesystem::exists(tmp.path() / "out/recordings/uphill_2.csv"));
+  const auto truth = nlohmann::json::parse(test::read_text(tmp.path() / "out/truth.json"));
+  REQUIRE(truth["lost_passes"].size() == 1);
+  CHECK(truth["lost_passes"][0]["condition"] == "uphill");
+  CHECK(truth["lost_passes"][0]["repeat"] == 2);
+
+  // Only the lost bed: the one pass there is, fails; nothing can be recorded.
+  cfg.repeats = 1;
+  cfg.seed = 102;
+  std::ostringstream again;
+  CHECK_THROWS_WITH(diagnosis::generate_recordings(cfg, tmp.path() / "out", fake, again),
+                    Catch::Contains("every truth run of condition 'uphill' failed"));
 }

@@ -1,0 +1,173 @@
+// The evidence of a set of realisations and its leave-one-out stability
+// (diagnosis/evidence.h), on constructed recordings whose answer is known.
+#include "diagnosis/evidence.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace furrow;
+using namespace furrow::diagnosis;
+
+namespace {
+
+// A furrow depth record over travel 200–500 mm every 1 mm: level + shift(x) + white noise.
+template <class F>
+io::Recording pass(const std::string& cond, int repeat, double level, F shift, std::mt19937& rng) {
+  std::normal_distribution<double> noise(0.0, 0.3);
+  io::Recording r;
+  r.id = cond + std::to_string(repeat);
+  r.source = r.id;
+  r.kind = "furrow";
+  r.conditions = {cond, 15.0, 5.0, 30.0, "", repeat};
+  io::RecordingColumn x{"travel_mm", {}}, d{"depth_mm", {}};
+  for (int k = 200; k <= 500; ++k) {
+    x.values.push_back(k + 0.5);
+    d.values.push_back(level + shift(k + 0.5) + noise(rng));
+  }
+  r.columns = {x, d};
+  return r;
+}
+
+FeatureSettings settings() {
+  FeatureSettings s;
+  s.steady_start_mm = 280;
+  s.steady_end_mm = 440;  // two windows of 80 mm; the entry 220–280 mm
+  s.entry_mm = 60;
+  return s;
+}
+
+// Condition "c": 4 recorded passes; condition "d": 2. Three simulated beds, each with a
+// bed offset, and two probes on each: A shifts every sample by 2 (per unit θ), B by −2
+// before x = 360 mm and +2 after. The recordings carry `a_shift` of A's kind.
+Realisations realisations(double a_shift) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> bed(0.0, 0.3);
+  const auto none = [](double) { return 0.0; };
+  const auto a = [](double) { return 2.0; };
+  const auto b = [](double x) { return x < 360.0 ? -2.0 : 2.0; };
+  const auto rec = [&](double) { return a_shift; };
+  Realisations r;
+  for (int p = 1; p <= 4; ++p) r.recorded.push_back(pass("c", p, 10.0 + bed(rng), rec, rng));
+  for (int p = 1; p <= 2; ++p) r.recorded.push_back(pass("d", p, 12.0 + bed(rng), rec, rng));
+  r.probes = {{"A", 1.0, {-5.0, 5.0}, {}}, {"B", 1.0, {-5.0, 5.0}, {}}};
+  for (int s = 0; s < 3; ++s) {
+    const double c = 10.0 + bed(rng), d = 12.0 + bed(rng);
+    // Each seed's runs of one bed: the same bed level and the same noise draw (common
+    // random numbers), as runs of one seed share their bed.
+    auto runs = [&](auto shift) {
+      std::mt19937 own(100 + static_cast<unsigned>(s));
+      return std::vector<io::Recording>{pass("c", 1, c, shift, own), pass("d", 1, d, shift, own)};
+    };
+    r.base.push_back(runs(none));
+    r.probes[0].per_seed.push_back(runs(a));
+    r.probes[1].per_seed.push_back(runs(b));
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("a concealed shift is named, and stays first with any realisation left out",
+          "[diagnosis]") {
+  const Realisations r = realisations(1.0);  // 0.5 of A's unit
+  const Evidence e = assess(r, settings(), 3.0, {});
+  REQUIRE(e.ranking.supported);
+  REQUIRE(e.ranking.candidates.front().mechanism == "A");
+  CHECK(e.ranking.candidates.front().delta_theta == Approx(0.5).margin(0.1));
+  REQUIRE(e.signatures.size() == 2);
+
+  const Stability st = leave_one_out(r, settings(), 3.0, {}, "A");
+  // Passes 1–4 of "c" (condition "d", recorded twice, is kept whole), then beds 1–3.
+  REQUIRE(st.subsets.size() == 7);
+  CHECK(st.subsets.front().left_out == "recorded pass 1");
+  CHECK(st.subsets[4].left_out == "simulated bed 1");
+  for (const LeaveOneOut& l : st.subsets) {
+    CHECK(l.leading == "A");
+    CHECK(l.delta_bic > 10.0);
+  }
+  CHECK(st.stable);
+  // Measured against another leader, the same subsets are not stable.
+  CHECK_FALSE(leave_one_out(r, settings(), 3.0, {}, "B").stable);
+}
+
+TEST_CASE("leaving one out drops that pass where two stay, and that bed everywhere",
+          "[diagnosis]") {
+  const Realisations r = realisations(0.0);
+  const auto repeats = [](const FeatureSet& f, const std::string& name) {
+    for (const Feature& x : f)
+      if (x.name == name) return x.repeats;
+    return 0;
+  };
+  const Evidence pass2 = assess(r, settings(), 3.0, {}, {2, -1});
+  CHECK(repeats(pass2.recorded, "c.depth.w1") == 3);
+  CHECK(repeats(pass2.recorded, "d.depth.w1") == 2);  // two passes only: kept whole
+  CHECK(repeats(pass2.simulated, "c.depth.w1") == 3);
+  const Evidence bed3 = assess(r, settings(), 3.0, {}, {-1, 2});
+  CHECK(repeats(bed3.recorded, "c.depth.w1") == 4);
+  CHECK(repeats(bed3.simulated, "c.depth.w1") == 2);
+  CHECK(repeats(bed3.probe.at(0), "d.depth.w2") == 2);
+  // The left-out bed's own pair is gone from the signature: with bed 3 changed, the
+  // signature without it is the same.
+  Realisations changed = r;
+  for (io::Recording& rec : changed.probes[0].per_seed[2])
+    for (double& v : rec.columns[1].values) v += 5.0;
+  const Evidence bed3_changed = assess(changed, settings(), 3.0, {}, {-1, 2});
+  REQUIRE(bed3_changed.signatures[0].slope.size() == bed3.signatures[0].slope.size());
+  for (std::size_t k = 0; k < bed3.signatures[0].slope.size(); ++k)
+    CHECK(bed3_changed.signatures[0].slope[k].second.first ==
+          Approx(bed3.signatures[0].slope[k].second.first));
+  CHECK(assess(changed, settings(), 3.0, {}).signatures[0].slope[0].second.first !=
+        Approx(assess(r, settings(), 3.0, {}).signatures[0].slope[0].second.first));
+
+  Realisations bad = r;
+  bad.probes[1].per_seed.pop_back();
+  CHECK_THROWS_AS(assess(bad, settings(), 3.0, {}), std::invalid_argument);
+}
+
+TEST_CASE("a leader that one realisation unseats is not named", "[diagnosis]") {
+  Ranking r;
+  r.supported = true;
+  r.candidates.resize(2);
+  r.candidates[0].mechanism = "A";
+  r.candidates[0].delta_bic = 14.2;
+  r.verdict = "A explains the mismatch";
+  Stability st;
+  st.subsets = {{"recorded pass 1", "A", 12.0},
+                {"recorded pass 2", "B", 3.0},
+                {"simulated bed 1", "", 0.0},
+                {"simulated bed 2", "A", 9.0}};
+  st.stable = false;
+  Ranking kept = r;
+  Stability all_a = st;
+  for (LeaveOneOut& l : all_a.subsets) l.leading = "A";
+  all_a.stable = true;
+  require_stability(kept, all_a);
+  CHECK(kept.supported);
+  CHECK(kept.verdict == r.verdict);
+
+  require_stability(r, st);
+  CHECK_FALSE(r.supported);
+  CHECK_THAT(r.verdict, Catch::Contains("no missing physics is named"));
+  CHECK_THAT(r.verdict, Catch::Contains("without recorded pass 2, B leads"));
+  CHECK_THAT(r.verdict, Catch::Contains("without simulated bed 1, none leads"));
+  CHECK_THAT(r.verdict, Catch::Contains("2 of 4 subsets"));
+}
+
+TEST_CASE("signature similarity is the 1/σ²-weighted cosine over the scored residuals",
+          "[diagnosis]") {
+  std::vector<Residual> res(3);
+  for (int k = 0; k < 3; ++k) {
+    res[k].name = "f" + std::to_string(k);
+    res[k].se_recorded = k == 2 ? 2.0 : 1.0;  // σ 1, 1, 2
+  }
+  Signature a, b;
+  a.slope = {{"f0", {1.0, 0.1}}, {"f1", {0.0, 0.1}}, {"f2", {2.0, 0.1}}};
+  b.slope = {{"f0", {0.0, 0.1}}, {"f1", {1.0, 0.1}}, {"f2", {2.0, 0.1}}};
+  // Weights 1, 1, 1/4: a·b = 1, |a|² = 2, |b|² = 2.
+  CHECK(signature_similarity(a, b, res) == Approx(0.5));
+  CHECK(signature_similarity(a, a, res) == Approx(1.0));
+  res[2].scored = false;  // only f0, f1 count: orthogonal
+  CHECK(signature_similarity(a, b, res) == Approx(0.0).margin(1e-12));
+}
