@@ -89,6 +89,10 @@ TEST_CASE(
     INFO(test::read_text(dir.path() / (c + "_check.txt")));
     const auto d = read_json(dir.file(c) + "/diagnosis/diagnosis.json");
     CHECK(d["ranking"]["leading"] == (c == "null" ? "none" : "rolling_resistance"));
+    // One pass per condition and two beds: nothing can be left out, so the check holds
+    // vacuously and cannot unseat the positive case (docs/diagnosis.md#statistics).
+    CHECK(d["ranking"]["leave_one_out"]["subsets"].empty());
+    CHECK(d["ranking"]["leave_one_out"]["stable"] == true);
     CHECK(fs::exists(dir.file(c) + "/diagnosis/report.md"));
     if (c == "null") {
       CHECK(check == 0);  // every criterion of the null case: nothing named
