@@ -1,6 +1,7 @@
 // The evidence of a set of realisations and its leave-one-out stability
 // (diagnosis/evidence.h), on constructed recordings whose answer is known.
 #include "diagnosis/evidence.h"
+#include "support/depth_recording.h"
 
 #include <catch2/catch.hpp>
 
@@ -12,22 +13,12 @@ using namespace furrow::diagnosis;
 
 namespace {
 
-// A furrow depth record over travel 200–500 mm every 1 mm: level + shift(x) + white noise.
+// A furrow depth record: level + shift(x) + white noise of sd 0.3 mm.
 template <class F>
 io::Recording pass(const std::string& cond, int repeat, double level, F shift, std::mt19937& rng) {
   std::normal_distribution<double> noise(0.0, 0.3);
-  io::Recording r;
-  r.id = cond + std::to_string(repeat);
-  r.source = r.id;
-  r.kind = "furrow";
-  r.conditions = {cond, 15.0, 5.0, 30.0, "", repeat};
-  io::RecordingColumn x{"travel_mm", {}}, d{"depth_mm", {}};
-  for (int k = 200; k <= 500; ++k) {
-    x.values.push_back(k + 0.5);
-    d.values.push_back(level + shift(k + 0.5) + noise(rng));
-  }
-  r.columns = {x, d};
-  return r;
+  return test::depth_recording(cond, repeat,
+                               [&](double x) { return level + shift(x) + noise(rng); });
 }
 
 FeatureSettings settings() {

@@ -1,5 +1,6 @@
 // Residual features (diagnosis/features.h) against hand-computed means and batch-means errors.
 #include "diagnosis/features.h"
+#include "support/depth_recording.h"
 
 #include <catch2/catch.hpp>
 
@@ -10,21 +11,9 @@ using Approx = Catch::Detail::Approx;
 
 namespace {
 
-// A furrow recording over travel 200–500 mm every 1 mm with depth = f(x).
 template <class F>
 io::Recording recording(const std::string& cond, int repeat, F f) {
-  io::Recording r;
-  r.id = cond + std::to_string(repeat);
-  r.source = r.id;
-  r.kind = "furrow";
-  r.conditions = {cond, 15.0, 5.0, 30.0, "", repeat};
-  io::RecordingColumn x{"travel_mm", {}}, d{"depth_mm", {}};
-  for (int k = 200; k <= 500; ++k) {
-    x.values.push_back(k + 0.5);
-    d.values.push_back(f(k + 0.5));
-  }
-  r.columns = {x, d};
-  return r;
+  return test::depth_recording(cond, repeat, f);
 }
 
 diagnosis::FeatureSettings settings() {
