@@ -23,6 +23,7 @@ struct DiagnoseOptionsCli {
   int threads = 1;
   bool force = false;
   bool no_leave_one_out = false;
+  double max_permutation_p = 0.01;
   std::vector<std::string> fit_on, set, mechanisms;
   double threshold = 3.0;
   double min_delta_bic = 10.0;
@@ -67,6 +68,10 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
   d->add_flag("--no-leave-one-out", o->no_leave_one_out,
               "Name the leading mechanism even if leaving one recorded pass or simulated bed "
               "out puts another first (the check is still reported)");
+  d->add_option("--max-permutation-p", o->max_permutation_p,
+                "Name a mechanism only if relabelling the recorded passes and simulated beds "
+                "matches its ΔBIC in at most this share of the splits (1: report only)")
+      ->check(CLI::Range(1e-6, 1.0));
   d->add_flag("--force", o->force, "Rerun runs whose identity changed instead of refusing");
 
   auto* s =
@@ -111,6 +116,7 @@ int DiagnoseCommands::run() const {
       d.threshold_sigma = o.threshold;
       d.rank.min_delta_bic = o.min_delta_bic;
       d.leave_one_out = !o.no_leave_one_out;
+      d.max_permutation_p = o.max_permutation_p;
       const diagnosis::DiagnosisResult r = diagnosis::run_diagnosis(d, std::cout);
       std::cout << r.summary << "  report: " << r.report_path.string()
                 << "\n  json: " << r.json_path.string() << "\n";

@@ -453,6 +453,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
              << " of " << stability.subsets.size() << " subsets\n";
   }
   if (o.leave_one_out) require_stability(ranking, stability);
+  // Always measured, required where the realisations can reach the asked p.
+  const Permutation perm = permutation_null(real, ev, fset, o.rank);
+  progress << "diagnose: relabelled: ΔBIC " << fixed(perm.observed, 1)
+           << " reached in p = " << num(perm.p) << " of " << perm.splits
+           << " splits (99th percentile " << fixed(perm.quantile(0.99), 1) << ")\n";
+  require_calibration(ranking, perm, o.max_permutation_p);
   progress << "diagnose: " << ranking.verdict << "\n";
 
   // --- fit the leading mechanism on the fitted conditions, then rerun everything there
@@ -738,6 +744,18 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                   ? "none"
                                   : ev.ranking.candidates.front().mechanism},
         {"subsets", subsets}};
+    j["ranking"]["permutation"] = {{"max_p", o.max_permutation_p},
+                                   {"applicable", perm.min_p <= o.max_permutation_p},
+                                   {"recorded_passes", perm.recorded},
+                                   {"simulated_beds", perm.simulated},
+                                   {"splits", perm.splits},
+                                   {"exhaustive", perm.exhaustive},
+                                   {"observed_delta_bic", perm.observed},
+                                   {"p", perm.p},
+                                   {"min_p", perm.min_p},
+                                   {"quantile_95", perm.quantile(0.95)},
+                                   {"quantile_99", perm.quantile(0.99)},
+                                   {"max", perm.best.empty() ? 0.0 : perm.best.back()}};
   }
   j["fit"] = fit_json;
   j["errors"] = {{"before", errors_json(before)},
@@ -816,6 +834,24 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       md << "| " << l.left_out << " | " << (l.leading.empty() ? "none" : l.leading) << " | "
          << fixed(l.delta_bic, 1) << " |\n";
   }
+  md << "\n### Relabelled realisations\n\nUnder \"nothing is missing\" the " << perm.recorded
+     << " recorded pass(es) and the " << perm.simulated
+     << " simulated bed(s) are one population, so any " << perm.recorded
+     << " of them may be called the recorded ones: " << perm.splits
+     << (perm.exhaustive ? " relabellings (all of them)" : " relabellings (a seeded sample)")
+     << ", each ranked with the same signatures. The full data's best ΔBIC, "
+     << fixed(perm.observed, 1) << ", is reached in p = " << num(perm.p)
+     << " of them (95th percentile " << fixed(perm.quantile(0.95), 1) << ", 99th "
+     << fixed(perm.quantile(0.99), 1) << ", largest "
+     << fixed(perm.best.empty() ? 0.0 : perm.best.back(), 1) << "). ";
+  if (perm.min_p > o.max_permutation_p)
+    md << "So few realisations cannot reach p ≤ " << num(o.max_permutation_p)
+       << " (the smallest is " << num(perm.min_p)
+       << "), so the test is reported, not required: the name rests on the ΔBIC alone, which "
+          "counts correlated features as independent (docs/diagnosis.md#statistics). More "
+          "recorded passes or seeds (`--budget`) make it testable.\n";
+  else
+    md << "A mechanism is named only if p ≤ " << num(o.max_permutation_p) << ".\n";
   if (lead >= 0) {
     md << "\n## Fit\n\n" << mech[lead].parameter << " from runs at θ =";
     for (const auto& t : fit_json["run_thetas"]) md << " " << num(t.get<double>(), 4);

@@ -41,6 +41,10 @@ struct DiagnoseOptions {
   /// Name a mechanism only if it is first with each recorded pass, and each simulated bed,
   /// left out in turn (diagnosis/evidence.h).
   bool leave_one_out = true;
+  /// Name a mechanism only if relabelling the recorded passes and simulated beds reaches its
+  /// ΔBIC in at most this share of the splits (diagnosis/evidence.h); 1: reported only.
+  /// Applied where the realisations can reach it (1 / splits ≤ this).
+  double max_permutation_p = 0.01;
 };
 
 /// How a budget is spent: seeds per condition for the base (and final) runs, fit levels.

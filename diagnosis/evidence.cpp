@@ -1,6 +1,9 @@
 #include "diagnosis/evidence.h"
 
+#include <algorithm>
+#include <cmath>
 #include <map>
+#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -122,6 +125,114 @@ void require_stability(Ranking& ranking, const Stability& stability) {
     }
   if (other > shown) v << "; " << other - shown << " more";
   v << "; " << other << " of " << stability.subsets.size() << " subsets)";
+  ranking.supported = false;
+  ranking.verdict = v.str();
+}
+
+double Permutation::quantile(double q) const {
+  if (best.empty()) return 0.0;
+  const double k = std::ceil(std::clamp(q, 0.0, 1.0) * static_cast<double>(best.size()));
+  return best[static_cast<std::size_t>(std::max(1.0, k)) - 1];
+}
+
+Permutation permutation_null(const Realisations& r, const Evidence& full,
+                             const FeatureSettings& features, const RankSettings& rank,
+                             const PermutationSettings& settings) {
+  // The realisations as units of per-recording features, computed once: the recorded
+  // passes by pass number (every condition of that pass), then the simulated beds.
+  std::vector<FeatureSet> fixed;  // recordings no run makes (lab tests): always recorded
+  std::map<int, std::vector<FeatureSet>> by_pass;
+  for (const io::Recording& rec : r.recorded) {
+    if (rec.kind == "furrow" || rec.kind == "profile")
+      by_pass[rec.conditions.repeat].push_back(recording_features(rec, features));
+    else
+      fixed.push_back(recording_features(rec, features));
+  }
+  std::vector<std::vector<FeatureSet>> units;
+  for (auto& [pass, f] : by_pass) units.push_back(std::move(f));
+  const int R = static_cast<int>(units.size());
+  for (const std::vector<io::Recording>& bed : r.base) {
+    units.emplace_back();
+    for (const io::Recording& rec : bed) units.back().push_back(recording_features(rec, features));
+  }
+  const int N = static_cast<int>(units.size()), S = N - R;
+  if (R < 1 || S < 1)
+    throw std::invalid_argument("permutation_null: needs a recorded pass and a simulated bed (" +
+                                std::to_string(R) + " and " + std::to_string(S) + ")");
+  std::vector<std::pair<double, double>> spans;
+  for (const Realisations::Probe& p : r.probes) spans.push_back(p.span);
+  if (spans.size() != full.signatures.size())
+    throw std::invalid_argument("permutation_null: the evidence has " +
+                                std::to_string(full.signatures.size()) + " signatures, the " +
+                                "realisations " + std::to_string(spans.size()) + " probes");
+
+  // The best ΔBIC (0 where the null leads) when the units flagged are the recorded ones.
+  auto best_of = [&](const std::vector<char>& as_recorded) {
+    std::vector<FeatureSet> rec = fixed, sim;
+    for (int u = 0; u < N; ++u) {
+      auto& to = as_recorded[static_cast<std::size_t>(u)] ? rec : sim;
+      to.insert(to.end(), units[static_cast<std::size_t>(u)].begin(),
+                units[static_cast<std::size_t>(u)].end());
+    }
+    FeatureSet recorded = combine_features(rec), simulated = combine_features(sim);
+    pool_bed_noise(recorded, simulated);
+    const Ranking rk =
+        rank_mechanisms(residuals(recorded, simulated), full.signatures, spans, rank);
+    return std::max(0.0, rk.candidates.front().delta_bic);
+  };
+
+  Permutation out;
+  out.recorded = R;
+  out.simulated = S;
+  std::vector<char> observed(static_cast<std::size_t>(N), 0);
+  std::fill(observed.begin(), observed.begin() + R, 1);
+  double count = 1.0;  // C(N, R), as a double: it only decides between enumerating and sampling
+  for (int k = 1; k <= R; ++k) count = count * (S + k) / k;
+  std::vector<std::vector<char>> splits;
+  if (count <= settings.max_splits) {
+    // Every choice of R of the N units, the observed (the first R) first.
+    std::vector<char> v = observed;
+    do splits.push_back(v);
+    while (std::prev_permutation(v.begin(), v.end()));
+  } else {
+    out.exhaustive = false;
+    splits.push_back(observed);
+    std::mt19937_64 rng(settings.seed);
+    std::vector<int> idx(static_cast<std::size_t>(N));
+    for (int k = 1; k < settings.max_splits; ++k) {
+      for (int u = 0; u < N; ++u) idx[static_cast<std::size_t>(u)] = u;
+      std::shuffle(idx.begin(), idx.end(), rng);
+      std::vector<char> v(static_cast<std::size_t>(N), 0);
+      for (int u = 0; u < R; ++u) v[static_cast<std::size_t>(idx[static_cast<std::size_t>(u)])] = 1;
+      splits.push_back(std::move(v));
+    }
+  }
+  out.best.reserve(splits.size());
+  for (const std::vector<char>& v : splits) out.best.push_back(best_of(v));
+  // The observed split is the first: ranked as the full data (the same features, pooled the
+  // same way), so its best ΔBIC is the full ranking's (checked by the tests).
+  out.observed = out.best.front();
+  const double tie = 1e-9 * std::max(1.0, std::abs(out.observed));
+  const auto reach = std::count_if(out.best.begin(), out.best.end(),
+                                   [&](double b) { return b >= out.observed - tie; });
+  out.splits = static_cast<int>(out.best.size());
+  out.p = static_cast<double>(reach) / out.splits;
+  out.min_p = 1.0 / out.splits;
+  std::sort(out.best.begin(), out.best.end());
+  return out;
+}
+
+void require_calibration(Ranking& ranking, const Permutation& perm, double max_p) {
+  if (!ranking.supported || perm.min_p > max_p || perm.p <= max_p) return;
+  const Candidate& top = ranking.candidates.front();
+  std::ostringstream v;
+  v.precision(3);
+  v << "no missing physics is named: " << top.mechanism
+    << " leads on all the data (ΔBIC = " << top.delta_bic << " against the null), but with the "
+    << perm.recorded << " recorded passes and " << perm.simulated
+    << " simulated beds relabelled (nothing concealed by construction) a ΔBIC as large comes "
+       "in p = "
+    << perm.p << " of " << perm.splits << " splits (at most " << max_p << " required)";
   ranking.supported = false;
   ranking.verdict = v.str();
 }

@@ -1,9 +1,10 @@
 // The evidence a set of realisations gives: from the recorded passes and the simulated
 // runs' recordings (the base model and every candidate's probe, per seed's bed) to the
 // located residuals and the ranked candidates; and how that ranking stands when one
-// realisation is left out (one recorded pass, one simulated bed). A pure function over
-// recordings: the runs are made by diagnose.cpp, this only reads what they wrote.
-// docs/diagnosis.md#leave-one-out-stability.
+// realisation is left out (one recorded pass, one simulated bed), and how often the
+// recorded and simulated realisations, relabelled, do as well as the full data. A pure
+// function over recordings: the runs are made by diagnose.cpp, this only reads what they
+// wrote. docs/diagnosis.md#statistics.
 #pragma once
 
 #include "diagnosis/features.h"
@@ -74,7 +75,7 @@ struct Stability {
 /// least two passes; a condition recorded once or twice is kept whole), then each simulated
 /// bed (with three or more: one bed cannot show the bed-to-bed noise). `leader`: the full
 /// data's first candidate ("" for the null). Why: a named mechanism must not rest on one
-/// realisation (docs/diagnosis.md#leave-one-out-stability).
+/// realisation (docs/diagnosis.md#statistics).
 Stability leave_one_out(const Realisations& r, const FeatureSettings& features,
                         double threshold_sigma, const RankSettings& rank,
                         const std::string& leader);
@@ -83,5 +84,48 @@ Stability leave_one_out(const Realisations& r, const FeatureSettings& features,
 /// `stability` is not stable, the ranking no longer names it (supported = false) and its
 /// verdict says which realisation, left out, put which candidate first.
 void require_stability(Ranking& ranking, const Stability& stability);
+
+/// How a relabelling test is drawn.
+struct PermutationSettings {
+  /// Every relabelling when there are at most this many, else this many: the observed one and
+  /// a seeded random sample of the others (with replacement).
+  int max_splits = 2000;
+  unsigned seed = 1;  ///< of the sample
+};
+
+/// The full data's evidence against the relabelled realisations: under "nothing is
+/// missing" the R recorded passes and the S simulated beds are one population (the
+/// assumption pool_bed_noise makes), so any R of the R + S may be called the recorded ones
+/// and the rest the simulated; each relabelling is ranked with the full data's signatures.
+/// The share of relabellings whose best ΔBIC reaches the observed one is a p-value that
+/// needs no model of how the features go together (docs/diagnosis.md#statistics: the
+/// likelihood counts correlated features as independent, and its ΔBIC is inflated).
+struct Permutation {
+  int splits = 0;            ///< relabellings ranked, the observed one included
+  bool exhaustive = true;    ///< every relabelling (else a sample)
+  int recorded = 0;          ///< R: recorded passes (the realisations relabelled)
+  int simulated = 0;         ///< S: simulated beds
+  double observed = 0.0;     ///< the full data's best ΔBIC against the null (0: the null leads)
+  double p = 1.0;            ///< share of the splits whose best ΔBIC ≥ observed
+  double min_p = 1.0;        ///< 1 / splits: the smallest p so few realisations can give
+  std::vector<double> best;  ///< every split's best ΔBIC (0 where the null leads), ascending
+  /// The q-quantile of `best` (nearest rank), q in [0, 1]; 0 without splits.
+  [[nodiscard]] double quantile(double q) const;
+};
+
+/// Relabels the recorded passes (furrow and profile recordings, by `conditions.repeat`;
+/// other kinds stay recorded) and the simulated beds (`base`), ranks each relabelling
+/// with `full`'s signatures and the probes' spans, and places the observed best ΔBIC among
+/// them. `full`: assess(r, …) with nothing left out. Needs a recorded pass and a bed
+/// (std::invalid_argument otherwise).
+Permutation permutation_null(const Realisations& r, const Evidence& full,
+                             const FeatureSettings& features, const RankSettings& rank,
+                             const PermutationSettings& settings = {});
+
+/// A mechanism is named only if the relabellings rarely match it: when `ranking` names one,
+/// the test can reach `max_p` (min_p ≤ max_p) and p > max_p, the ranking no longer names it
+/// and its verdict says how often the relabellings did as well. With too few realisations
+/// for the test (min_p > max_p) the ranking is left as it is (the report says so).
+void require_calibration(Ranking& ranking, const Permutation& perm, double max_p);
 
 }  // namespace furrow::diagnosis

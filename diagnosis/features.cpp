@@ -179,11 +179,15 @@ FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s) 
 }
 
 FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const FeatureSettings& s) {
-  // name → the values of each repeat and their batch-means errors
-  std::map<std::string, std::vector<const Feature*>> groups;
   std::vector<FeatureSet> all;
   all.reserve(recs.size());
   for (const io::Recording& r : recs) all.push_back(recording_features(r, s));
+  return combine_features(all);
+}
+
+FeatureSet combine_features(const std::vector<FeatureSet>& all) {
+  // name → the values of each repeat and their batch-means errors
+  std::map<std::string, std::vector<const Feature*>> groups;
   std::vector<std::string> order;
   for (const FeatureSet& fs_ : all)
     for (const Feature& f : fs_) {

@@ -71,6 +71,10 @@ FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s);
 /// divided by √n, never below the batch-means one / √n.
 FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const FeatureSettings& s);
 
+/// The same from each recording's features (recording_features), computed once: for the
+/// relabellings of evidence.h, which combine the same recordings many ways.
+FeatureSet combine_features(const std::vector<FeatureSet>& per_recording);
+
 /// A finished `furrowsim run` (furrow) directory as a furrow recording: series.csv resampled
 /// every `spacing_mm` of tip travel (travel_mm, time_s, depth_mm, draft_N, vertical_N,
 /// spring_deflection_mm, speed_kmh), conditions from its summary.json; plus its profile

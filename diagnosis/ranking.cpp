@@ -223,17 +223,29 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
   null.bic = null.neg2_log_l;
   R.candidates.push_back(null);
   for (std::size_t m = 0; m < sigs.size(); ++m) {
-    std::map<std::string, std::pair<double, double>> slope(sigs[m].slope.begin(),
-                                                           sigs[m].slope.end());
-    // r = recorded − simulated_base ≈ Δθ × slope; σ² = σ_r² + Δθ² σ_slope² (iterated).
-    auto terms = [&](double dt, double& chi2, double& nll) {
-      chi2 = nll = 0.0;
+    // Per scored residual: r = recorded − simulated, σ_r², the slope and its error (0 where
+    // the signature lacks the feature), looked up once: the scan below evaluates ~500 Δθ.
+    struct Term {
+      double r, var, s, ss;
+    };
+    std::vector<Term> t;
+    {
+      const std::map<std::string, std::pair<double, double>> slope(sigs[m].slope.begin(),
+                                                                   sigs[m].slope.end());
+      t.reserve(scored.size());
       for (const Residual* r : scored) {
         const auto it = slope.find(r->name);
-        const double s = it == slope.end() ? 0.0 : it->second.first;
-        const double ss = it == slope.end() ? 0.0 : it->second.second;
-        const double s2 = r->sigma() * r->sigma() + dt * dt * ss * ss;
-        const double d = (r->recorded - r->simulated) - dt * s;
+        t.push_back({r->recorded - r->simulated, r->sigma() * r->sigma(),
+                     it == slope.end() ? 0.0 : it->second.first,
+                     it == slope.end() ? 0.0 : it->second.second});
+      }
+    }
+    // r ≈ Δθ × slope; σ² = σ_r² + Δθ² σ_slope².
+    auto terms = [&](double dt, double& chi2, double& nll) {
+      chi2 = nll = 0.0;
+      for (const Term& x : t) {
+        const double s2 = x.var + dt * dt * x.ss * x.ss;
+        const double d = x.r - dt * x.s;
         chi2 += d * d / s2;
         nll += d * d / s2 + std::log(s2);
       }

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -55,6 +56,17 @@ Realisations realisations(double a_shift) {
     r.probes[0].per_seed.push_back(runs(a));
     r.probes[1].per_seed.push_back(runs(b));
   }
+  return r;
+}
+
+// A ranking that names candidate "A" at `delta_bic` against the null.
+Ranking names_a(double delta_bic) {
+  Ranking r;
+  r.supported = true;
+  r.candidates.resize(2);
+  r.candidates[0].mechanism = "A";
+  r.candidates[0].delta_bic = delta_bic;
+  r.verdict = "A explains the mismatch";
   return r;
 }
 
@@ -118,12 +130,7 @@ TEST_CASE("leaving one out drops that pass where two stay, and that bed everywhe
 }
 
 TEST_CASE("a leader that one realisation unseats is not named", "[diagnosis]") {
-  Ranking r;
-  r.supported = true;
-  r.candidates.resize(2);
-  r.candidates[0].mechanism = "A";
-  r.candidates[0].delta_bic = 14.2;
-  r.verdict = "A explains the mismatch";
+  Ranking r = names_a(14.2);
   Stability st;
   st.subsets = {{"recorded pass 1", "A", 12.0},
                 {"recorded pass 2", "B", 3.0},
@@ -161,4 +168,120 @@ TEST_CASE("signature similarity is the 1/σ²-weighted cosine over the scored re
   CHECK(signature_similarity(a, a, res) == Approx(1.0));
   res[2].scored = false;  // only f0, f1 count: orthogonal
   CHECK(signature_similarity(a, b, res) == Approx(0.0).margin(1e-12));
+}
+
+TEST_CASE(
+    "relabelling: the observed split is the full data's, every split counts, and a "
+    "concealed shift is the most extreme of them",
+    "[diagnosis]") {
+  const Realisations r = realisations(1.0);
+  const Evidence e = assess(r, settings(), 3.0, {});
+  REQUIRE(e.ranking.supported);
+  // Passes 1–4 (pass 1 and 2 in both conditions) and beds 1–3: 4 of 7, C(7, 4) = 35.
+  const Permutation perm = permutation_null(r, e, settings(), {});
+  CHECK(perm.recorded == 4);
+  CHECK(perm.simulated == 3);
+  CHECK(perm.exhaustive);
+  REQUIRE(perm.splits == 35);
+  CHECK(perm.observed == Approx(e.ranking.candidates.front().delta_bic).epsilon(1e-9));
+  // Only the observed split puts every shifted pass on one side.
+  CHECK(perm.p == Approx(1.0 / 35));
+  CHECK(perm.min_p == Approx(1.0 / 35));
+  CHECK(perm.best.back() == Approx(perm.observed).epsilon(1e-9));
+  CHECK(std::is_sorted(perm.best.begin(), perm.best.end()));
+  CHECK(perm.quantile(0.0) == perm.best.front());
+  CHECK(perm.quantile(0.5) == perm.best[17]);  // the 18th of 35 (nearest rank)
+  CHECK(perm.quantile(1.0) == perm.best.back());
+
+  // A sample when there are more splits than allowed: seeded, so the same twice.
+  PermutationSettings few;
+  few.max_splits = 10;
+  const Permutation a = permutation_null(r, e, settings(), {}, few);
+  CHECK_FALSE(a.exhaustive);
+  CHECK(a.splits == 10);
+  CHECK(a.p >= 0.1);
+  CHECK(a.observed == Approx(perm.observed).epsilon(1e-9));
+  CHECK(permutation_null(r, e, settings(), {}, few).best == a.best);
+
+  Evidence missing = e;
+  missing.signatures.pop_back();
+  CHECK_THROWS_AS(permutation_null(r, missing, settings(), {}), std::invalid_argument);
+}
+
+TEST_CASE("a leader the relabellings match as often as not is not named", "[diagnosis]") {
+  Ranking r = names_a(17.6);
+  Permutation perm;
+  perm.recorded = perm.simulated = 6;
+  perm.splits = 924;
+  perm.min_p = 1.0 / 924;
+  perm.p = 0.2;
+  Ranking untestable = r, passed = r;
+  Permutation few = perm;
+  few.splits = 20;
+  few.min_p = 0.05;
+  require_calibration(untestable, few, 0.01);  // cannot reach 0.01: left as it is
+  CHECK(untestable.supported);
+  Permutation rare = perm;
+  rare.p = 1.0 / 924;
+  require_calibration(passed, rare, 0.01);
+  CHECK(passed.supported);
+  CHECK(passed.verdict == r.verdict);
+  require_calibration(r, perm, 0.01);
+  CHECK_FALSE(r.supported);
+  CHECK_THAT(r.verdict, Catch::Contains("no missing physics is named: A leads"));
+  CHECK_THAT(r.verdict, Catch::Contains("p = 0.2 of 924 splits"));
+}
+
+TEST_CASE(
+    "with features that move together the ΔBIC threshold is passed by noise far more "
+    "often than it claims, the relabelling p-value as often as it says",
+    "[diagnosis]") {
+  // Each realisation (a recorded pass or a simulated bed, both conditions) carries one depth
+  // offset of sd 1 mm shared by every window and the entry of both conditions — six scored
+  // features, one deviation — and white noise of 0.3 mm. Four of each, nothing concealed:
+  // recorded and simulated are one population. A probe that shifts every sample follows the
+  // offset exactly, so the likelihood, which counts the six as independent, gains ~6 z² from
+  // one z: ΔBIC ≥ 10 needs z² ≳ 2 (P ≈ 0.16) rather than the χ²₁ tail it assumes (P ≈ 5e-4).
+  const auto shift = [](double) { return 2.0; };
+  const auto step = [](double x) { return x < 360.0 ? -2.0 : 2.0; };
+  const auto none = [](double) { return 0.0; };
+  const int datasets = 200;
+  int named = 0, rejected = 0;
+  for (int k = 0; k < datasets; ++k) {
+    std::mt19937 rng(1000 + static_cast<unsigned>(k));
+    std::normal_distribution<double> bed(0.0, 1.0);
+    Realisations r;
+    for (int p = 1; p <= 4; ++p) {
+      const double off = bed(rng);
+      r.recorded.push_back(pass("c", p, 10.0 + off, none, rng));
+      r.recorded.push_back(pass("d", p, 12.0 + off, none, rng));
+    }
+    r.probes = {{"A", 1.0, {-5.0, 5.0}, {}}, {"B", 1.0, {-5.0, 5.0}, {}}};
+    for (int s = 0; s < 4; ++s) {
+      const double off = bed(rng);
+      const auto noise = static_cast<unsigned>(rng());
+      auto runs = [&](auto f) {
+        std::mt19937 own(noise);  // common random numbers within a bed
+        return std::vector<io::Recording>{pass("c", 1, 10.0 + off, f, own),
+                                          pass("d", 1, 12.0 + off, f, own)};
+      };
+      r.base.push_back(runs(none));
+      r.probes[0].per_seed.push_back(runs(shift));
+      r.probes[1].per_seed.push_back(runs(step));
+    }
+    const Evidence e = assess(r, settings(), 3.0, {});
+    if (e.ranking.supported) ++named;
+    const Permutation perm = permutation_null(r, e, settings(), {});
+    REQUIRE(perm.splits == 70);  // C(8, 4)
+    if (perm.p <= 0.1) ++rejected;
+  }
+  const double n = datasets;
+  INFO("ΔBIC ≥ 10 in " << named << ", relabelling p ≤ 0.1 in " << rejected << " of " << datasets);
+  // Binomial bounds, 3 sd: the threshold's rate far above its nominal ~5e-4 (expected ~0.16);
+  // the relabelling's its 0.1 (exact under exchangeability: 7 of the 70 splits; a tie at 0,
+  // where the null leads, gives p ≥ 0.4, so it does not bias the tail).
+  CHECK(named / n > 0.16 - 3 * std::sqrt(0.16 * 0.84 / n));
+  const double sd = std::sqrt(0.1 * 0.9 / n);
+  CHECK(rejected / n < 0.1 + 3 * sd);
+  CHECK(rejected / n > 0.1 - 3 * sd);
 }

@@ -93,6 +93,11 @@ TEST_CASE(
     // vacuously and cannot unseat the positive case (docs/diagnosis.md#statistics).
     CHECK(d["ranking"]["leave_one_out"]["subsets"].empty());
     CHECK(d["ranking"]["leave_one_out"]["stable"] == true);
+    // One pass and two beds give 3 relabellings, so p cannot reach 0.01: reported, not
+    // required (docs/diagnosis.md#statistics).
+    CHECK(d["ranking"]["permutation"]["splits"] == 3);
+    CHECK(d["ranking"]["permutation"]["applicable"] == false);
+    CHECK(d["ranking"]["permutation"]["p"].get<double>() >= 1.0 / 3);
     CHECK(fs::exists(dir.file(c) + "/diagnosis/report.md"));
     if (c == "null") {
       CHECK(check == 0);  // every criterion of the null case: nothing named
