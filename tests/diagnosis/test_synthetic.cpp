@@ -140,7 +140,7 @@ TEST_CASE("the checker says why the held-out criterion was not met", "[diagnosis
       Catch::Contains("FAIL held-out error halved: down draft RMS z 3.8 -> 2.5 (ratio 0.6579)"));
 }
 
-TEST_CASE("a truth run that fails is a lost pass; a condition without any pass is an error",
+TEST_CASE("a truth run that fails is a lost pass and a condition without any pass is an error",
           "[diagnosis]") {
   const test::TempDir tmp;
   // The real binary, except that the run on bed 102 fails, as a pass in the field may.
