@@ -756,6 +756,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                    {"quantile_95", perm.quantile(0.95)},
                                    {"quantile_99", perm.quantile(0.99)},
                                    {"max", perm.best.empty() ? 0.0 : perm.best.back()}};
+    ordered_json kept = ordered_json::array();
+    for (const Permutation::Kept& g : perm.by_kept)
+      kept.push_back(
+          {{"recorded_kept", g.kept}, {"splits", g.splits}, {"max", g.max}, {"mean", g.mean}});
+    j["ranking"]["permutation"]["by_recorded_kept"] = kept;
   }
   j["fit"] = fit_json;
   j["errors"] = {{"before", errors_json(before)},

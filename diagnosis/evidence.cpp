@@ -208,7 +208,21 @@ Permutation permutation_null(const Realisations& r, const Evidence& full,
     }
   }
   out.best.reserve(splits.size());
-  for (const std::vector<char>& v : splits) out.best.push_back(best_of(v));
+  std::vector<Permutation::Kept> kept(static_cast<std::size_t>(R) + 1);
+  for (const std::vector<char>& v : splits) {
+    out.best.push_back(best_of(v));
+    const auto k = std::count(v.begin(), v.begin() + R, char{1});
+    Permutation::Kept& g = kept[static_cast<std::size_t>(k)];
+    g.kept = static_cast<int>(k);
+    ++g.splits;
+    g.max = std::max(g.max, out.best.back());
+    g.mean += out.best.back();
+  }
+  for (Permutation::Kept& g : kept)
+    if (g.splits > 0) {
+      g.mean /= g.splits;
+      out.by_kept.push_back(g);
+    }
   // The observed split is the first: ranked as the full data (the same features, pooled the
   // same way), so its best ΔBIC is the full ranking's (checked by the tests).
   out.observed = out.best.front();

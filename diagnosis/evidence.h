@@ -109,6 +109,16 @@ struct Permutation {
   double p = 1.0;            ///< share of the splits whose best ΔBIC ≥ observed
   double min_p = 1.0;        ///< 1 / splits: the smallest p so few realisations can give
   std::vector<double> best;  ///< every split's best ΔBIC (0 where the null leads), ascending
+  /// The splits by how many recorded passes stay on the recorded side (k = R: the observed
+  /// one; k = 0: the sides swapped). Under a real effect the residual carries (2k/R − 1) of
+  /// it (R = S), so large values at k near 0 or R are the effect, near R/2 the noise.
+  struct Kept {
+    int kept = 0;     ///< k, recorded passes on the recorded side
+    int splits = 0;   ///< relabellings with that k
+    double max = 0;   ///< their largest best ΔBIC
+    double mean = 0;  ///< their mean best ΔBIC
+  };
+  std::vector<Kept> by_kept;  ///< k = 0 … R, those with splits
   /// The q-quantile of `best` (nearest rank), q in [0, 1]; 0 without splits.
   [[nodiscard]] double quantile(double q) const;
 };

@@ -192,6 +192,16 @@ TEST_CASE(
   CHECK(perm.quantile(0.0) == perm.best.front());
   CHECK(perm.quantile(0.5) == perm.best[17]);  // the 18th of 35 (nearest rank)
   CHECK(perm.quantile(1.0) == perm.best.back());
+  // By recorded passes kept on the recorded side: C(4, k) C(3, 4 − k) splits, k = 1 … 4, the
+  // one with all four the observed.
+  REQUIRE(perm.by_kept.size() == 4);
+  const int count[] = {4, 18, 12, 1};
+  for (int k = 1; k <= 4; ++k) {
+    CHECK(perm.by_kept[k - 1].kept == k);
+    CHECK(perm.by_kept[k - 1].splits == count[k - 1]);
+  }
+  CHECK(perm.by_kept.back().max == Approx(perm.observed).epsilon(1e-9));
+  CHECK(perm.by_kept.front().max < perm.observed);  // k = 1: ¾ of the effect, the other way
 
   // A sample when there are more splits than allowed: seeded, so the same twice.
   PermutationSettings few;
