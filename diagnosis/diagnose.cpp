@@ -745,7 +745,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                   : ev.ranking.candidates.front().mechanism},
         {"subsets", subsets}};
     j["ranking"]["permutation"] = {{"max_p", o.max_permutation_p},
-                                   {"applicable", perm.min_p <= o.max_permutation_p},
+                                   {"applicable", perm.can_reach(o.max_permutation_p)},
                                    {"recorded_passes", perm.recorded},
                                    {"simulated_beds", perm.simulated},
                                    {"splits", perm.splits},
@@ -755,7 +755,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                    {"min_p", perm.min_p},
                                    {"quantile_95", perm.quantile(0.95)},
                                    {"quantile_99", perm.quantile(0.99)},
-                                   {"max", perm.best.empty() ? 0.0 : perm.best.back()}};
+                                   {"max", perm.quantile(1.0)}};
     ordered_json kept = ordered_json::array();
     for (const Permutation::Kept& g : perm.by_kept)
       kept.push_back(
@@ -847,9 +847,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
      << ", each ranked with the same signatures. The full data's best ΔBIC, "
      << fixed(perm.observed, 1) << ", is reached in p = " << num(perm.p)
      << " of them (95th percentile " << fixed(perm.quantile(0.95), 1) << ", 99th "
-     << fixed(perm.quantile(0.99), 1) << ", largest "
-     << fixed(perm.best.empty() ? 0.0 : perm.best.back(), 1) << "). ";
-  if (perm.min_p > o.max_permutation_p)
+     << fixed(perm.quantile(0.99), 1) << ", largest " << fixed(perm.quantile(1.0), 1) << "). ";
+  if (!perm.can_reach(o.max_permutation_p))
     md << "So few realisations cannot reach p ≤ " << num(o.max_permutation_p)
        << " (the smallest is " << num(perm.min_p)
        << "), so the test is reported, not required: the name rests on the ΔBIC alone, which "

@@ -237,7 +237,7 @@ Permutation permutation_null(const Realisations& r, const Evidence& full,
 }
 
 void require_calibration(Ranking& ranking, const Permutation& perm, double max_p) {
-  if (!ranking.supported || perm.min_p > max_p || perm.p <= max_p) return;
+  if (!ranking.supported || !perm.can_reach(max_p) || perm.p <= max_p) return;
   const Candidate& top = ranking.candidates.front();
   std::ostringstream v;
   v.precision(3);

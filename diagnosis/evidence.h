@@ -121,6 +121,8 @@ struct Permutation {
   std::vector<Kept> by_kept;  ///< k = 0 … R, those with splits
   /// The q-quantile of `best` (nearest rank), q in [0, 1]; 0 without splits.
   [[nodiscard]] double quantile(double q) const;
+  /// Whether so many splits can give p ≤ max_p at all (min_p ≤ max_p).
+  [[nodiscard]] bool can_reach(double max_p) const { return min_p <= max_p; }
 };
 
 /// Relabels the recorded passes (furrow and profile recordings, by `conditions.repeat`;

@@ -209,7 +209,9 @@ TEST_CASE(
   const Permutation a = permutation_null(r, e, settings(), {}, few);
   CHECK_FALSE(a.exhaustive);
   CHECK(a.splits == 10);
-  CHECK(a.p >= 0.1);
+  // Of all 35 only the observed split reaches its ΔBIC, so the sample's p counts the observed
+  // and any redraw of it: (1 + redraws) / 10, 0.1 with this seed, which redraws none.
+  CHECK(a.p == Approx(0.1));
   CHECK(a.observed == Approx(perm.observed).epsilon(1e-9));
   CHECK(permutation_null(r, e, settings(), {}, few).best == a.best);
 

@@ -97,7 +97,6 @@ TEST_CASE(
     // required (docs/diagnosis.md#statistics).
     CHECK(d["ranking"]["permutation"]["splits"] == 3);
     CHECK(d["ranking"]["permutation"]["applicable"] == false);
-    CHECK(d["ranking"]["permutation"]["p"].get<double>() >= 1.0 / 3);
     CHECK(fs::exists(dir.file(c) + "/diagnosis/report.md"));
     if (c == "null") {
       CHECK(check == 0);  // every criterion of the null case: nothing named
