@@ -682,6 +682,25 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       if (sg.mechanism == id) return &sg;
     return nullptr;
   };
+  // Per mechanism, the values past which these data would name it (docs/diagnosis.md#
+  // detection-limits): the evidence the rule asks for is the larger of --min-delta-bic and,
+  // where the relabelling can reach its p, the relabelled ΔBIC that p corresponds to.
+  const double named_threshold = std::max(
+      o.rank.min_delta_bic,
+      perm.can_reach(o.max_permutation_p) ? perm.quantile(1.0 - o.max_permutation_p) : 0.0);
+  std::map<std::string, std::pair<double, double>> limits;  // id → (below, above); NaN: none
+  for (const Mechanism& m : mech)
+    if (const Signature* sg = signature_of(m.id)) {
+      const std::pair<double, double> span{m.lo - m.base, m.hi - m.base};
+      limits[m.id] = {m.base + detection_limit(located.residuals, *sg, span, named_threshold, -1),
+                      m.base + detection_limit(located.residuals, *sg, span, named_threshold, +1)};
+    }
+  auto named_from = [&](const std::string& id) -> ordered_json {
+    const auto it = limits.find(id);
+    if (it == limits.end()) return nullptr;
+    auto v = [](double x) { return std::isnan(x) ? ordered_json(nullptr) : ordered_json(x); };
+    return {{"below", v(it->second.first)}, {"above", v(it->second.second)}};
+  };
   // The first candidate's signature and the one most like it: residuals that the two explain
   // alike cannot tell them apart (docs/diagnosis.md#statistics).
   const Signature* lead_sig = signature_of(ranking.candidates.front().mechanism);
@@ -709,10 +728,13 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                                  : ordered_json(base_theta + c.delta_theta)},
                    {"chi2", c.chi2},
                    {"bic", c.bic},
-                   {"delta_bic_vs_none", c.delta_bic},
-                   {"log10_bayes_factor_vs_none", c.delta_bic / 2 / std::log(10.0)},
+                   {"delta_bic", c.delta_bic},
+                   {"log10_bayes_factor", c.delta_bic / 2 / std::log(10.0)},
+                   {"delta_bic_vs_none", c.delta_bic_null},
+                   {"delta_bic_vs_noise_only", c.bic_noise_only - c.bic},
                    {"explained_fraction", c.explained},
-                   {"at_range_bound", c.at_bound}});
+                   {"at_range_bound", c.at_bound},
+                   {"named_from", named_from(c.mechanism)}});
       if (const Signature* sg = signature_of(c.mechanism)) {
         if (lead_sig && sg != lead_sig)
           a.back()["signature_similarity_to_first"] =
@@ -727,6 +749,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                     {"leading", ranking.supported ? ranking.candidates.front().mechanism : "none"},
                     {"verdict", ranking.verdict},
                     {"min_delta_bic", o.rank.min_delta_bic},
+                    {"named_threshold", named_threshold},
                     {"max_null_p", o.rank.max_null_p},
                     {"candidates", a},
                     {"notes", notes}};
@@ -736,7 +759,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (const LeaveOneOut& l : stability.subsets)
       subsets.push_back({{"left_out", l.left_out},
                          {"leading", l.leading.empty() ? "none" : l.leading},
-                         {"delta_bic_vs_none", l.delta_bic}});
+                         {"delta_bic", l.delta_bic}});
     j["ranking"]["leave_one_out"] = {
         {"required", o.leave_one_out},
         {"stable", stability.stable},
@@ -806,11 +829,13 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
        << fixed(r.se_simulated, 2) << " | " << r.unit << " | " << fixed(r.z(), 1) << " |\n";
   md << "\n![residuals](plots/residuals.png)\n\n## Candidate mechanisms, ranked\n\n"
      << "Each candidate's signature is simulated (its probe value against the base, the same "
-        "bed); the residual is fitted by θ × signature, and candidates are ranked by BIC "
-        "against the null (nothing missing). ΔBIC > "
+        "bed); the residual is fitted by θ × signature, and candidates are ranked by ΔBIC "
+        "against the better of two explanations without them: the null (nothing missing) and "
+        "the mechanism's noise-only twin (its signature's error loosening the noise, its "
+        "slope set to 0). ΔBIC > "
      << num(o.rank.min_delta_bic) << " is required to name one.\n\n"
-     << "| rank | mechanism | θ (fit to residual) | ΔBIC vs none | explained | expected "
-        "signature |\n|---|---|---|---|---|---|\n";
+     << "| rank | mechanism | θ (fit to residual) | ΔBIC | vs none | vs noise only | explained "
+        "| expected signature |\n|---|---|---|---|---|---|---|---|\n";
   {
     int rank = 1;
     for (const Candidate& c : ranking.candidates) {
@@ -821,10 +846,29 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
          << " | "
          << (m ? num(m->base + c.delta_theta, 3) + " " + m->unit + (c.at_bound ? " (bound)" : "")
                : std::string("—"))
-         << " | " << fixed(c.delta_bic, 1) << " | " << fixed(100 * c.explained, 0) << " % | "
-         << (m ? m->expected : std::string("—")) << " |\n";
+         << " | " << fixed(c.delta_bic, 1) << " | " << fixed(c.delta_bic_null, 1) << " | "
+         << (m ? fixed(c.bic_noise_only - c.bic, 1) : std::string("—")) << " | "
+         << fixed(100 * c.explained, 0) << " % | " << (m ? m->expected : std::string("—"))
+         << " |\n";
     }
   }
+  md << "\n### Detection limits\n\nHow far each parameter must be from the base before "
+        "these data would name it: residuals that are exactly Δθ × its signature (no noise, "
+        "every σ as estimated here), ranked as above, reach ΔBIC "
+     << fixed(named_threshold, 1)
+     << " (the larger of --min-delta-bic and the relabelled ΔBIC the asked p corresponds to) "
+        "past these values; — where the plausible range does not reach it. Each mechanism "
+        "alone: being confused with another is not counted.\n\n| mechanism | base | range | "
+        "named below | named above |\n|---|---|---|---|---|\n";
+  for (const Mechanism& m : mech)
+    if (const auto it = limits.find(m.id); it != limits.end()) {
+      auto v = [&](double x) {
+        return std::isnan(x) ? std::string("—") : num(x, 3) + " " + m.unit;
+      };
+      md << "| " << m.title << " | " << num(m.base, 3) << " " << m.unit << " | " << num(m.lo, 3)
+         << "–" << num(m.hi, 3) << " | " << v(it->second.first) << " | " << v(it->second.second)
+         << " |\n";
+    }
   if (!twin.empty())
     md << "\nThe signature most like the first candidate's (" << lead_sig->mechanism << ") is "
        << twin << "'s: cosine " << fixed(twin_cos, 2) << " with each feature weighted by 1/σ²"
@@ -834,7 +878,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     md << "\n### Leave one out\n\nThe ranking again with each recorded pass, then each "
           "simulated bed, left out: a mechanism is named only if it is first in every subset"
        << (o.leave_one_out ? "" : " (not required: `--no-leave-one-out`)")
-       << ".\n\n| left out | first | ΔBIC vs none |\n|---|---|---|\n";
+       << ".\n\n| left out | first | ΔBIC |\n|---|---|---|\n";
     for (const LeaveOneOut& l : stability.subsets)
       md << "| " << l.left_out << " | " << (l.leading.empty() ? "none" : l.leading) << " | "
          << fixed(l.delta_bic, 1) << " |\n";

@@ -115,7 +115,7 @@ void require_stability(Ranking& ranking, const Stability& stability) {
   v.precision(3);
   v << "no missing physics is named: " << top.mechanism
     << " leads on all the data (ΔBIC = " << top.delta_bic
-    << " against the null) but not with every realisation in turn left out (";
+    << ") but not with every realisation in turn left out (";
   int shown = 0, other = 0;
   for (const LeaveOneOut& l : stability.subsets)
     if (l.leading != top.mechanism) {
@@ -242,8 +242,8 @@ void require_calibration(Ranking& ranking, const Permutation& perm, double max_p
   std::ostringstream v;
   v.precision(3);
   v << "no missing physics is named: " << top.mechanism
-    << " leads on all the data (ΔBIC = " << top.delta_bic << " against the null), but with the "
-    << perm.recorded << " recorded passes and " << perm.simulated
+    << " leads on all the data (ΔBIC = " << top.delta_bic << "), but with the " << perm.recorded
+    << " recorded passes and " << perm.simulated
     << " simulated beds relabelled (nothing concealed by construction) a ΔBIC as large comes "
        "in p = "
     << perm.p << " of " << perm.splits << " splits (at most " << max_p << " required)";

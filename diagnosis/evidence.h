@@ -62,7 +62,7 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
 struct LeaveOneOut {
   std::string left_out;    ///< "recorded pass 3", "simulated bed 2" (1-based)
   std::string leading;     ///< the first candidate's id, "" for the null
-  double delta_bic = 0.0;  ///< the first candidate's ΔBIC against the null (0 for the null)
+  double delta_bic = 0.0;  ///< the first candidate's ΔBIC (Candidate::delta_bic; 0 for the null)
 };
 
 struct Stability {

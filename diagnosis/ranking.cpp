@@ -240,12 +240,13 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
                      it == slope.end() ? 0.0 : it->second.second});
       }
     }
-    // r ≈ Δθ × slope; σ² = σ_r² + Δθ² σ_slope².
-    auto terms = [&](double dt, double& chi2, double& nll) {
+    // r ≈ Δθ × slope; σ² = σ_r² + Δθ² σ_slope². With `direction` false the slope is taken
+    // as 0: the noise-only twin, which can only loosen σ by the signature's error.
+    auto terms = [&](double dt, bool direction, double& chi2, double& nll) {
       chi2 = nll = 0.0;
       for (const Term& x : t) {
         const double s2 = x.var + dt * dt * x.ss * x.ss;
-        const double d = x.r - dt * x.s;
+        const double d = x.r - (direction ? dt * x.s : 0.0);
         chi2 += d * d / s2;
         nll += d * d / s2 + std::log(s2);
       }
@@ -253,49 +254,64 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
     // The likelihood is not quadratic in Δθ once σ depends on it: a dense scan of the
     // plausible range, refined by golden section around its best point.
     const auto [lo, hi] = bounds.at(m);
-    const int N = 400;
-    double best = lo, best_nll = std::numeric_limits<double>::infinity(), c2 = 0, nl = 0;
-    for (int k = 0; k <= N; ++k) {
-      const double dt = lo + (hi - lo) * k / N;
-      terms(dt, c2, nl);
-      if (nl < best_nll) {
-        best_nll = nl;
-        best = dt;
+    auto best_fit = [&](bool direction, double& dt_best, double& chi2, double& nll) {
+      const int N = 400;
+      double best = lo, best_nll = std::numeric_limits<double>::infinity(), c2 = 0, nl = 0;
+      for (int k = 0; k <= N; ++k) {
+        const double dt = lo + (hi - lo) * k / N;
+        terms(dt, direction, c2, nl);
+        if (nl < best_nll) {
+          best_nll = nl;
+          best = dt;
+        }
       }
-    }
-    double a = std::max(lo, best - (hi - lo) / N), b = std::min(hi, best + (hi - lo) / N);
-    const double g = (std::sqrt(5.0) - 1) / 2;
-    for (int it = 0; it < 60; ++it) {
-      const double x1 = b - g * (b - a), x2 = a + g * (b - a);
-      double n1, n2;
-      terms(x1, c2, n1);
-      terms(x2, c2, n2);
-      if (n1 < n2)
-        b = x2;
-      else
-        a = x1;
-    }
+      double a = std::max(lo, best - (hi - lo) / N), b = std::min(hi, best + (hi - lo) / N);
+      const double g = (std::sqrt(5.0) - 1) / 2;
+      for (int it = 0; it < 60; ++it) {
+        const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+        double n1, n2;
+        terms(x1, direction, c2, n1);
+        terms(x2, direction, c2, n2);
+        if (n1 < n2)
+          b = x2;
+        else
+          a = x1;
+      }
+      dt_best = 0.5 * (a + b);
+      terms(dt_best, direction, chi2, nll);
+      if (best_nll < nll) {  // the scan's point, if the refinement did not beat it
+        dt_best = best;
+        terms(best, direction, chi2, nll);
+      }
+    };
     Candidate c;
     c.mechanism = sigs[m].mechanism;
-    c.delta_theta = 0.5 * (a + b);
-    terms(c.delta_theta, c.chi2, c.neg2_log_l);
-    if (best_nll < c.neg2_log_l) {  // the scan's point, if the refinement did not beat it
-      c.delta_theta = best;
-      terms(best, c.chi2, c.neg2_log_l);
-    }
+    best_fit(true, c.delta_theta, c.chi2, c.neg2_log_l);
     c.parameters = 1;
     c.bic = c.neg2_log_l + std::log(std::max(1.0, n));
+    {
+      double dt_noise = 0.0, chi2_noise = 0.0, nll_noise = 0.0;
+      best_fit(false, dt_noise, chi2_noise, nll_noise);
+      c.bic_noise_only = nll_noise + std::log(std::max(1.0, n));
+    }
     const double span = hi - lo;
     c.at_bound = c.delta_theta <= lo + 1e-3 * span || c.delta_theta >= hi - 1e-3 * span;
     R.candidates.push_back(c);
   }
   for (Candidate& c : R.candidates) {
-    c.delta_bic = null.bic - c.bic;
+    c.delta_bic_null = null.bic - c.bic;
+    // A mechanism is measured against the better of the two explanations without it: the
+    // noise as estimated (the null) and the noise as loose as its signature's error lets it
+    // be (its twin). The null is its own twin.
+    c.delta_bic = c.mechanism.empty() ? 0.0 : std::min(null.bic, c.bic_noise_only) - c.bic;
+    if (c.mechanism.empty()) c.bic_noise_only = null.bic;
     c.bayes_factor = std::exp(std::clamp(c.delta_bic / 2, -700.0, 700.0));
     c.explained = null.chi2 > 0 ? 1.0 - c.chi2 / null.chi2 : 0.0;
   }
-  std::stable_sort(R.candidates.begin(), R.candidates.end(),
-                   [](const Candidate& x, const Candidate& y) { return x.bic < y.bic; });
+  // Best evidence first (the null at 0); ties keep the registry's order.
+  std::stable_sort(
+      R.candidates.begin(), R.candidates.end(),
+      [](const Candidate& x, const Candidate& y) { return x.delta_bic > y.delta_bic; });
   const double p_null = chi2_sf(null.chi2, static_cast<int>(n));
   const Candidate& top = R.candidates.front();
   std::ostringstream v;
@@ -322,18 +338,55 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
   } else {
     R.supported = true;
     v << top.mechanism << " explains the mismatch (ΔBIC = " << num(top.delta_bic, 1)
-      << " against the null, Bayes factor ≈ "
+      << " against the null and its noise-only twin, Bayes factor ≈ "
       << (top.delta_bic > 40 ? "10^" + num(top.delta_bic / 2 / std::log(10.0), 0)
                              : num(top.bayes_factor, 0))
       << ", " << num(100 * top.explained, 0) << " % of χ² explained)";
     if (R.candidates.size() > 1) {
       const Candidate& second = R.candidates[1];
       v << "; next: " << (second.mechanism.empty() ? std::string("none") : second.mechanism)
-        << " (ΔBIC " << num(second.bic - top.bic, 1) << " behind)";
+        << " (ΔBIC " << num(top.delta_bic - second.delta_bic, 1) << " behind)";
     }
   }
   R.verdict = v.str();
   return R;
+}
+
+double detection_limit(const std::vector<Residual>& res, const Signature& sig,
+                       std::pair<double, double> bound, double threshold, int direction) {
+  const double edge = direction >= 0 ? bound.second : bound.first;
+  if (edge == 0.0 || (direction >= 0) != (edge > 0.0))
+    return std::numeric_limits<double>::quiet_NaN();
+  // The effect per unit θ the residual is made of: each slope with its noise taken out
+  // (ŝ (1 − σ_s²/ŝ²)₊, so E[effect²] ≈ s², not s² + σ_s²): a signature that is noise alone
+  // must not promise a detection.
+  const std::map<std::string, double> slope = [&] {
+    std::map<std::string, double> m;
+    for (const auto& [name, sl] : sig.slope) {
+      const double s2 = sl.first * sl.first;
+      m[name] = s2 > 0.0 ? sl.first * std::max(0.0, 1.0 - sl.second * sl.second / s2) : 0.0;
+    }
+    return m;
+  }();
+  auto evidence = [&](double dt) {
+    std::vector<Residual> asimov = res;
+    for (Residual& r : asimov) {
+      const auto it = slope.find(r.name);
+      r.recorded = r.simulated + (it == slope.end() ? 0.0 : dt * it->second);
+    }
+    const Ranking rk = rank_mechanisms(asimov, {sig}, {bound});
+    for (const Candidate& c : rk.candidates)
+      if (!c.mechanism.empty()) return c.delta_bic;
+    return 0.0;
+  };
+  if (evidence(edge) < threshold) return std::numeric_limits<double>::quiet_NaN();
+  // The evidence grows with |Δθ| on these data: bisection between 0 and the bound.
+  double a = 0.0, b = edge;
+  for (int it = 0; it < 40; ++it) {
+    const double m = 0.5 * (a + b);
+    (evidence(m) >= threshold ? b : a) = m;
+  }
+  return b;
 }
 
 ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoint>& points,

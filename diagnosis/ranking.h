@@ -74,16 +74,24 @@ struct Candidate {
   double delta_theta = 0;  ///< fitted θ − base, parameter unit (linear in the signature)
   double chi2 = 0.0;       ///< Σ (r − Δθ s)² / σ²(Δθ)
   double neg2_log_l = 0.0;  ///< chi2 + Σ ln σ²(Δθ) (σ depends on Δθ through the signature's error)
-  int parameters = 0;         ///< 0 (null) or 1
-  double bic = 0.0;           ///< neg2_log_l + parameters × ln n
-  double delta_bic = 0.0;     ///< BIC(null) − BIC(this): > 0 favours this over the null
-  double bayes_factor = 1.0;  ///< ≈ exp(delta_bic / 2) against the null
+  int parameters = 0;  ///< 0 (null) or 1
+  double bic = 0.0;    ///< neg2_log_l + parameters × ln n
+  /// BIC of the mechanism's noise-only twin: the same σ²(Δθ), its slope set to 0, Δθ fitted.
+  /// It explains a residual by loosening the noise where the signature is uncertain, as the
+  /// mechanism itself can: a noisy signature would otherwise soak up any feature whose noise
+  /// was underestimated (docs/diagnosis.md#signature-not-noise). The null's: its own BIC.
+  double bic_noise_only = 0.0;
+  double delta_bic_null = 0.0;  ///< BIC(null) − BIC(this)
+  /// The evidence: min(BIC(null), bic_noise_only) − BIC(this); > 0 favours this mechanism
+  /// over both explanations without it; 0 for the null. Candidates are sorted by it.
+  double delta_bic = 0.0;
+  double bayes_factor = 1.0;  ///< ≈ exp(delta_bic / 2) against the better of null and twin
   double explained = 0.0;     ///< 1 − chi2 / chi2(null): share of the mismatch explained
   bool at_bound = false;      ///< Δθ clipped to the plausible range
 };
 
 struct Ranking {
-  std::vector<Candidate> candidates;  ///< best (lowest BIC) first; the null among them
+  std::vector<Candidate> candidates;  ///< most evidence (delta_bic) first; the null among them
   bool supported = false;             ///< a mechanism beats the null decisively
   std::string verdict;                ///< in words
 };
@@ -101,6 +109,17 @@ struct RankSettings {
 Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Signature>& sigs,
                         const std::vector<std::pair<double, double>>& bounds,
                         const RankSettings& settings = {});
+
+/// How far a mechanism must be off before these data would name it: the smallest |Δθ|
+/// (parameter unit, returned with the sign of `direction`, ±1) at which residuals that are
+/// exactly Δθ × its signature (the Asimov data set: the noise at its expectation, every σ as
+/// estimated in `res`; each slope ŝ shrunk to ŝ (1 − σ_s²/ŝ²)₊, so that the signature's own
+/// noise is not counted as effect) reach `threshold` in the ranking's evidence (against the
+/// null and the noise-only twin, as rank_mechanisms, with the signature as measured). The
+/// mechanism is ranked alone: being confused with another is not counted. NaN when the
+/// range's bound in that direction does not reach it.
+double detection_limit(const std::vector<Residual>& res, const Signature& sig,
+                       std::pair<double, double> bound, double threshold, int direction);
 
 /// Runs of one mechanism at parameter values θ, each a simulated feature set.
 struct FitPoint {

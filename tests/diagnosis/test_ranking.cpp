@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -81,6 +82,92 @@ TEST_CASE("a significant mismatch no candidate explains is not pinned on one", "
                                     {signature("B", 1.0, s.base, s.probe_b)}, {{-10.0, 10.0}});
   CHECK_FALSE(r.supported);
   CHECK_THAT(r.verdict, Catch::Contains("no candidate explains it decisively"));
+}
+
+TEST_CASE("a signature that explains an outlier only by its own error is not named",
+          "[diagnosis]") {
+  // Twelve residuals within noise but one, 6σ off: its noise was underestimated. Mechanism
+  // "N" barely moves any feature (slope 0.05) but is very uncertain on that one (error 5 per
+  // unit θ), so Δθ ≈ 1 loosens its σ from 1 to ~5 and "explains" the outlier; "A" is a
+  // well-measured ramp that does not fit. The likelihood against the null alone names N.
+  std::mt19937 rng(9);
+  std::normal_distribution<double> noise(0.0, 0.5);
+  std::vector<Residual> res;
+  for (int k = 0; k < 12; ++k)
+    res.push_back(
+        {fname(k), "c", "depth", "steady", "mm", k == 0 ? 6.0 : noise(rng), 0.0, 1.0, 0.0, true});
+  Signature n_sig{"N", 1.0, {}}, a_sig{"A", 1.0, {}};
+  for (int k = 0; k < 12; ++k) {
+    n_sig.slope.push_back({fname(k), {0.05, k == 0 ? 5.0 : 0.01}});
+    a_sig.slope.push_back({fname(k), {1.0 + k, 0.01}});
+  }
+  const Ranking r = rank_mechanisms(res, {n_sig, a_sig}, {{-2.0, 2.0}, {-2.0, 2.0}});
+  const auto find = [&](const std::string& m) {
+    return *std::find_if(r.candidates.begin(), r.candidates.end(),
+                         [&](const Candidate& c) { return c.mechanism == m; });
+  };
+  const Candidate n = find("N"), a = find("A"), none = find("");
+  // The loophole is real: against the null alone N would be named decisively ...
+  CHECK(n.delta_bic_null > 15.0);
+  // ... but its noise-only twin does as well, so the evidence for N's direction is nil.
+  CHECK(n.bic_noise_only < none.bic - 15.0);
+  CHECK(std::abs(n.delta_bic) < 2.0);
+  CHECK(n.delta_bic <= n.delta_bic_null);
+  CHECK(a.delta_bic < 0.0);
+  CHECK(none.delta_bic == 0.0);
+  CHECK_FALSE(r.supported);
+  CHECK_THAT(r.verdict, Catch::StartsWith("no missing physics is supported"));
+}
+
+TEST_CASE("a mechanism is measured against the better of the null and its noise-only twin",
+          "[diagnosis]") {
+  // The first test's data, far off the null (χ² in the thousands): the twin loosens σ by A's
+  // small error at the largest Δθ the range allows and beats the null, but A's ramp explains
+  // the residual, and its evidence is counted against the twin.
+  const Setup s = setup(12);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  FeatureSet rec;
+  for (int k = 0; k < 12; ++k) rec.push_back(feat(fname(k), 2.5 * (1.0 + k) + noise(rng), 1.0));
+  const Ranking r = rank_mechanisms(residuals(rec, s.base),
+                                    {signature("A", 1.0, s.base, s.probe_a)}, {{-10.0, 10.0}});
+  REQUIRE(r.candidates.size() == 2);
+  const Candidate& a = r.candidates.front();
+  const Candidate& none = r.candidates.back();
+  REQUIRE(a.mechanism == "A");
+  CHECK(a.bic_noise_only < none.bic);
+  CHECK(a.delta_bic == Approx(a.bic_noise_only - a.bic).epsilon(1e-12));
+  CHECK(a.delta_bic < a.delta_bic_null);
+  CHECK(a.delta_bic > 100.0);
+  CHECK(r.supported);
+}
+
+TEST_CASE("the detection limit is where the noise-free residual reaches the evidence asked",
+          "[diagnosis]") {
+  // Twelve features, σ = 1, a signature of 0.5 per unit θ known almost exactly: on the
+  // residual Δθ × signature the mechanism fits exactly and the null's χ² is Δθ² Σ s², so the
+  // evidence is Δθ² × 3 − ln 12 and reaches T at Δθ = √((T + ln 12) / 3).
+  std::vector<Residual> res;
+  Signature sig{"A", 1.0, {}};
+  for (int k = 0; k < 12; ++k) {
+    res.push_back({fname(k), "c", "depth", "steady", "mm", 0.0, 0.0, 1.0, 0.0, true});
+    sig.slope.push_back({fname(k), {0.5, 1e-9}});
+  }
+  const double T = 10.0, expect = std::sqrt((T + std::log(12.0)) / 3.0);
+  CHECK(detection_limit(res, sig, {-5.0, 5.0}, T, +1) == Approx(expect).epsilon(1e-6));
+  CHECK(detection_limit(res, sig, {-5.0, 5.0}, T, -1) == Approx(-expect).epsilon(1e-6));
+  // A range that stops short of it, or does not extend that way: none.
+  CHECK(std::isnan(detection_limit(res, sig, {-1.0, 1.0}, T, +1)));
+  CHECK(std::isnan(detection_limit(res, sig, {0.0, 5.0}, T, -1)));
+  // An uncertain signature needs more: only ŝ (1 − σ_s²/ŝ²) = 0.375 of its slope is counted
+  // as effect (Δθ at least 0.5/0.375 times as large), and its noise-only twin explains part.
+  for (auto& [name, sl] : sig.slope) sl.second = 0.25;
+  const double uncertain = detection_limit(res, sig, {-5.0, 5.0}, T, +1);
+  CHECK(uncertain > expect * 0.5 / 0.375);
+  CHECK(uncertain < 5.0);
+  // A signature no larger than its error promises no detection at all.
+  for (auto& [name, sl] : sig.slope) sl.second = 0.5;
+  CHECK(std::isnan(detection_limit(res, sig, {-5.0, 5.0}, T, +1)));
 }
 
 TEST_CASE("locate words the significant mismatches and what matches", "[diagnosis]") {
