@@ -683,11 +683,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     return nullptr;
   };
   // Per mechanism, the values past which these data would name it (docs/diagnosis.md#
-  // detection-limits): the evidence the rule asks for is the larger of --min-delta-bic and,
-  // where the relabelling can reach its p, the relabelled ΔBIC that p corresponds to.
-  const double named_threshold = std::max(
-      o.rank.min_delta_bic,
-      perm.can_reach(o.max_permutation_p) ? perm.quantile(1.0 - o.max_permutation_p) : 0.0);
+  // statistics, detection limits): the evidence the rule asks for is the larger of
+  // --min-delta-bic and, where the relabelling can reach its p, the ΔBIC that beats all but
+  // that share of the relabelled values.
+  const double named_threshold =
+      std::max(o.rank.min_delta_bic,
+               perm.can_reach(o.max_permutation_p) ? perm.needed(o.max_permutation_p) : 0.0);
   std::map<std::string, std::pair<double, double>> limits;  // id → (below, above); NaN: none
   for (const Mechanism& m : mech)
     if (const Signature* sg = signature_of(m.id)) {

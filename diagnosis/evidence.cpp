@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -127,6 +128,18 @@ void require_stability(Ranking& ranking, const Stability& stability) {
   v << "; " << other << " of " << stability.subsets.size() << " subsets)";
   ranking.supported = false;
   ranking.verdict = v.str();
+}
+
+double Permutation::needed(double max_p) const {
+  const auto allowed =
+      static_cast<std::size_t>(std::floor(max_p * static_cast<double>(splits) + 1e-9));
+  if (allowed < 1 || best.empty()) return std::numeric_limits<double>::infinity();
+  std::vector<double> others = best;  // ascending; one instance of the observed removed
+  if (const auto it = std::lower_bound(others.begin(), others.end(), observed);
+      it != others.end() && *it == observed)
+    others.erase(it);
+  if (others.size() < allowed) return 0.0;
+  return others[others.size() - allowed];
 }
 
 double Permutation::quantile(double q) const {

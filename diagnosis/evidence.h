@@ -101,13 +101,13 @@ struct PermutationSettings {
 /// needs no model of how the features go together (docs/diagnosis.md#statistics: the
 /// likelihood counts correlated features as independent, and its ΔBIC is inflated).
 struct Permutation {
-  int splits = 0;            ///< relabellings ranked, the observed one included
-  bool exhaustive = true;    ///< every relabelling (else a sample)
-  int recorded = 0;          ///< R: recorded passes (the realisations relabelled)
-  int simulated = 0;         ///< S: simulated beds
-  double observed = 0.0;     ///< the full data's best ΔBIC against the null (0: the null leads)
-  double p = 1.0;            ///< share of the splits whose best ΔBIC ≥ observed
-  double min_p = 1.0;        ///< 1 / splits: the smallest p so few realisations can give
+  int splits = 0;          ///< relabellings ranked, the observed one included
+  bool exhaustive = true;  ///< every relabelling (else a sample)
+  int recorded = 0;        ///< R: recorded passes (the realisations relabelled)
+  int simulated = 0;       ///< S: simulated beds
+  double observed = 0.0;   ///< the full data's best ΔBIC (Candidate::delta_bic; 0: the null leads)
+  double p = 1.0;          ///< share of the splits whose best ΔBIC ≥ observed
+  double min_p = 1.0;      ///< 1 / splits: the smallest p so few realisations can give
   std::vector<double> best;  ///< every split's best ΔBIC (0 where the null leads), ascending
   /// The splits by how many recorded passes stay on the recorded side (k = R: the observed
   /// one; k = 0: the sides swapped). Under a real effect the residual carries (2k/R − 1) of
@@ -121,6 +121,11 @@ struct Permutation {
   std::vector<Kept> by_kept;  ///< k = 0 … R, those with splits
   /// The q-quantile of `best` (nearest rank), q in [0, 1]; 0 without splits.
   [[nodiscard]] double quantile(double q) const;
+  /// The best ΔBIC another data set would have to exceed to reach p ≤ max_p against these
+  /// relabelled values (the observed split's left out): the floor(max_p × splits)-th largest
+  /// of the others (the data set itself takes one place in the count); +∞ where no p that
+  /// small can come out of so few splits.
+  [[nodiscard]] double needed(double max_p) const;
   /// Whether so many splits can give p ≤ max_p at all (min_p ≤ max_p).
   [[nodiscard]] bool can_reach(double max_p) const { return min_p <= max_p; }
 };

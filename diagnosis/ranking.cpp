@@ -345,7 +345,7 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
     if (R.candidates.size() > 1) {
       const Candidate& second = R.candidates[1];
       v << "; next: " << (second.mechanism.empty() ? std::string("none") : second.mechanism)
-        << " (ΔBIC " << num(top.delta_bic - second.delta_bic, 1) << " behind)";
+        << " (ΔBIC " << num(second.delta_bic, 1) << ")";
     }
   }
   R.verdict = v.str();
@@ -358,13 +358,14 @@ double detection_limit(const std::vector<Residual>& res, const Signature& sig,
   if (edge == 0.0 || (direction >= 0) != (edge > 0.0))
     return std::numeric_limits<double>::quiet_NaN();
   // The effect per unit θ the residual is made of: each slope with its noise taken out
-  // (ŝ (1 − σ_s²/ŝ²)₊, so E[effect²] ≈ s², not s² + σ_s²): a signature that is noise alone
-  // must not promise a detection.
+  // (ŝ √(1 − σ_s²/ŝ²)₊, so effect² = (ŝ² − σ_s²)₊ and E[effect²] ≈ s², not s² + σ_s²): a
+  // signature that is noise alone must not promise a detection.
   const std::map<std::string, double> slope = [&] {
     std::map<std::string, double> m;
     for (const auto& [name, sl] : sig.slope) {
       const double s2 = sl.first * sl.first;
-      m[name] = s2 > 0.0 ? sl.first * std::max(0.0, 1.0 - sl.second * sl.second / s2) : 0.0;
+      m[name] =
+          s2 > 0.0 ? sl.first * std::sqrt(std::max(0.0, 1.0 - sl.second * sl.second / s2)) : 0.0;
     }
     return m;
   }();
@@ -379,8 +380,9 @@ double detection_limit(const std::vector<Residual>& res, const Signature& sig,
       if (!c.mechanism.empty()) return c.delta_bic;
     return 0.0;
   };
-  if (evidence(edge) < threshold) return std::numeric_limits<double>::quiet_NaN();
-  // The evidence grows with |Δθ| on these data: bisection between 0 and the bound.
+  if (!(evidence(edge) >= threshold)) return std::numeric_limits<double>::quiet_NaN();
+  // Bisection between 0 and the bound for a crossing (the evidence is taken to grow with
+  // |Δθ|, as it does while the mechanism's fit stays exact and the null's χ² grows as Δθ²).
   double a = 0.0, b = edge;
   for (int it = 0; it < 40; ++it) {
     const double m = 0.5 * (a + b);

@@ -92,7 +92,7 @@ struct Candidate {
 
 struct Ranking {
   std::vector<Candidate> candidates;  ///< most evidence (delta_bic) first; the null among them
-  bool supported = false;             ///< a mechanism beats the null decisively
+  bool supported = false;             ///< a mechanism beats the null and its twin decisively
   std::string verdict;                ///< in words
 };
 
@@ -104,16 +104,18 @@ struct RankSettings {
 };
 
 /// Ranks the mechanisms by how well Δθ × signature explains the scored residuals (weighted
-/// least squares; Δθ within [lo − base, hi − base] of each), against the null. `bounds` per
+/// least squares; Δθ within [lo − base, hi − base] of each), against the better of the null
+/// and each mechanism's noise-only twin (Candidate::delta_bic). `bounds` per
 /// signature: (lo − base, hi − base).
 Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Signature>& sigs,
                         const std::vector<std::pair<double, double>>& bounds,
                         const RankSettings& settings = {});
 
-/// How far a mechanism must be off before these data would name it: the smallest |Δθ|
-/// (parameter unit, returned with the sign of `direction`, ±1) at which residuals that are
+/// How far a mechanism must be off before these data would name it: the |Δθ| (parameter
+/// unit, returned with the sign of `direction`, ±1; bisection, the evidence taken to grow
+/// with |Δθ|) at which residuals that are
 /// exactly Δθ × its signature (the Asimov data set: the noise at its expectation, every σ as
-/// estimated in `res`; each slope ŝ shrunk to ŝ (1 − σ_s²/ŝ²)₊, so that the signature's own
+/// estimated in `res`; each slope ŝ shrunk to ŝ √(1 − σ_s²/ŝ²)₊, so that the signature's own
 /// noise is not counted as effect) reach `threshold` in the ranking's evidence (against the
 /// null and the noise-only twin, as rank_mechanisms, with the signature as measured). The
 /// mechanism is ranked alone: being confused with another is not counted. NaN when the

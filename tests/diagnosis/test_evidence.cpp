@@ -59,7 +59,7 @@ Realisations realisations(double a_shift) {
   return r;
 }
 
-// A ranking that names candidate "A" at `delta_bic` against the null.
+// A ranking that names candidate "A" at evidence `delta_bic`.
 Ranking names_a(double delta_bic) {
   Ranking r;
   r.supported = true;
@@ -242,6 +242,32 @@ TEST_CASE("a leader the relabellings match as often as not is not named", "[diag
   CHECK_FALSE(r.supported);
   CHECK_THAT(r.verdict, Catch::Contains("no missing physics is named: A leads"));
   CHECK_THAT(r.verdict, Catch::Contains("p = 0.2 of 924 splits"));
+}
+
+TEST_CASE("the ΔBIC a data set needs is the one that gives p at most the asked", "[diagnosis]") {
+  // 200 relabelled values 0, 0.1, … 19.9 with the observed (5.0) among them. Against the 199
+  // others, a data set's p = (1 + #others ≥ it) / 200; p ≤ 0.02 allows 4 in the count (itself
+  // and three others), so it must exceed the fourth largest other (19.6).
+  Permutation perm;
+  perm.splits = 200;
+  perm.min_p = 1.0 / 200;
+  for (int k = 0; k < 200; ++k) perm.best.push_back(0.1 * k);
+  perm.observed = perm.best[50];
+  const double v = perm.needed(0.02);
+  CHECK(v == Approx(19.6));
+  // Brute force: the p a value just above, and one at, the threshold would get.
+  std::vector<double> others = perm.best;
+  others.erase(others.begin() + 50);
+  auto p_of = [&](double x) {
+    return (1.0 + static_cast<double>(std::count_if(others.begin(), others.end(),
+                                                    [&](double o) { return o >= x; }))) /
+           200.0;
+  };
+  CHECK(p_of(v + 1e-9) <= 0.02);
+  CHECK(p_of(v) > 0.02);
+  // Too few splits for that p: unreachable.
+  perm.splits = 20;
+  CHECK(std::isinf(perm.needed(0.02)));
 }
 
 TEST_CASE(

@@ -88,7 +88,7 @@ TEST_CASE("a signature that explains an outlier only by its own error is not nam
           "[diagnosis]") {
   // Twelve residuals within noise but one, 6σ off: its noise was underestimated. Mechanism
   // "N" barely moves any feature (slope 0.05) but is very uncertain on that one (error 5 per
-  // unit θ), so Δθ ≈ 1 loosens its σ from 1 to ~5 and "explains" the outlier; "A" is a
+  // unit θ), so Δθ ≈ 1.2 loosens its σ from 1 to ~6 and "explains" the outlier; "A" is a
   // well-measured ramp that does not fit. The likelihood against the null alone names N.
   std::mt19937 rng(9);
   std::normal_distribution<double> noise(0.0, 0.5);
@@ -112,9 +112,7 @@ TEST_CASE("a signature that explains an outlier only by its own error is not nam
   // ... but its noise-only twin does as well, so the evidence for N's direction is nil.
   CHECK(n.bic_noise_only < none.bic - 15.0);
   CHECK(std::abs(n.delta_bic) < 2.0);
-  CHECK(n.delta_bic <= n.delta_bic_null);
   CHECK(a.delta_bic < 0.0);
-  CHECK(none.delta_bic == 0.0);
   CHECK_FALSE(r.supported);
   CHECK_THAT(r.verdict, Catch::StartsWith("no missing physics is supported"));
 }
@@ -135,9 +133,8 @@ TEST_CASE("a mechanism is measured against the better of the null and its noise-
   const Candidate& a = r.candidates.front();
   const Candidate& none = r.candidates.back();
   REQUIRE(a.mechanism == "A");
-  CHECK(a.bic_noise_only < none.bic);
-  CHECK(a.delta_bic == Approx(a.bic_noise_only - a.bic).epsilon(1e-12));
-  CHECK(a.delta_bic < a.delta_bic_null);
+  CHECK(a.bic_noise_only < none.bic);  // the twin beats the null ...
+  CHECK(a.delta_bic == Approx(a.bic_noise_only - a.bic).epsilon(1e-12));  // ... and is the bar
   CHECK(a.delta_bic > 100.0);
   CHECK(r.supported);
 }
@@ -159,11 +156,12 @@ TEST_CASE("the detection limit is where the noise-free residual reaches the evid
   // A range that stops short of it, or does not extend that way: none.
   CHECK(std::isnan(detection_limit(res, sig, {-1.0, 1.0}, T, +1)));
   CHECK(std::isnan(detection_limit(res, sig, {0.0, 5.0}, T, -1)));
-  // An uncertain signature needs more: only ŝ (1 − σ_s²/ŝ²) = 0.375 of its slope is counted
-  // as effect (Δθ at least 0.5/0.375 times as large), and its noise-only twin explains part.
+  // An uncertain signature needs more: only ŝ √(1 − σ_s²/ŝ²) = 0.433 of its slope is counted
+  // as effect (a residual that small needs Δθ 0.5/0.433 times as large with an exact
+  // signature), and the mechanism's own σ grows with Δθ, which costs it more.
   for (auto& [name, sl] : sig.slope) sl.second = 0.25;
   const double uncertain = detection_limit(res, sig, {-5.0, 5.0}, T, +1);
-  CHECK(uncertain > expect * 0.5 / 0.375);
+  CHECK(uncertain > expect * 0.5 / (0.5 * std::sqrt(0.75)));
   CHECK(uncertain < 5.0);
   // A signature no larger than its error promises no detection at all.
   for (auto& [name, sl] : sig.slope) sl.second = 0.5;
