@@ -24,6 +24,7 @@ struct DiagnoseOptionsCli {
   bool force = false;
   bool no_leave_one_out = false;
   double max_permutation_p = 0.01;
+  double entry_mm = -1.0;
   std::vector<std::string> fit_on, set, mechanisms;
   double threshold = 3.0;
   double min_delta_bic = 10.0;
@@ -72,6 +73,10 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
                 "Name a mechanism only if relabelling the recorded passes and simulated beds "
                 "matches its ΔBIC in at most this share of the splits (1: report only)")
       ->check(CLI::Range(1e-6, 1.0));
+  d->add_option("--entry-mm", o->entry_mm,
+                "mm of travel before the steady region scored as the entry segment (0: no entry "
+                "segment; default: min(60, half the travel before the steady region))")
+      ->check(CLI::Range(0.0, 1000.0));
   d->add_flag("--force", o->force, "Rerun runs whose identity changed instead of refusing");
 
   auto* s =
@@ -117,6 +122,7 @@ int DiagnoseCommands::run() const {
       d.rank.min_delta_bic = o.min_delta_bic;
       d.leave_one_out = !o.no_leave_one_out;
       d.max_permutation_p = o.max_permutation_p;
+      d.entry_mm = o.entry_mm;
       const diagnosis::DiagnosisResult r = diagnosis::run_diagnosis(d, std::cout);
       std::cout << r.summary << "  report: " << r.report_path.string()
                 << "\n  json: " << r.json_path.string() << "\n";

@@ -362,7 +362,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   FeatureSettings fset;
   fset.steady_start_mm = base.steady_start * 1e3;
   fset.steady_end_mm = base.steady_end * 1e3;
-  fset.entry_mm = std::min(60.0, 0.5 * (base.steady_start - base.start_x) * 1e3);
+  fset.entry_mm = o.entry_mm >= 0.0
+                      ? o.entry_mm
+                      : std::min(60.0, 0.5 * (base.steady_start - base.start_x) * 1e3);
 
   const int C = static_cast<int>(order.size());
   const int M = static_cast<int>(mech.size());

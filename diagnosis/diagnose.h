@@ -45,6 +45,9 @@ struct DiagnoseOptions {
   /// ΔBIC in at most this share of the splits (diagnosis/evidence.h); 1: reported only.
   /// Applied where the realisations can reach it (1 / splits ≤ this).
   double max_permutation_p = 0.01;
+  /// mm of travel before the steady region scored as the entry segment; 0: none; < 0: the
+  /// default, min(60, half the travel from the start to the steady region).
+  double entry_mm = -1.0;
 };
 
 /// How a budget is spent: seeds per condition for the base (and final) runs, fit levels.

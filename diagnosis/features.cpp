@@ -159,8 +159,9 @@ FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s) 
     const double se_w = std::max(std::sqrt(pooled / B), floor_se);
     const auto entry = in_range(x, v, s.steady_start_mm - s.entry_mm, s.steady_start_mm);
     const auto steady = in_range(x, v, s.steady_start_mm, s.steady_end_mm + 1e-9);
-    out.push_back({cond + "." + ch.channel + ".entry", cond, ch.channel, "entry", ch.unit,
-                   median_of(entry), se_w, 1, true});
+    if (s.entry_mm > 0.0)
+      out.push_back({cond + "." + ch.channel + ".entry", cond, ch.channel, "entry", ch.unit,
+                     median_of(entry), se_w, 1, true});
     for (int w = 0; w < W; ++w) {
       const std::string seg = "w" + std::to_string(w + 1);
       out.push_back({cond + "." + ch.channel + "." + seg, cond, ch.channel, seg, ch.unit, wmean[w],

@@ -19,11 +19,11 @@
 namespace furrow::diagnosis {
 
 struct FeatureSettings {
-  double steady_start_mm = 280.0;     ///< mm of tip travel where the steady region starts
-  double steady_end_mm = 470.0;       ///< mm where it ends
-  double entry_mm = 60.0;             ///< mm: the entry segment is the travel just before steady
-  int windows = 2;                    ///< equal windows of the steady region, >= 1
-  int batches = 4;                    ///< batches per window for the batch-means noise, >= 2
+  double steady_start_mm = 280.0;  ///< mm of tip travel where the steady region starts
+  double steady_end_mm = 470.0;    ///< mm where it ends
+  double entry_mm = 60.0;  ///< mm: the entry segment is the travel just before steady; 0: none
+  int windows = 2;         ///< equal windows of the steady region, >= 1
+  int batches = 4;         ///< batches per window for the batch-means noise, >= 2
   double floor_half_width_mm = 15.0;  ///< profile: |y| up to this is the floor
   double wall_half_width_mm = 40.0;   ///< then the walls up to this
   double ridge_half_width_mm = 70.0;  ///< then the ridges up to this

@@ -54,6 +54,25 @@ TEST_CASE("window means and the batch-means error of a known signal", "[diagnosi
   CHECK(get(feats, "uphill.depth.entry").value == Approx(38.0));
 }
 
+TEST_CASE("an entry segment of 0 mm is left out, the rest unchanged", "[diagnosis]") {
+  auto f = [](double x) { return 0.1 * x; };
+  diagnosis::FeatureSettings s = settings();
+  const auto with = diagnosis::recording_features(recording("up", 1, f), s);
+  s.entry_mm = 0;
+  const auto without = diagnosis::recording_features(recording("up", 1, f), s);
+  std::size_t entries = 0;
+  for (const auto& x : with) {
+    if (x.segment == "entry") {
+      ++entries;
+      continue;
+    }
+    CHECK(get(without, x.name).value == x.value);
+  }
+  CHECK(entries >= 1);
+  CHECK(without.size() == with.size() - entries);
+  for (const auto& x : without) CHECK(x.segment != "entry");
+}
+
 TEST_CASE("a spike does not move a window's level", "[diagnosis]") {
   // One sample of 1000 mm among 80 at 40: the median stays 40 (a mean would move by 12).
   auto f = [](double x) { return std::abs(x - 300.5) < 0.1 ? 1000.0 : 40.0; };
