@@ -221,6 +221,7 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
     null.neg2_log_l += d * d / s2 + std::log(s2);
   }
   null.bic = null.neg2_log_l;
+  null.bic_noise_only = null.bic;  // the null is its own twin
   R.candidates.push_back(null);
   for (std::size_t m = 0; m < sigs.size(); ++m) {
     // Per scored residual: r = recorded − simulated, σ_r², the slope and its error (0 where
@@ -302,9 +303,8 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
     c.delta_bic_null = null.bic - c.bic;
     // A mechanism is measured against the better of the two explanations without it: the
     // noise as estimated (the null) and the noise as loose as its signature's error lets it
-    // be (its twin). The null is its own twin.
-    c.delta_bic = c.mechanism.empty() ? 0.0 : std::min(null.bic, c.bic_noise_only) - c.bic;
-    if (c.mechanism.empty()) c.bic_noise_only = null.bic;
+    // be (its twin); 0 for the null.
+    c.delta_bic = std::min(null.bic, c.bic_noise_only) - c.bic;
     c.bayes_factor = std::exp(std::clamp(c.delta_bic / 2, -700.0, 700.0));
     c.explained = null.chi2 > 0 ? 1.0 - c.chi2 / null.chi2 : 0.0;
   }
