@@ -186,6 +186,23 @@ FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const Feat
   return combine_features(all);
 }
 
+namespace {
+
+// The repeats' typical own (batch-means) error², the median over them. Not the mean: one
+// pass whose batches hold a jam — the hard-pan case's uphill_3, where soil wedged between the
+// opener and the bin's end wall drove the draft to 229 kN over its last 20 mm — has a
+// batch error of tens of kN, and its mean with five passes of ~30 N set every pass's floor
+// (uphill draft ± 3,000 N, the channel blind). Its median stays the others'. With two repeats
+// the median is the mean.
+double typical_se2(const std::vector<const Feature*>& g) {
+  std::vector<double> v;
+  v.reserve(g.size());
+  for (const Feature* f : g) v.push_back(f->se * f->se);
+  return median_of(v);
+}
+
+}  // namespace
+
 FeatureSet combine_features(const std::vector<FeatureSet>& all) {
   // name → the values of each repeat and their batch-means errors
   std::map<std::string, std::vector<const Feature*>> groups;
@@ -208,14 +225,11 @@ FeatureSet combine_features(const std::vector<FeatureSet>& all) {
   };
   for (const auto& [name, g] : groups) {
     if (g.size() < 2) continue;
-    double m = 0.0, se2 = 0.0;
-    for (const Feature* f : g) {
-      m += f->value;
-      se2 += f->se * f->se;
-    }
+    double m = 0.0;
+    for (const Feature* f : g) m += f->value;
     const double count = static_cast<double>(g.size());
     m /= count;
-    se2 /= count;
+    const double se2 = typical_se2(g);
     double var = 0.0;
     for (const Feature* f : g) var += (f->value - m) * (f->value - m);
     var /= count - 1.0;
@@ -228,13 +242,10 @@ FeatureSet combine_features(const std::vector<FeatureSet>& all) {
     const auto& g = groups[name];
     Feature f = *g.front();
     const double n = static_cast<double>(g.size());
-    double m = 0.0, se2 = 0.0;
-    for (const Feature* q : g) {
-      m += q->value;
-      se2 += q->se * q->se;
-    }
+    double m = 0.0;
+    for (const Feature* q : g) m += q->value;
     f.value = m / n;
-    se2 /= n;
+    const double se2 = typical_se2(g);
     double scale = 1.0;
     if (auto it = ratio.find(pool(f)); it != ratio.end() && it->second.second > 0)
       scale = std::max(1.0, it->second.first / it->second.second);

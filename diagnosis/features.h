@@ -68,7 +68,8 @@ FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s);
 /// scaled by the between-repeat spread (pooled per channel and kind — the windows w1…wn, the
 /// entry, the steady median, the fluctuation, each profile region — over all conditions: the
 /// windows of two conditions and two repeats give 4 degrees of freedom, the other kinds 2),
-/// divided by √n, never below the batch-means one / √n.
+/// divided by √n, never below the batch-means one / √n. The batch-means error of n repeats is
+/// their median (not mean): one jammed pass must not set every pass's floor.
 FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const FeatureSettings& s);
 
 /// The same from each recording's features (recording_features), computed once: for the

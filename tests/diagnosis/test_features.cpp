@@ -140,6 +140,35 @@ TEST_CASE("the repeat spread is pooled per kind of feature, not over the whole c
   CHECK(fl.se == Approx(d / 2.0).epsilon(0.2));  // two repeats: the sd of their mean is |d|/2
 }
 
+TEST_CASE("one jammed pass does not set every pass's error", "[diagnosis]") {
+  // Six passes 1 mm apart with the ±2 mm batch pattern; in the last one a jam holds the
+  // channel at 1e5 over w2's third 20 mm batch, one of its +2 batches, so that the window's
+  // median stays where it was (the hard-pan case's uphill draft went to 229 kN so). That pass's own
+  // batch error is ~1e4, the others' ~2: the combined errors must stay the clean set's (the mean of
+  // the errors² made them ~1e4 / √6 — every window and the entry, since the batches are pooled over
+  // the windows).
+  auto pat = [](double x) {
+    return static_cast<int>(std::floor((x - 280) / 20)) % 2 == 0 ? 2.0 : -2.0;
+  };
+  std::vector<io::Recording> clean, jammed;
+  for (int k = 0; k < 6; ++k) {
+    const double level = 37.5 + k;
+    clean.push_back(recording("up", k + 1, [&](double x) { return level + pat(x); }));
+    jammed.push_back(recording("up", k + 1, [&](double x) {
+      return k == 5 && x >= 400.0 && x < 420.0 ? 1e5 : level + pat(x);
+    }));
+  }
+  CHECK(get(diagnosis::recording_features(jammed[5], settings()), "up.depth.w1").se > 1e3);
+  const auto a = diagnosis::combine_recordings(clean, settings());
+  const auto b = diagnosis::combine_recordings(jammed, settings());
+  for (const char* name : {"up.depth.entry", "up.depth.w1", "up.depth.w2"}) {
+    CHECK(get(b, name).value == Approx(get(a, name).value));
+    CHECK(get(b, name).se == Approx(get(a, name).se).epsilon(1e-6));
+  }
+  // and the clean set's is its between-pass spread: levels 37.5…42.5, variance 3.5, over √6
+  CHECK(get(a, "up.depth.w1").se == Approx(std::sqrt(3.5 / 6.0)));
+}
+
 TEST_CASE("recorded and simulated bed noise are pooled like a two-sample test", "[diagnosis]") {
   auto feat = [](const std::string& name, double se, double spread, int repeats) {
     diagnosis::Feature f{name, "up", "depth", "w1", "mm", 10.0, se, repeats, true};
