@@ -5,10 +5,13 @@
 # as the harness does. Prints one line per set and the count that named something: the
 # false-positive rate of the naming rule (docs/diagnosis.md#how-often-the-null-is-named).
 #   COUNT=8 bash scripts/diagnosis_null_rate.sh
+# CASE=adhesion draws another case the same way (is its result the case's or its beds'?):
+#   CASE=adhesion FIRST=711 STEP=10 COUNT=2 bash scripts/diagnosis_null_rate.sh
 # Environment: FURROWSIM (default build/app/furrowsim), OUT (default out/null_rate), RUNS (the
 # store of diagnosis runs, default $OUT/runs: point it at a harness' store to reuse its base
-# and signature runs), COUNT (default 8), FIRST (default 1001), JOBS, BUDGET (default 183),
-# DIAGNOSE_ARGS. Resumable: finished truth and diagnosis runs are kept.
+# and signature runs), COUNT (default 8), FIRST (default 1001), STEP (between sets' first
+# beds, default 100), CASE (default null), JOBS, BUDGET (default 183), DIAGNOSE_ARGS.
+# Resumable: finished truth and diagnosis runs are kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 FURROWSIM=${FURROWSIM:-build/app/furrowsim}
@@ -16,6 +19,10 @@ OUT=${OUT:-out/null_rate}
 RUNS=${RUNS:-$OUT/runs}
 COUNT=${COUNT:-8}
 FIRST=${FIRST:-1001}
+STEP=${STEP:-100}
+CASE=${CASE:-null}
+GEN=scenarios/diagnosis/case_$CASE.yaml
+[ -f "$GEN" ] || { echo "no such case: $GEN" >&2; exit 2; }
 JOBS=${JOBS:-$(nproc)}
 BUDGET=${BUDGET:-183}
 BASE=scenarios/diagnosis/furrow_coarse.yaml
@@ -24,15 +31,15 @@ mkdir -p "$OUT"
 named=0
 lines=""
 for k in $(seq 1 "$COUNT"); do
-  seed=$((FIRST + 100 * (k - 1)))
-  dir=$OUT/null_$seed
+  seed=$((FIRST + STEP * (k - 1)))
+  dir=$OUT/${CASE}_$seed
   mkdir -p "$dir"
-  # The null case's generator with its beds, noise seed and an absolute scenario path.
+  # The case's generator with its beds, noise seed and an absolute scenario path.
   sed -e "s|^scenario: .*|scenario: $scenario|" \
     -e "s|^seed: .*|seed: $seed|" \
     -e "s|^  seed: .*|  seed: $((seed + 7))|" \
-    scenarios/diagnosis/case_null.yaml >"$dir/generator.yaml"
-  echo "=== null set $k: beds $seed-$((seed + 5))"
+    "$GEN" >"$dir/generator.yaml"
+  echo "=== $CASE set $k: beds $seed-$((seed + 5))"
   "$FURROWSIM" synthesize "$dir/generator.yaml" --out "$dir/truth" --jobs "$JOBS"
   # shellcheck disable=SC2086
   "$FURROWSIM" diagnose --scenario "$BASE" --recordings "$dir/truth/recordings" \
@@ -41,13 +48,17 @@ for k in $(seq 1 "$COUNT"); do
   verdict=$(grep -m1 '^diagnosis: ' "$dir/diagnose.txt" | cut -c12-)
   if "$FURROWSIM" diagnose-check --truth "$dir/truth/truth.json" \
     --diagnosis "$dir/diagnosis/diagnosis.json" >"$dir/check.txt"; then
-    result="nothing named"
+    result=$([ "$CASE" = null ] && echo "nothing named" || echo "check passed")
   else
-    result="NAMED"
+    result=$([ "$CASE" = null ] && echo "NAMED" || echo "check FAILED")
     named=$((named + 1))
   fi
   lines+="beds $seed-$((seed + 5)): $result: $verdict"$'\n'
 done
-echo "=== the null on $COUNT independent sets of truth beds"
+echo "=== the $CASE case on $COUNT independent sets of truth beds"
 printf '%s' "$lines"
-echo "named a mechanism in $named of $COUNT"
+if [ "$CASE" = null ]; then
+  echo "named a mechanism in $named of $COUNT"
+else
+  echo "the check failed in $named of $COUNT"
+fi
