@@ -25,6 +25,7 @@ struct DiagnoseOptionsCli {
   bool no_leave_one_out = false;
   double max_permutation_p = 0.01;
   double entry_mm = -1.0;
+  double steady_end_mm = -1.0;
   std::vector<std::string> fit_on, set, mechanisms;
   double threshold = 3.0;
   double min_delta_bic = 10.0;
@@ -77,6 +78,10 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
                 "mm of travel before the steady region scored as the entry segment (0: no entry "
                 "segment; default: min(60, half the travel before the steady region))")
       ->check(CLI::Range(0.0, 1000.0));
+  d->add_option("--steady-end-mm", o->steady_end_mm,
+                "mm of tip travel where the scored steady region ends, before the scenario's "
+                "travel.steady_end_mm (default: the scenario's)")
+      ->check(CLI::Range(0.0, 1e5));
   d->add_flag("--force", o->force, "Rerun runs whose identity changed instead of refusing");
 
   auto* s =
@@ -123,6 +128,7 @@ int DiagnoseCommands::run() const {
       d.leave_one_out = !o.no_leave_one_out;
       d.max_permutation_p = o.max_permutation_p;
       d.entry_mm = o.entry_mm;
+      d.steady_end_mm = o.steady_end_mm;
       const diagnosis::DiagnosisResult r = diagnosis::run_diagnosis(d, std::cout);
       std::cout << r.summary << "  report: " << r.report_path.string()
                 << "\n  json: " << r.json_path.string() << "\n";

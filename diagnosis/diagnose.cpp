@@ -362,6 +362,15 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   FeatureSettings fset;
   fset.steady_start_mm = base.steady_start * 1e3;
   fset.steady_end_mm = base.steady_end * 1e3;
+  if (o.steady_end_mm >= 0.0) {
+    if (!(o.steady_end_mm > fset.steady_start_mm && o.steady_end_mm <= fset.steady_end_mm))
+      throw std::invalid_argument(
+          "--steady-end-mm " + scenarios::value_text(o.steady_end_mm) + ": must lie in (" +
+          scenarios::value_text(fset.steady_start_mm) + ", " +
+          scenarios::value_text(fset.steady_end_mm) + "] mm, inside " + o.scenario.string() +
+          "'s travel.steady_start_mm and steady_end_mm (the runs go no further)");
+    fset.steady_end_mm = o.steady_end_mm;
+  }
   fset.entry_mm = o.entry_mm >= 0.0
                       ? o.entry_mm
                       : std::min(60.0, 0.5 * (base.steady_start - base.start_x) * 1e3);

@@ -48,6 +48,10 @@ struct DiagnoseOptions {
   /// mm of travel before the steady region scored as the entry segment; 0: none; < 0: the
   /// default, min(60, half the travel from the start to the steady region).
   double entry_mm = -1.0;
+  /// mm of tip travel where the scored steady region ends, inside the scenario's
+  /// (travel.steady_start_mm, steady_end_mm]; < 0: the scenario's. For keeping the windows
+  /// clear of the bin's end wall without rerunning anything (docs/diagnosis.md, the eighth look).
+  double steady_end_mm = -1.0;
 };
 
 /// How a budget is spent: seeds per condition for the base (and final) runs, fit levels.
