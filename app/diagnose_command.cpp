@@ -79,8 +79,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
                 "segment; default: min(60, half the travel before the steady region))")
       ->check(CLI::Range(0.0, 1000.0));
   d->add_option("--steady-end-mm", o->steady_end_mm,
-                "mm of tip travel where the scored steady region ends, before the scenario's "
-                "travel.steady_end_mm (default: the scenario's)")
+                "mm of tip travel where the scored steady region ends: after the scenario's "
+                "travel.steady_start_mm, at or before its steady_end_mm (default: the "
+                "scenario's)")
       ->check(CLI::Range(0.0, 1e5));
   d->add_flag("--force", o->force, "Rerun runs whose identity changed instead of refusing");
 

@@ -299,6 +299,24 @@ void depth_plot(RunReader& reader, const std::string& cond, const std::vector<io
 
 }  // namespace
 
+FeatureSettings feature_settings(const scenarios::FurrowConfig& base, const DiagnoseOptions& o) {
+  FeatureSettings f;
+  f.steady_start_mm = base.steady_start * 1e3;
+  f.steady_end_mm = base.steady_end * 1e3;
+  if (!(o.steady_end_mm < 0.0)) {  // NaN too: refused below, not silently ignored
+    if (!(o.steady_end_mm > f.steady_start_mm && o.steady_end_mm <= f.steady_end_mm))
+      throw std::invalid_argument(
+          "--steady-end-mm " + scenarios::value_text(o.steady_end_mm) + ": must lie in (" +
+          scenarios::value_text(f.steady_start_mm) + ", " + scenarios::value_text(f.steady_end_mm) +
+          "] mm, inside the base scenario's travel.steady_start_mm and steady_end_mm (" +
+          o.scenario.string() + " with any --set): the runs go no further");
+    f.steady_end_mm = o.steady_end_mm;
+  }
+  f.entry_mm = o.entry_mm >= 0.0 ? o.entry_mm
+                                 : std::min(60.0, 0.5 * (base.steady_start - base.start_x) * 1e3);
+  return f;
+}
+
 DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   DiagnosisResult result;
@@ -359,25 +377,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     mech = keep;
   }
   const std::size_t mbase = scenarios::materials_set_entries(o.scenario.string());
-  FeatureSettings fset;
-  fset.steady_start_mm = base.steady_start * 1e3;
-  fset.steady_end_mm = base.steady_end * 1e3;
-  if (o.steady_end_mm >= 0.0) {
-    if (!(o.steady_end_mm > fset.steady_start_mm && o.steady_end_mm <= fset.steady_end_mm))
-      throw std::invalid_argument(
-          "--steady-end-mm " + scenarios::value_text(o.steady_end_mm) + ": must lie in (" +
-          scenarios::value_text(fset.steady_start_mm) + ", " +
-          scenarios::value_text(fset.steady_end_mm) + "] mm, inside " + o.scenario.string() +
-          "'s travel.steady_start_mm and steady_end_mm (the runs go no further)");
-    fset.steady_end_mm = o.steady_end_mm;
-  }
-  fset.entry_mm = o.entry_mm >= 0.0
-                      ? o.entry_mm
-                      : std::min(60.0, 0.5 * (base.steady_start - base.start_x) * 1e3);
+  const FeatureSettings fset = feature_settings(base, o);
 
   const int C = static_cast<int>(order.size());
   const int M = static_cast<int>(mech.size());
   const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M);
+  // A recording the features cannot read (too short, too sparse for the batches) is refused
+  // now, not after the base runs.
+  for (const io::Recording& r : recs) (void)recording_features(r, fset);
   RunReader reader;
   progress << "diagnose: " << recs.size() << " recordings, " << C << " conditions (fit on";
   for (const std::string& f : fitted) progress << " " << f;

@@ -50,7 +50,8 @@ struct DiagnoseOptions {
   double entry_mm = -1.0;
   /// mm of tip travel where the scored steady region ends, inside the scenario's
   /// (travel.steady_start_mm, steady_end_mm]; < 0: the scenario's. For keeping the windows
-  /// clear of the bin's end wall without rerunning anything (docs/diagnosis.md, the eighth look).
+  /// clear of the jams at the bin's end wall without rerunning anything (docs/diagnosis.md,
+  /// the eighth look).
   double steady_end_mm = -1.0;
 };
 
@@ -78,6 +79,12 @@ struct DiagnosisResult {
   std::string summary;  ///< a few lines for the terminal
   std::filesystem::path json_path, report_path;
 };
+
+/// The features' settings for a diagnosis of `base` (its resolved scenario) with `opts`: the
+/// steady region (mm of tip travel) and entry segment from the scenario, moved by
+/// opts.steady_end_mm and opts.entry_mm. invalid_argument, naming the option, its value and
+/// the allowed range, for a steady end outside the scenario's steady region.
+FeatureSettings feature_settings(const scenarios::FurrowConfig& base, const DiagnoseOptions& opts);
 
 DiagnosisResult run_diagnosis(const DiagnoseOptions& opts, std::ostream& progress);
 

@@ -14,6 +14,19 @@
 
 namespace furrow::diagnosis {
 
+// Windows and batches are summarised by the median, not the mean, because coarse DEM forces
+// (and field force logs) carry rare spikes of many times the typical value — in the harness'
+// runs the soil pressed against the bin's end wall (docs/diagnosis.md, the eighth look); in a
+// field, stones and stick–slip — that would swamp a mean and its error.
+double median_of(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const std::size_t h = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h), v.end());
+  const double hi = v[h];
+  if (v.size() % 2 == 1) return hi;
+  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h)));
+}
+
 namespace fs = std::filesystem;
 
 const std::vector<ChannelSpec>& furrow_channels() {
@@ -28,18 +41,6 @@ namespace {
 
 double mean_of(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-}
-
-// The median: windows and batches are summarised by it, not the mean, because coarse DEM
-// forces (and field force logs) carry rare spikes of many times the typical value — a grain
-// wedged on the blade — that would swamp a mean and its error.
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const std::size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h), v.end());
-  const double hi = v[h];
-  if (v.size() % 2 == 1) return hi;
-  return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h)));
 }
 
 // A robust standard deviation: the interquartile range / 1.349 (= σ for a normal law).
@@ -189,11 +190,12 @@ FeatureSet combine_recordings(const std::vector<io::Recording>& recs, const Feat
 namespace {
 
 // The repeats' typical own (batch-means) error², the median over them. Not the mean: one
-// pass whose batches hold a jam — the hard-pan case's uphill_3, where soil wedged between the
-// opener and the bin's end wall drove the draft to 229 kN over its last 20 mm — has a
-// batch error of tens of kN, and its mean with five passes of ~30 N set every pass's floor
-// (uphill draft ± 3,000 N, the channel blind). Its median stays the others'. With two repeats
-// the median is the mean.
+// pass whose batches hold a jam — the hard-pan case's uphill_3, where soil pressed against
+// the bin's end wall drove the draft up to 229 kN by the region's end — has a batch error
+// of tens of kN, and its mean with five passes of ~30 N set every pass's floor (uphill draft
+// ± 1,800–3,000 N, the channel blind). Its median stays the others'. With two repeats the
+// median is the mean; with more, for clean passes (error² ~ χ²₆/6) it is ~0.89 of the mean,
+// so where the floor binds the error is ~6 % below the mean's: accepted for the robustness.
 double typical_se2(const std::vector<const Feature*>& g) {
   std::vector<double> v;
   v.reserve(g.size());
@@ -213,10 +215,11 @@ FeatureSet combine_features(const std::vector<FeatureSet>& all) {
       if (g.empty()) order.push_back(f.name);
       g.push_back(&f);
     }
-  // Per channel and kind of feature: the between-repeat variance over the mean squared
-  // batch-means error, pooled over those features with repeats (both conditions). Kinds, not
-  // the whole channel: a fluctuation or an entry transient scatters between beds in its own
-  // way, and pooled over the whole channel one kind's ratio set every other kind's error.
+  // Per channel and kind of feature: the between-repeat variance over the repeats' median
+  // squared batch-means error (typical_se2), pooled over those features with repeats (both
+  // conditions). Kinds, not the whole channel: a fluctuation or an entry transient scatters between
+  // beds in its own way, and pooled over the whole channel one kind's ratio set every other kind's
+  // error.
   std::map<std::string, std::pair<double, int>> ratio;  // pool → (Σ ratio × dof, Σ dof)
   auto pool = [](const Feature& f) {
     const bool window = f.segment.size() > 1 && f.segment[0] == 'w' &&

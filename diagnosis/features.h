@@ -59,6 +59,9 @@ struct ChannelSpec {
 };
 const std::vector<ChannelSpec>& furrow_channels();
 
+/// The median of v, in v's unit: the mean of the middle two for an even count; 0 for none.
+double median_of(std::vector<double> v);
+
 /// Features of one furrow recording (channels it lacks are skipped) or one profile
 /// recording. RecordingError if the steady region lies outside its travel.
 FeatureSet recording_features(const io::Recording& r, const FeatureSettings& s);

@@ -182,11 +182,16 @@ Signature average_signatures(const std::vector<Signature>& per_bed) {
       v.push_back(it->second);
     }
     if (v.size() != per_bed.size()) continue;
-    double mean = 0.0, var_model = 0.0;
+    // The modelled variance of the mean: the beds' median own error² over n (not their mean:
+    // one bed whose run jammed against the bin's end wall would set every bed's error, as in
+    // combine_features; with two beds the median is the mean).
+    double mean = 0.0;
+    std::vector<double> se2;
     for (const auto& [x, se] : v) {
       mean += x / n;
-      var_model += se * se / (n * n);
+      se2.push_back(se * se);
     }
+    const double var_model = median_of(se2) / n;
     double var_emp = 0.0;  // between-bed variance of the mean
     for (const auto& [x, se] : v) var_emp += (x - mean) * (x - mean) / ((n - 1.0) * n);
     // "<condition>.<channel>": channel and segment have no dot, a condition name may.

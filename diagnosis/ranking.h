@@ -54,9 +54,10 @@ Signature signature(const std::string& mechanism, double step, const FeatureSet&
 
 /// The mean of one mechanism's signatures on several beds, each paired with its own bed's
 /// base run (the beds' own differences cancel in each pair): per feature, the mean slope and
-/// its error √(Σ se²) / n, scaled up per channel ("<condition>.<channel>", every kind of
-/// feature together: with two or three beds a finer pool has too few degrees of freedom) when
-/// the beds' slopes scatter more than their errors say (the pooled ratio of the between-bed
+/// its error √(median se² / n) (the median, so that one jammed bed does not set every bed's
+/// error; with two beds it is √(Σ se²) / n), scaled up per channel ("<condition>.<channel>", every
+/// kind of feature together: with two or three beds a finer pool has too few degrees of freedom)
+/// when the beds' slopes scatter more than their errors say (the pooled ratio of the between-bed
 /// variance of the mean to the modelled one; never scaled down). Features missing from a bed
 /// are dropped. One signature is returned as it is. The pairing shares the bed's seed; a
 /// mechanism in the bed's cache key (rolling friction) settles its own bed from that seed.

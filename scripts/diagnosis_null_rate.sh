@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # How often does a diagnosis name a mechanism when nothing is concealed? The harness' null
 # case (scenarios/diagnosis/case_null.yaml) drawn again on COUNT independent sets of truth
-# beds (seeds FIRST, FIRST+1, … FIRST+5; then FIRST+100, …) and noise seeds, each diagnosed
+# beds (seeds FIRST, FIRST+1, … FIRST+5; then FIRST+STEP, …) and noise seeds, each diagnosed
 # as the harness does. Prints one line per set and the count that named something: the
 # false-positive rate of the naming rule (docs/diagnosis.md#how-often-the-null-is-named).
 #   COUNT=8 bash scripts/diagnosis_null_rate.sh
-# CASE=adhesion draws another case the same way (is its result the case's or its beds'?):
+# CASE=adhesion draws another case the same way (is its result the case's or its beds'?); the
+# count is then of the sets whose check failed (any of the harness' three criteria not met,
+# as diagnose-check scores it):
 #   CASE=adhesion FIRST=711 STEP=10 COUNT=2 bash scripts/diagnosis_null_rate.sh
 # Environment: FURROWSIM (default build/app/furrowsim), OUT (default out/null_rate), RUNS (the
 # store of diagnosis runs, default $OUT/runs: point it at a harness' store to reuse its base
@@ -23,12 +25,14 @@ STEP=${STEP:-100}
 CASE=${CASE:-null}
 GEN=scenarios/diagnosis/case_$CASE.yaml
 [ -f "$GEN" ] || { echo "no such case: $GEN" >&2; exit 2; }
+# Each set uses six beds (the cases' repeats): a smaller step would share beds between sets.
+[ "$STEP" -ge 6 ] || { echo "STEP=$STEP: the sets' first beds must be at least 6 apart" >&2; exit 2; }
 JOBS=${JOBS:-$(nproc)}
 BUDGET=${BUDGET:-183}
 BASE=scenarios/diagnosis/furrow_coarse.yaml
 scenario=$(realpath scenarios/diagnosis/furrow_coarse.yaml)
 mkdir -p "$OUT"
-named=0
+failed=0
 lines=""
 for k in $(seq 1 "$COUNT"); do
   seed=$((FIRST + STEP * (k - 1)))
@@ -51,14 +55,14 @@ for k in $(seq 1 "$COUNT"); do
     result=$([ "$CASE" = null ] && echo "nothing named" || echo "check passed")
   else
     result=$([ "$CASE" = null ] && echo "NAMED" || echo "check FAILED")
-    named=$((named + 1))
+    failed=$((failed + 1))
   fi
   lines+="beds $seed-$((seed + 5)): $result: $verdict"$'\n'
 done
 echo "=== the $CASE case on $COUNT independent sets of truth beds"
 printf '%s' "$lines"
 if [ "$CASE" = null ]; then
-  echo "named a mechanism in $named of $COUNT"
+  echo "named a mechanism in $failed of $COUNT"
 else
-  echo "the check failed in $named of $COUNT"
+  echo "the check failed in $failed of $COUNT"
 fi

@@ -1,7 +1,9 @@
-// run_diagnosis' option checks (diagnosis/diagnose.h), refused before any run is made.
+// The diagnosis' feature settings and option checks (diagnosis/diagnose.h).
 #include "diagnosis/diagnose.h"
 #include "io/recording.h"
+#include "scenarios/furrow_config.h"
 #include "support/depth_recording.h"
+#include "support/temp_dir.h"
 
 #include <catch2/catch.hpp>
 
@@ -12,31 +14,58 @@
 using namespace furrow;
 namespace fs = std::filesystem;
 
-TEST_CASE("a steady end outside the scenario's steady region is refused by name and range",
-          "[diagnosis]") {
-  const fs::path dir = fs::temp_directory_path() / "furrow_test_diagnose_steady_end";
-  fs::remove_all(dir);
-  fs::create_directories(dir / "recordings");
-  io::write_recording_csv(test::depth_recording("uphill", 1, [](double) { return 20.0; }),
-                          dir / "recordings" / "uphill_1.csv");
+namespace {
+
+const fs::path kCoarse = fs::path(FURROW_SOURCE_DIR) / "scenarios/diagnosis/furrow_coarse.yaml";
+
+}  // namespace
+
+TEST_CASE("the steady end is the scenario's unless moved inside its steady region", "[diagnosis]") {
+  // furrow_coarse.yaml: travel.start_mm 150, steady_start_mm 250, steady_end_mm 370
+  const scenarios::FurrowConfig base = scenarios::load_furrow_config(kCoarse.string(), {});
   diagnosis::DiagnoseOptions o;
-  o.scenario = fs::path(FURROW_SOURCE_DIR) / "scenarios/diagnosis/furrow_coarse.yaml";
-  o.recordings = {dir / "recordings"};
-  o.out_dir = dir / "out";
-  std::ostringstream progress;
-  // furrow_coarse.yaml: travel.steady_start_mm 250, steady_end_mm 370
-  for (double bad : {380.0, 250.0, 100.0}) {
+  o.scenario = kCoarse;
+  auto f = diagnosis::feature_settings(base, o);
+  CHECK(f.steady_start_mm == Approx(250.0));
+  CHECK(f.steady_end_mm == Approx(370.0));
+  CHECK(f.entry_mm == Approx(50.0));  // min(60, half of 250 − 150)
+  o.steady_end_mm = 340.0;
+  CHECK(diagnosis::feature_settings(base, o).steady_end_mm == Approx(340.0));
+  o.steady_end_mm = 370.0;  // the scenario's own end is allowed
+  CHECK(diagnosis::feature_settings(base, o).steady_end_mm == Approx(370.0));
+  for (double bad : {380.0, 250.0, 100.0, std::nan("")}) {
     o.steady_end_mm = bad;
     try {
-      diagnosis::run_diagnosis(o, progress);
+      (void)diagnosis::feature_settings(base, o);
       FAIL("steady end " << bad << " was accepted");
     } catch (const std::invalid_argument& e) {
       const std::string what = e.what();
-      CHECK(what.find("--steady-end-mm") != std::string::npos);
+      CHECK(what.find("--steady-end-mm ") == 0);
       CHECK(what.find("(250, 370] mm") != std::string::npos);
       CHECK(what.find("furrow_coarse.yaml") != std::string::npos);
     }
   }
-  CHECK_FALSE(fs::exists(dir / "out" / "runs"));  // refused before any run
-  fs::remove_all(dir);
+  o.steady_end_mm = 380.0;
+  CHECK_THROWS_WITH(diagnosis::feature_settings(base, o),
+                    Catch::StartsWith("--steady-end-mm 380: must lie in"));
+}
+
+TEST_CASE("a bad steady end or an unreadable recording is refused before any run", "[diagnosis]") {
+  const test::TempDir dir;
+  fs::create_directories(dir.path() / "recordings");
+  io::write_recording_csv(test::depth_recording("uphill", 1, [](double) { return 20.0; }),
+                          dir.path() / "recordings" / "uphill_1.csv");
+  diagnosis::DiagnoseOptions o;
+  o.scenario = kCoarse;
+  o.recordings = {dir.path() / "recordings"};
+  o.out_dir = dir.path() / "out";
+  std::ostringstream progress;
+  o.steady_end_mm = 380.0;
+  CHECK_THROWS_AS(diagnosis::run_diagnosis(o, progress), std::invalid_argument);
+  // 250.5 is inside the region but leaves batches of 0.06 mm (and half their slack at the
+  // entry's start): the 1 mm recording cannot fill them, said now, by the recording's name
+  // (it was said after the base runs)
+  o.steady_end_mm = 250.5;
+  CHECK_THROWS_WITH(diagnosis::run_diagnosis(o, progress), Catch::Contains("uphill_1.csv"));
+  CHECK_FALSE(fs::exists(dir.path() / "out" / "runs"));
 }

@@ -143,10 +143,10 @@ TEST_CASE("the repeat spread is pooled per kind of feature, not over the whole c
 TEST_CASE("one jammed pass does not set every pass's error", "[diagnosis]") {
   // Six passes 1 mm apart with the ±2 mm batch pattern; in the last one a jam holds the
   // channel at 1e5 over w2's third 20 mm batch, one of its +2 batches, so that the window's
-  // median stays where it was (the hard-pan case's uphill draft went to 229 kN so). That pass's own
-  // batch error is ~1e4, the others' ~2: the combined errors must stay the clean set's (the mean of
-  // the errors² made them ~1e4 / √6 — every window and the entry, since the batches are pooled over
-  // the windows).
+  // median stays where it was (the hard-pan case's uphill draft went to 229 kN so). That pass's
+  // own batch error is ~1.8e4, the others' 1.15: the combined errors must stay the clean set's
+  // (the mean of the errors² made them ~2.9e3 — every window and the entry, since the batches
+  // are pooled over the windows).
   auto pat = [](double x) {
     return static_cast<int>(std::floor((x - 280) / 20)) % 2 == 0 ? 2.0 : -2.0;
   };

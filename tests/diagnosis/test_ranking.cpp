@@ -285,6 +285,14 @@ TEST_CASE("signatures on several beds average, and their scatter widens the erro
       {sig({{"field.2023.draft.w1", {0.0, 3.0}}, {"field.2023.depth.w1", {1.0, 0.2}}}),
        sig({{"field.2023.draft.w1", {20.0, 3.0}}, {"field.2023.depth.w1", {1.0, 0.2}}})});
   CHECK(c.slope[1].second.second == Approx(std::sqrt(0.08) / 2.0));
+  // Six beds, one with a jammed run's error: the modelled error is the beds' median one /
+  // √6, not the jam's / 6 (slopes 1…6: between-bed variance of the mean 3.5 / 6 < 9 / 6, so
+  // not scaled up).
+  std::vector<Signature> six;
+  for (int k = 0; k < 6; ++k)
+    six.push_back(sig({{"up.draft.w1", {1.0 + k, k == 5 ? 3.0e4 : 3.0}}}));
+  CHECK(average_signatures(six).slope[0].second.first == Approx(3.5));
+  CHECK(average_signatures(six).slope[0].second.second == Approx(3.0 / std::sqrt(6.0)));
   // One bed is returned as it is; none is an error.
   CHECK(average_signatures({sig({{"x.y.z", {3.0, 1.0}}})}).slope[0].second.second == 1.0);
   CHECK_THROWS_AS(average_signatures({}), std::invalid_argument);
