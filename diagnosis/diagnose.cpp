@@ -840,7 +840,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   md << "\nχ² = " << fixed(located.chi2, 1) << " on " << located.n
      << " scored features (p = " << num(located.p)
      << "); σ combines the recordings' noise (repeats or batch means) and the "
-     << "simulation's (" << plan.seeds << " bed realisation(s)).\n\n"
+     << "simulation's (" << plan.seeds << " bed realisation(s)). Features over "
+     << fixed(fset.steady_start_mm, 0) << "–" << fixed(fset.steady_end_mm, 0)
+     << " mm of tip travel (" << fset.windows << " windows), "
+     << (fset.entry_mm > 0.0 ? "entry " + fixed(fset.entry_mm, 0) + " mm before it"
+                             : std::string("no entry segment"))
+     << ".\n\n"
      << "| feature | recorded | simulated | unit | z |\n|---|---|---|---|---|\n";
   for (const Residual& r : located.residuals)
     md << "| " << r.name << (r.scored ? "" : " (summary)") << " | " << fixed(r.recorded, 2) << " ± "
