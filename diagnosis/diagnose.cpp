@@ -390,6 +390,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   for (const std::string& f : fitted) progress << " " << f;
   progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s), "
            << plan.fit_levels << " fit levels, up to " << plan.runs << " runs\n";
+  for (const Mechanism& m : mech)
+    if (!m.caveat.empty()) progress << "diagnose: caveat, " << m.id << ": " << m.caveat << "\n";
 
   Realisations real;
   real.recorded = recs;
@@ -692,7 +694,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                    {"base", m.base},
                    {"range", {m.lo, m.hi}},
                    {"probe", m.probe},
-                   {"expected_signature", m.expected}});
+                   {"expected_signature", m.expected},
+                   {"caveat", m.caveat}});
     j["mechanisms"] = a;
   }
   auto signature_of = [&](const std::string& id) -> const Signature* {
@@ -876,6 +879,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
          << " |\n";
     }
   }
+  for (const Mechanism& m : mech)
+    if (!m.caveat.empty()) md << "\n**Caveat, " << m.title << ":** " << m.caveat << ".\n";
   md << "\n### Detection limits\n\nHow far each parameter must be from the base before "
         "these data would name it: residuals that are exactly Δθ × its signature (no noise, "
         "every σ as estimated here), ranked as above, reach ΔBIC "

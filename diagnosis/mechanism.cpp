@@ -45,6 +45,14 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
                    "opener down (vertical force falls), depth changes little",
                    {{interaction_key(cs, "surface_energy_jm2"), true, 0.0, 1.0}},
                    {}});
+    // One pair for tool and bin: the key moves the walls' adhesion as well, which the
+    // signature and the fit then count as the opener's (measured: docs/diagnosis.md, the
+    // ninth look). Said, not refused: the user's base is the model as they have it.
+    if (base.bin.walls_material == base.opener.material)
+      out.back().caveat = "the bin's walls are of the opener's material (bin.walls_material: " +
+                          base.opener.material +
+                          "), so this key glues the soil to the floor and end wall too, which "
+                          "a field does not have: give the walls a material of their own";
   }
   if (cc >= 0) {
     const double g = set.interactions[cc].surface_energy;

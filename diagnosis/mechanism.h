@@ -42,11 +42,17 @@ struct Mechanism {
   std::string expected;  ///< the signature it is expected to leave, in words
   std::vector<MechanismKey> keys;
   std::vector<FixedKey> fixed;
+  /// What this base makes the mechanism do beyond its physics, in words ("" for nothing),
+  /// e.g. clay–steel adhesion when the bin's walls share the opener's material: its key then
+  /// glues the soil to the floor and end wall too. The report and the progress print it.
+  std::string caveat;
 };
 
 /// The registry for a base furrow scenario: base values read from it, material keys
 /// indexed into its material set (pairs of its particle and opener materials). Mechanisms
-/// the base cannot express (no bonds: no bond strength) are left out.
+/// the base cannot express (no bonds: no bond strength) are left out. A base whose bin walls
+/// are of the opener's material gets clay–steel adhesion with a caveat (a field has no
+/// walls; models/materials/clay_study.yaml's bin_steel is the walls' own).
 std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base);
 
 /// Every setting of m at θ, base or not, so that runs differing only in θ set the same keys:

@@ -29,7 +29,7 @@ bin:
   depth_mm: 90
   periodic_y: true           # no side walls: the furrow sees an endless field across
   particle_material: clay
-  walls_material: steel_65Mn
+  walls_material: bin_steel   # 65Mn, but not the opener's: a tool change leaves the bin as it is
   particle_scale: 4          # radii 20, 12, 4 mm (the study's 5/3/1 mm x 4); --set bin.particle_scale=1 for the real sizes
   settle_s: 0.3
 

@@ -134,7 +134,7 @@ def bins(out):
             for k in fb[seeds[0]]:
                 dd = [fv[s][k] - fb[s][k] for s in seeds]
                 mu, se = statistics.mean(dd), statistics.stdev(dd) / math.sqrt(len(dd))
-                cells.append(f"{k} {mu:+.0f}/{mu / se if se > 0 else 0.0:+.1f}")
+                cells.append(f"{k} {mu:+.1f}/{mu / se if se > 0 else 0.0:+.1f}")
             print(f"{variant} at {L} mm, {len(seeds)} beds (mean/t): " + "  ".join(cells))
 
 

@@ -20,6 +20,11 @@
 #     sigma_c 2.75e6 Pa, tau_c 23080 Pa); the disk ratio lambda = 1.1 (the study's text) is a
 #     scenario key (bonds.disk_radius_ratio, default 1.1). Bonds form only in scenarios with a
 #     bonds section. No bonds with 65Mn (the study: clay-65Mn is JKR only).
+#   bin_steel: the soil bin's floor and walls, 65Mn as the opener and with the same clay
+#     contact (Table 10), but a material of its own: what changes the opener's contact (the
+#     diagnosis' clay-steel adhesion candidate, a calibration of the tool) must not change the
+#     bin's, since a field has no walls (docs/diagnosis.md, the ninth look). Any change to
+#     steel_65Mn or its clay pair that should hold for the bin too is made to both.
 materials:
   clay:
     density_kgm3: 1689
@@ -29,6 +34,10 @@ materials:
     density_kgm3: 7850
     poisson: 0.3
     youngs_modulus_pa: 7.9e10    # the study's "elastic modulus"
+  bin_steel:                     # the bin's floor and walls: 65Mn, as steel_65Mn
+    density_kgm3: 7850
+    poisson: 0.3
+    youngs_modulus_pa: 7.9e10
 
 interactions:
   - pair: [clay, clay]           # Table 7
@@ -46,3 +55,8 @@ interactions:
     rolling_friction: 0.069
     restitution: 0.238
     surface_energy_jm2: 2.798    # Table 10
+  - pair: [clay, bin_steel]      # Table 10, as [clay, steel_65Mn]
+    static_friction: 0.438
+    rolling_friction: 0.069
+    restitution: 0.238
+    surface_energy_jm2: 2.798

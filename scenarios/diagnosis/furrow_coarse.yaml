@@ -29,7 +29,7 @@ bin:
   depth_mm: 100              # four of the largest particles at scale 5
   periodic_y: true
   particle_material: clay
-  walls_material: steel_65Mn
+  walls_material: bin_steel   # 65Mn, but not the opener's: a tool change leaves the bin as it is
   particle_scale: 5
   settle_s: 0.2
   # The field's compacted layer lies this deep (a penetrometer's finding): the plough_pan

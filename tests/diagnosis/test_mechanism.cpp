@@ -1,5 +1,6 @@
 // The registry of candidate mechanisms (diagnosis/mechanism.h), built from a base scenario.
 #include "diagnosis/mechanism.h"
+#include "scenarios/calibration_config.h"  // materials_set_entries
 
 #include <catch2/catch.hpp>
 
@@ -70,4 +71,38 @@ TEST_CASE("the registry reads its base values from the scenario and sets real ke
   scen.clear();
   diagnosis::mechanism_settings(speed, 1.0, scen, mat);
   CHECK(scen == std::vector<std::string>{"towing.fluctuation_kmh=1", "towing.fluctuation_hz=5"});
+}
+
+TEST_CASE("clay-steel adhesion moves the opener's contact and leaves the bin's walls as they are",
+          "[diagnosis]") {
+  const std::string path =
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
+  const auto base = scenarios::load_furrow_config(path, {});
+  const auto reg = diagnosis::standard_mechanisms(base);
+  const auto& adhesion = find(reg, "clay_steel_adhesion");
+  CHECK(adhesion.caveat.empty());
+  std::vector<std::string> scen, mat;
+  diagnosis::mechanism_settings(adhesion, 10.0, scen, mat);
+  REQUIRE(mat.size() == 1);
+  // As the diagnosis appends it: after the scenario's own materials_set entries.
+  const std::size_t n = scenarios::materials_set_entries(path);
+  scen.push_back("materials_set[" + std::to_string(n) + "]='" + mat[0] + "'");
+  const auto probe = scenarios::load_furrow_config(path, scen);
+  const auto* tool = probe.material_set.interaction("clay", probe.opener.material);
+  const auto* walls = probe.material_set.interaction("clay", probe.bin.walls_material);
+  REQUIRE(tool != nullptr);
+  REQUIRE(walls != nullptr);
+  CHECK(tool->surface_energy == 10.0);
+  // The walls keep the base's clay–65Mn value (Table 10), which the opener had before.
+  CHECK(walls->surface_energy == 2.798);
+  CHECK(walls->surface_energy ==
+        base.material_set.interaction("clay", base.opener.material)->surface_energy);
+
+  // A base whose walls share the opener's material: the same key moves both, and the
+  // registry says so.
+  const auto shared = scenarios::load_furrow_config(path, {"bin.walls_material=steel_65Mn"});
+  const auto& a2 = find(diagnosis::standard_mechanisms(shared), "clay_steel_adhesion");
+  CHECK(a2.caveat.find("bin.walls_material: steel_65Mn") != std::string::npos);
+  for (const auto& m : diagnosis::standard_mechanisms(shared))
+    if (m.id != "clay_steel_adhesion") CHECK(m.caveat.empty());
 }
