@@ -3,9 +3,9 @@
 # same steady region is run in bins of each length in LENGTHS, on the beds SEEDS for the base
 # model and VARIANT_SEEDS for each variant in VARIANTS (pan: the plough pan at 3; bond: bond
 # strength × 2.5; adhesion: clay–steel surface energy 8.9 J/m²; adhesion14: 14 J/m² — the
-# harness' probes, and the adhesion case's truth), then scripts/end_wall_study.py prints per length the base's steady draft
-# and depth and the end wall's share of the draft, and per variant its paired effect on the
-# window features (mean / t over the beds).
+# harness' probes, and the adhesion case's truth), then scripts/end_wall_study.py prints per
+# length the base's steady draft and depth and the end wall's share of the draft, and per
+# variant its paired effect on the window features (mean / t over the beds).
 #
 #   bench/bin_length.sh                     furrow_coarse.yaml, 400 and 600 mm: 40 runs, about
 #                                           8 min on 2 cores
@@ -33,6 +33,15 @@ VARIANT_SEEDS=${VARIANT_SEEDS:-"12 13 14 15 16 17"}
 VARIANTS=${VARIANTS-"pan bond"}
 WALLS=${WALLS:-}
 mkdir -p "$OUT"
+# The run folders do not name the walls: one OUT holds one WALLS setting, or resuming would
+# reuse the other's runs.
+walls_file=$OUT/walls.txt
+if [ -f "$walls_file" ] && [ "$(cat "$walls_file")" != "${WALLS:-scenario}" ]; then
+  echo "$OUT holds runs with WALLS=$(cat "$walls_file"), not ${WALLS:-scenario}:" \
+    "use another OUT" >&2
+  exit 2
+fi
+echo "${WALLS:-scenario}" >"$walls_file"
 jobs_file=$OUT/jobs.txt
 : >"$jobs_file"
 for L in $LENGTHS; do

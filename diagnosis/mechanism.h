@@ -45,7 +45,7 @@ struct Mechanism {
   /// What this base makes the mechanism do beyond its physics, in words ("" for nothing),
   /// e.g. clay–steel adhesion when the bin's walls share the opener's material: its key then
   /// glues the soil to the floor and end wall too. The report and the progress print it.
-  std::string caveat;
+  std::string caveat{};
 };
 
 /// The registry for a base furrow scenario: base values read from it, material keys

@@ -27,7 +27,7 @@ struct SoilBinSpec {
   double depth = 0.09;                  ///< m, soil depth below the levelled surface
   bool periodic_y = true;               ///< y periodic (no side walls); false: steel side walls
   std::string particle_material;        ///< e.g. clay
-  std::string walls_material;           ///< floor and end walls, e.g. steel_65Mn
+  std::string walls_material;           ///< floor and end walls, e.g. bin_steel (not the opener's)
   double particle_scale = 3.0;          ///< coarse-graining factor on every radius, (0, 100]
   std::vector<SizeClass> size_classes;  ///< before particle_scale; mass fractions sum to 1
   double settle_time = 0.3;             ///< s of settling before levelling

@@ -1,7 +1,7 @@
 # The blinded harness' base model (docs/diagnosis.md#the-blinded-harness): the main job's
 # furrow (scenarios/furrow_uphill.yaml) at particle scale 5 (radii 25/15/5 mm) in a 400 mm
-# bin (~2,600 particles, 55-75 s a run on one core), so that a diagnosis of 43 runs
-# (the default budget, 8 candidates) takes ~20 min on 2 cores. Conditions (slope, speed, pre-compression) come from the
+# bin (~2,600 particles, about 13 s a run on one core), so that a diagnosis of 43 runs
+# (the default budget, 8 candidates) takes ~5 min on 2 cores, the harness' 183 ~20 min. Conditions (slope, speed, pre-compression) come from the
 # recordings; everything else is here. `furrowsim run scenarios/diagnosis/furrow_coarse.yaml`.
 kind: furrow
 seed: 11

@@ -98,6 +98,22 @@ TEST_CASE("clay-steel adhesion moves the opener's contact and leaves the bin's w
   CHECK(walls->surface_energy ==
         base.material_set.interaction("clay", base.opener.material)->surface_energy);
 
+  // Every shipped furrow scenario keeps its walls apart from the opener, with the same clay
+  // contact: the walls' pair is the opener's as the base has it, field by field.
+  for (const std::string name : {"furrow_uphill.yaml", "furrow_downhill.yaml"}) {
+    INFO(name);
+    const auto c =
+        scenarios::load_furrow_config(std::string(FURROW_SOURCE_DIR) + "/scenarios/" + name, {});
+    CHECK(c.bin.walls_material != c.opener.material);
+  }
+  const auto* t0 = base.material_set.interaction("clay", base.opener.material);
+  const auto* w0 = base.material_set.interaction("clay", base.bin.walls_material);
+  CHECK(base.bin.walls_material != base.opener.material);
+  CHECK(w0->static_friction == t0->static_friction);
+  CHECK(w0->rolling_friction == t0->rolling_friction);
+  CHECK(w0->restitution == t0->restitution);
+  CHECK(w0->surface_energy == t0->surface_energy);
+
   // A base whose walls share the opener's material: the same key moves both, and the
   // registry says so.
   const auto shared = scenarios::load_furrow_config(path, {"bin.walls_material=steel_65Mn"});
