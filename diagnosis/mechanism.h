@@ -44,7 +44,7 @@ struct Mechanism {
   std::vector<FixedKey> fixed;
   /// What this base makes the mechanism do beyond its physics, in words ("" for nothing),
   /// e.g. clay–steel adhesion when the bin's walls share the opener's material: its key then
-  /// glues the soil to the floor and end wall too. The report and the progress print it.
+  /// glues the soil to the floor and end wall too. The progress, report and JSON print it.
   std::string caveat{};
 };
 
