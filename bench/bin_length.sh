@@ -5,7 +5,9 @@
 # strength × 2.5; adhesion: clay–steel surface energy 8.9 J/m²; adhesion14: 14 J/m² — the
 # harness' probes, and the adhesion case's truth), then scripts/end_wall_study.py prints per
 # length the base's steady draft and depth and the end wall's share of the draft, and per
-# variant its paired effect on the window features (mean / t over the beds).
+# variant its paired effect on the window features (mean / t over the beds). The variants'
+# values are the registry's probes as of today (diagnosis/mechanism.cpp), written out here: a
+# changed probe must be changed here too.
 #
 #   bench/bin_length.sh                     furrow_coarse.yaml, 400 and 600 mm: 40 runs, about
 #                                           8 min on 2 cores
