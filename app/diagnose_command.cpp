@@ -26,7 +26,7 @@ struct DiagnoseOptionsCli {
   double max_permutation_p = 0.01;
   double entry_mm = -1.0;
   double steady_end_mm = -1.0;
-  std::vector<std::string> fit_on, set, mechanisms;
+  std::vector<std::string> fit_on, set, mechanisms, probes;
   double threshold = 3.0;
   double min_delta_bic = 10.0;
   // synthesize
@@ -62,6 +62,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
                 "Condition(s) to fit on; the others are held out (default: the first)");
   d->add_option("--set", o->set, "key=value override of every run (e.g. bin.particle_scale=5)");
   d->add_option("--mechanisms", o->mechanisms, "Registry ids to consider (default: all)");
+  d->add_option("--probe", o->probes,
+                "id=value: probe that mechanism at this value (its parameter's unit) instead of "
+                "the registry's, e.g. clay_steel_adhesion=14");
   d->add_option("--threshold-sigma", o->threshold, "|z| reported as significant")
       ->check(CLI::Range(1.0, 100.0));
   d->add_option("--min-delta-bic", o->min_delta_bic,
@@ -124,6 +127,7 @@ int DiagnoseCommands::run() const {
       d.fit_conditions = o.fit_on;
       d.set = o.set;
       d.mechanisms = o.mechanisms;
+      d.probes = o.probes;
       d.threshold_sigma = o.threshold;
       d.rank.min_delta_bic = o.min_delta_bic;
       d.leave_one_out = !o.no_leave_one_out;

@@ -317,6 +317,42 @@ FeatureSettings feature_settings(const scenarios::FurrowConfig& base, const Diag
   return f;
 }
 
+SignatureCoverage signature_coverage(const std::string& mechanism,
+                                     const std::vector<std::string>& conditions, int seeds,
+                                     const std::vector<FailedRun>& failed) {
+  SignatureCoverage c;
+  if (failed.empty()) return c;
+  std::map<std::string, std::set<int>> lost;  // condition: its beds whose probe failed
+  for (const FailedRun& f : failed) lost[f.condition].insert(f.bed);
+  std::ostringstream n;
+  const std::size_t total = conditions.size() * static_cast<std::size_t>(seeds);
+  n << mechanism << ": " << failed.size() << " of its " << total << " signature runs failed (";
+  for (std::size_t k = 0; k < failed.size() && k < 3; ++k)
+    n << (k > 0 ? "; " : "") << failed[k].condition << " bed " << failed[k].bed + 1 << ", see "
+      << failed[k].log;
+  if (failed.size() > 3) n << "; " << failed.size() - 3 << " more";
+  n << ")";
+  const int need = min_signature_beds(seeds);
+  std::string short_of;
+  std::ostringstream kept;
+  for (const std::string& cond : conditions) {
+    const auto it = lost.find(cond);
+    if (it == lost.end()) continue;
+    const int left = seeds - static_cast<int>(it->second.size());
+    kept << (kept.tellp() > 0 ? ", " : "") << left << " of " << seeds << " in " << cond;
+    if (left < need && short_of.empty()) short_of = cond;
+  }
+  if (!short_of.empty()) {
+    c.ranked = false;
+    n << ", so it is not ranked: " << short_of << " keeps fewer than the " << need
+      << " beds a signature needs (" << kept.str() << ")";
+  } else {
+    n << "; its signature averages the beds that ran (" << kept.str() << ")";
+  }
+  c.note = n.str();
+  return c;
+}
+
 DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   DiagnosisResult result;
@@ -361,19 +397,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
 
   const scenarios::FurrowConfig base = scenarios::load_furrow_config(o.scenario.string(), o.set);
   std::vector<Mechanism> mech = standard_mechanisms(base);
+  set_probes(mech, o.probes);
   if (!o.mechanisms.empty()) {
     std::vector<Mechanism> keep;
-    for (const std::string& id : o.mechanisms) {
-      const auto it =
-          std::find_if(mech.begin(), mech.end(), [&](const Mechanism& m) { return m.id == id; });
-      if (it == mech.end()) {
-        std::string all;
-        for (const Mechanism& m : mech) all += (all.empty() ? "" : ", ") + m.id;
-        throw std::invalid_argument("--mechanisms: '" + id + "' is not in the registry (" + all +
-                                    ")");
-      }
-      keep.push_back(*it);
-    }
+    for (const std::string& id : o.mechanisms)
+      keep.push_back(find_mechanism(mech, id, "--mechanisms"));
     mech = keep;
   }
   const std::size_t mbase = scenarios::materials_set_entries(o.scenario.string());
@@ -392,6 +420,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
            << plan.fit_levels << " fit levels, up to " << plan.runs << " runs\n";
   for (const Mechanism& m : mech)
     if (!m.caveat.empty()) progress << "diagnose: caveat, " << m.id << ": " << m.caveat << "\n";
+  for (const std::string& p : o.probes) progress << "diagnose: probe moved: " << p << "\n";
 
   Realisations real;
   real.recorded = recs;
@@ -410,7 +439,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   auto per_seed = [&](const PhaseResult& ph, const std::vector<RunSpec>& runs, int m) {
     std::vector<std::vector<io::Recording>> out(static_cast<std::size_t>(plan.seeds));
     for (std::size_t k = 0; k < runs.size(); ++k) {
-      if (runs[k].mechanism != m) continue;
+      // A failed run (signatures only: a failed base run stops the diagnosis) leaves its
+      // bed without that condition; signature_coverage decided that enough beds ran.
+      if (runs[k].mechanism != m || ph.dirs[k].empty()) continue;
       const RunRecordings& rr = reader.read(ph.dirs[k], runs[k].condition);
       auto& v = out.at(static_cast<std::size_t>(runs[k].seed - base.bin.seed));
       v.push_back(rr.furrow);
@@ -429,7 +460,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
 
   // --- signatures: each mechanism at its probe value, every condition, every seed; each bed's
   // probe is paired with that bed's base run and the pairs averaged (one bed's signature
-  // carries that bed's chaotic response in full; S beds cut it by about √S)
+  // carries that bed's chaotic response in full; S beds cut it by about √S). A bed whose
+  // probe run failed is left out of that condition's mean (signature_coverage).
   std::vector<RunSpec> sig_runs;
   for (int m = 0; m < M; ++m)
     for (const std::string& c : order)
@@ -440,15 +472,17 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   std::vector<std::string> notes;
   std::vector<int> probe_of(static_cast<std::size_t>(M), -1);  // mechanism → its probe, or -1
   for (int m = 0; m < M; ++m) {
-    std::string failed_log;
+    std::vector<FailedRun> failed;
     for (std::size_t k = 0; k < sig_runs.size(); ++k)
-      if (sig_runs[k].mechanism == m && ps.dirs[k].empty() && failed_log.empty())
-        failed_log = ps.logs[k].string();
-    if (!failed_log.empty()) {
-      notes.push_back(mech[m].id + ": a signature run failed (see " + failed_log +
-                      "), so it is not ranked");
-      continue;
+      if (sig_runs[k].mechanism == m && ps.dirs[k].empty())
+        failed.push_back({sig_runs[k].condition, static_cast<int>(sig_runs[k].seed - base.bin.seed),
+                          ps.logs[k].string()});
+    const SignatureCoverage cover = signature_coverage(mech[m].id, order, plan.seeds, failed);
+    if (!cover.note.empty()) {
+      progress << "diagnose: " << cover.note << "\n";
+      notes.push_back(cover.note);
     }
+    if (!cover.ranked) continue;
     probe_of[static_cast<std::size_t>(m)] = static_cast<int>(real.probes.size());
     real.probes.push_back({mech[m].id,
                            mech[m].probe - mech[m].base,
@@ -646,6 +680,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
   j["scenario"] = fs::absolute(o.scenario).lexically_normal().string();
   j["set"] = o.set;
+  j["probes_set"] = o.probes;
   {
     ordered_json a = ordered_json::array();
     for (const io::Recording& r : recs)
@@ -881,6 +916,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   }
   for (const Mechanism& m : mech)
     if (!m.caveat.empty()) md << "\n**Caveat, " << m.title << ":** " << m.caveat << ".\n";
+  if (!o.probes.empty()) {
+    md << "\nProbes moved with `--probe` (signatures measured there, extrapolated linearly):";
+    for (const std::string& p : o.probes) md << " `" << p << "`";
+    md << ".\n";
+  }
   md << "\n### Detection limits\n\nHow far each parameter must be from the base before "
         "these data would name it: residuals that are exactly Δθ × its signature (no noise, "
         "every σ as estimated here), ranked as above, reach ΔBIC "

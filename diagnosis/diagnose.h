@@ -36,6 +36,8 @@ struct DiagnoseOptions {
   std::vector<std::string> fit_conditions;
   std::vector<std::string> set;         ///< `key=value` overrides of every run (e.g. fidelity)
   std::vector<std::string> mechanisms;  ///< registry ids to consider; empty: all
+  /// `id=value`: that mechanism's probe θ instead of the registry's (set_probes).
+  std::vector<std::string> probes;
   double threshold_sigma = 3.0;
   RankSettings rank;
   /// Name a mechanism only if it is first with each recorded pass, and each simulated bed,
@@ -71,6 +73,33 @@ inline constexpr int kMaxSeeds = 8;
 /// at least: one bed cannot tell the diagnosis how much another bed differs, and without that
 /// every mismatch looks significant (with one, the blinded null case named a mechanism).
 BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms);
+
+/// A signature run that failed: its condition, its bed (0-based index of the plan's seeds)
+/// and where its log is.
+struct FailedRun {
+  std::string condition;
+  int bed = 0;
+  std::string log;
+};
+
+/// Whether a mechanism whose probe runs partly failed is still ranked.
+struct SignatureCoverage {
+  bool ranked = true;
+  std::string note;  ///< "" when every run ran; else which failed and what was done
+};
+
+/// The beds a condition must keep for a mechanism to be ranked: min(seeds, 3). Its signature
+/// averages the beds whose probe ran (average_signatures); with three, every leave-one-out
+/// subset keeps the two that measure the beds' scatter. Fewer would drop the condition's
+/// features, which the ranking reads as unmoved: a claim no run made.
+inline int min_signature_beds(int seeds) { return seeds < 3 ? seeds : 3; }
+
+/// Checks a mechanism's failed signature runs (`failed`, any order) against the `conditions`
+/// run on `seeds` beds each: ranked when every condition keeps min_signature_beds(seeds), and
+/// the note says which runs failed and what the signature averages, or why it is not ranked.
+SignatureCoverage signature_coverage(const std::string& mechanism,
+                                     const std::vector<std::string>& conditions, int seeds,
+                                     const std::vector<FailedRun>& failed);
 
 struct DiagnosisResult {
   bool supported = false;

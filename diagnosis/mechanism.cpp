@@ -3,6 +3,8 @@
 #include "scenarios/calibration_config.h"  // value_text
 
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <string>
 
 namespace furrow::diagnosis {
@@ -160,6 +162,46 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
        {{"towing.fluctuation_kmh", false, 0.0, 1.0}},
        {{"towing.fluctuation_hz", scenarios::value_text(base.towing.fluctuation_frequency), "5"}}});
   return out;
+}
+
+Mechanism& find_mechanism(std::vector<Mechanism>& mech, const std::string& id,
+                          const std::string& what) {
+  const auto it =
+      std::find_if(mech.begin(), mech.end(), [&](const Mechanism& m) { return m.id == id; });
+  if (it != mech.end()) return *it;
+  std::string all;
+  for (const Mechanism& m : mech) all += (all.empty() ? "" : ", ") + m.id;
+  throw std::invalid_argument(what + ": '" + id + "' is not in the registry (" + all + ")");
+}
+
+void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& probes) {
+  for (const std::string& p : probes) {
+    const auto eq = p.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw std::invalid_argument("--probe '" + p + "': expected id=value (e.g. " +
+                                  "clay_steel_adhesion=14)");
+    const std::string id = p.substr(0, eq), text = p.substr(eq + 1);
+    Mechanism* const it = &find_mechanism(mech, id, "--probe '" + p + "'");
+    double v = 0.0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    std::string range = "[";  // appended, not "[" + …: GCC 12 warns falsely (-Wrestrict)
+    range += scenarios::value_text(it->lo) + ", " + scenarios::value_text(it->hi) + "] " + it->unit;
+    if (used == 0 || used != text.size() || !std::isfinite(v))
+      throw std::invalid_argument("--probe '" + p + "': '" + text +
+                                  "' is not a number; allowed: " + range);
+    if (v < it->lo || v > it->hi)
+      throw std::invalid_argument("--probe '" + p + "': " + text + " " + it->unit +
+                                  " is outside the plausible range " + range);
+    if (v == it->base)
+      throw std::invalid_argument("--probe '" + p + "': " + text + " " + it->unit +
+                                  " is the base value; a probe must move the parameter");
+    it->probe = v;
+  }
 }
 
 void mechanism_settings(const Mechanism& m, double theta, std::vector<std::string>& scenario,

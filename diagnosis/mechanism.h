@@ -55,6 +55,18 @@ struct Mechanism {
 /// walls; models/materials/clay_study.yaml's bin_steel is the walls' own).
 std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base);
 
+/// The mechanism `id` in `mech`; std::invalid_argument "<what>: '<id>' is not in the registry
+/// (<every id>)" when there is none.
+Mechanism& find_mechanism(std::vector<Mechanism>& mech, const std::string& id,
+                          const std::string& what);
+
+/// Moves probes: each `id=value` sets that mechanism's probe θ (its parameter's unit), e.g.
+/// to the magnitude a user suspects, since a signature measured at one θ is extrapolated
+/// linearly to another. std::invalid_argument, naming `--probe`, the entry, the value and
+/// what is allowed, for text without '=', an id not in `mech`, a value that is not a number,
+/// outside [lo, hi] or equal to the base value (a probe must move the parameter).
+void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& probes);
+
 /// Every setting of m at θ, base or not, so that runs differing only in θ set the same keys:
 /// scenario keys as "key=value" in `scenario`, material-set keys as "key=value" in
 /// `material` (to be appended to the scenario's materials_set list).

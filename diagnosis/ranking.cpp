@@ -166,22 +166,26 @@ double signature_similarity(const Signature& a, const Signature& b,
 Signature average_signatures(const std::vector<Signature>& per_bed) {
   if (per_bed.empty()) throw std::invalid_argument("average_signatures: no signature");
   if (per_bed.size() == 1) return per_bed.front();
-  const double n = static_cast<double>(per_bed.size());
   Signature out;
   out.mechanism = per_bed.front().mechanism;
   out.step = per_bed.front().step;
+  // Per feature, in order of first appearance: every bed's (slope, se) that has it.
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<std::pair<double, double>>> beds;
+  for (const Signature& s : per_bed)
+    for (const auto& [name, sl] : s.slope) {
+      auto& v = beds[name];
+      if (v.empty()) names.push_back(name);
+      v.push_back(sl);
+    }
   std::vector<std::string> groups;                      // per output slope: its channel key
   std::map<std::string, std::pair<double, int>> ratio;  // channel: Σ (empirical / model), count
-  for (const auto& [name, sl] : per_bed.front().slope) {
-    std::vector<std::pair<double, double>> v{sl};
-    for (std::size_t b = 1; b < per_bed.size(); ++b) {
-      const auto& other = per_bed[b].slope;
-      const auto it =
-          std::find_if(other.begin(), other.end(), [&](const auto& e) { return e.first == name; });
-      if (it == other.end()) break;
-      v.push_back(it->second);
-    }
-    if (v.size() != per_bed.size()) continue;
+  for (const std::string& name : names) {
+    const std::vector<std::pair<double, double>>& v = beds[name];
+    // Two beds at least: one cannot show how much the beds' slopes scatter. A bed whose
+    // probe (or base) run failed lacks that run's features; the others still measure them.
+    if (v.size() < 2) continue;
+    const double n = static_cast<double>(v.size());
     // The modelled variance of the mean: the beds' median own error² over n (not their mean:
     // one bed whose run jammed against the bin's end wall would set every bed's error, as in
     // combine_features; with two beds the median is the mean).

@@ -58,8 +58,11 @@ Signature signature(const std::string& mechanism, double step, const FeatureSet&
 /// error; with two beds it is √(Σ se²) / n), scaled up per channel ("<condition>.<channel>", every
 /// kind of feature together: with two or three beds a finer pool has too few degrees of freedom)
 /// when the beds' slopes scatter more than their errors say (the pooled ratio of the between-bed
-/// variance of the mean to the modelled one; never scaled down). Features missing from a bed
-/// are dropped. One signature is returned as it is. The pairing shares the bed's seed; a
+/// variance of the mean to the modelled one; never scaled down). n is per feature: the beds
+/// that have it (a bed whose probe run failed lacks that run's features). A feature fewer than
+/// two beds have is dropped, and rank_mechanisms then reads it as unmoved, so a diagnosis
+/// ranks a mechanism only where enough beds ran (signature_coverage, diagnosis/diagnose.h).
+/// One signature is returned as it is. The pairing shares the bed's seed; a
 /// mechanism in the bed's cache key (rolling friction) settles its own bed from that seed.
 Signature average_signatures(const std::vector<Signature>& per_bed);
 

@@ -69,3 +69,38 @@ TEST_CASE("a bad steady end or an unreadable recording is refused before any run
   CHECK_THROWS_WITH(diagnosis::run_diagnosis(o, progress), Catch::Contains("uphill_1.csv"));
   CHECK_FALSE(fs::exists(dir.path() / "out" / "runs"));
 }
+
+TEST_CASE("a mechanism with failed signature runs is ranked while each condition keeps three beds",
+          "[diagnosis]") {
+  using diagnosis::signature_coverage;
+  const std::vector<std::string> conds{"downhill", "uphill", "uphill_7kmh"};
+  CHECK(diagnosis::min_signature_beds(1) == 1);
+  CHECK(diagnosis::min_signature_beds(2) == 2);
+  CHECK(diagnosis::min_signature_beds(6) == 3);
+  // Every run ran: ranked, nothing to say.
+  const auto all = signature_coverage("adhesion", conds, 6, {});
+  CHECK(all.ranked);
+  CHECK(all.note.empty());
+  // One of 18 failed: ranked on the five beds that ran there, and the note says so.
+  const auto one = signature_coverage("adhesion", conds, 6, {{"downhill", 5, "runs/x/log.txt"}});
+  CHECK(one.ranked);
+  CHECK_THAT(one.note, Catch::Contains("1 of its 18 signature runs failed (downhill bed 6, see "
+                                       "runs/x/log.txt)"));
+  CHECK_THAT(one.note, Catch::Contains("averages the beds that ran (5 of 6 in downhill)"));
+  // Three lost in one condition leaves three: still ranked; four leave two: not.
+  std::vector<diagnosis::FailedRun> lost;
+  for (int b : {0, 2, 4}) lost.push_back({"uphill", b, "log"});
+  CHECK(signature_coverage("adhesion", conds, 6, lost).ranked);
+  lost.push_back({"uphill", 5, "log"});
+  lost.push_back({"downhill", 1, "log"});
+  const auto four = signature_coverage("adhesion", conds, 6, lost);
+  CHECK_FALSE(four.ranked);
+  CHECK_THAT(four.note, Catch::Contains("5 of its 18 signature runs failed"));
+  CHECK_THAT(four.note, Catch::Contains("; 2 more)"));
+  CHECK_THAT(four.note, Catch::Contains("not ranked: uphill keeps fewer than the 3 beds"));
+  CHECK_THAT(four.note, Catch::Contains("(5 of 6 in downhill, 2 of 6 in uphill)"));
+  // Two or three beds: none may be lost (two beds must stay, or three for leave one out).
+  CHECK_FALSE(signature_coverage("m", conds, 2, {{"uphill", 1, "log"}}).ranked);
+  CHECK_FALSE(signature_coverage("m", conds, 3, {{"uphill", 0, "log"}}).ranked);
+  CHECK(signature_coverage("m", conds, 4, {{"uphill", 0, "log"}}).ranked);
+}

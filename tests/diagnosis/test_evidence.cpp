@@ -129,6 +129,41 @@ TEST_CASE("leaving one out drops that pass where two stay, and that bed everywhe
   CHECK_THROWS_AS(assess(bad, settings(), 3.0, {}), std::invalid_argument);
 }
 
+TEST_CASE("a bed whose probe run failed leaves that condition's signature to the others",
+          "[diagnosis]") {
+  const Realisations r = realisations(1.0);
+  Realisations lost = r;
+  // Bed 3's probe of A ran condition "c" only: its "d" run failed.
+  auto& bed3 = lost.probes[0].per_seed[2];
+  bed3.erase(std::remove_if(bed3.begin(), bed3.end(),
+                            [](const io::Recording& x) { return x.conditions.condition == "d"; }),
+             bed3.end());
+  const Evidence full = assess(r, settings(), 3.0, {});
+  const Evidence e = assess(lost, settings(), 3.0, {});
+  // "d" is still in the signature, from beds 1 and 2: A shifts every sample by 2 per unit θ,
+  // and each bed's pair shares its noise, so each bed's slope is 2 for a level (0 for the
+  // fluctuation) and so is the mean of any beds.
+  REQUIRE(e.signatures[0].slope.size() == full.signatures[0].slope.size());
+  int levels = 0;
+  for (const auto& [name, sl] : e.signatures[0].slope) {
+    INFO(name);
+    const bool level = name.find("fluctuation") == std::string::npos;
+    levels += level ? 1 : 0;
+    CHECK(sl.first == Approx(level ? 2.0 : 0.0).margin(1e-9));
+  }
+  CHECK(levels >= 6);  // both conditions' windows and entries
+  const auto repeats = [](const FeatureSet& f, const std::string& name) {
+    for (const Feature& x : f)
+      if (x.name == name) return x.repeats;
+    return 0;
+  };
+  CHECK(repeats(e.probe.at(0), "d.depth.w1") == 2);
+  CHECK(repeats(e.probe.at(0), "c.depth.w1") == 3);
+  REQUIRE(e.ranking.supported);
+  CHECK(e.ranking.candidates.front().mechanism == "A");
+  CHECK(e.ranking.candidates.front().delta_theta == Approx(0.5).margin(0.1));
+}
+
 TEST_CASE("a leader that one realisation unseats is not named", "[diagnosis]") {
   Ranking r = names_a(14.2);
   Stability st;

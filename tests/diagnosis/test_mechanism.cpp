@@ -122,3 +122,33 @@ TEST_CASE("clay-steel adhesion moves the opener's contact and leaves the bin's w
   for (const auto& m : diagnosis::standard_mechanisms(shared))
     if (m.id != "clay_steel_adhesion") CHECK(m.caveat.empty());
 }
+
+TEST_CASE("a probe moved with --probe is checked against its mechanism's range", "[diagnosis]") {
+  const auto cfg = scenarios::load_furrow_config(
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml", {});
+  auto reg = diagnosis::standard_mechanisms(cfg);
+  const double pan_probe = find(reg, "plough_pan").probe;
+  diagnosis::set_probes(reg, {"clay_steel_adhesion=14", "linkage_friction=60.5"});
+  CHECK(find(reg, "clay_steel_adhesion").probe == 14.0);
+  CHECK(find(reg, "linkage_friction").probe == 60.5);
+  CHECK(find(reg, "plough_pan").probe == pan_probe);  // the others keep the registry's
+  const auto bad = [&](const std::string& p) {
+    auto r = diagnosis::standard_mechanisms(cfg);
+    try {
+      diagnosis::set_probes(r, {p});
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK_THAT(bad("clay_steel_adhesion"), Catch::Contains("expected id=value"));
+  CHECK_THAT(bad("=3"), Catch::Contains("expected id=value"));
+  CHECK_THAT(bad("glue=3"), Catch::Contains("'glue' is not in the registry (clay_steel_adhesion"));
+  CHECK_THAT(bad("clay_steel_adhesion=14x"),
+             Catch::Contains("'14x' is not a number; allowed: [0, 20] J/m²"));
+  CHECK_THAT(bad("clay_steel_adhesion=25"),
+             Catch::Contains("--probe 'clay_steel_adhesion=25': 25 J/m² is outside the plausible "
+                             "range [0, 20] J/m²"));
+  CHECK_THAT(bad("linkage_friction=0"), Catch::Contains("is the base value"));
+  CHECK(bad("linkage_friction=100").empty());  // the range's bound is allowed
+}

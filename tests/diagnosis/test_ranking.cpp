@@ -251,7 +251,7 @@ TEST_CASE("signatures on several beds average, and their scatter widens the erro
     return Signature{"m", 2.0, std::move(slope)};
   };
   // Two beds that agree within their errors: the mean, error √(Σ se²) / n; a feature one
-  // bed lacks is dropped.
+  // of the two lacks is dropped.
   const Signature a = average_signatures({sig({{"up.depth.w1", {1.0, 0.2}},
                                                {"up.draft.w1", {10.0, 3.0}},
                                                {"up.draft.w2", {8.0, 3.0}},
@@ -293,6 +293,21 @@ TEST_CASE("signatures on several beds average, and their scatter widens the erro
     six.push_back(sig({{"up.draft.w1", {1.0 + k, k == 5 ? 3.0e4 : 3.0}}}));
   CHECK(average_signatures(six).slope[0].second.first == Approx(3.5));
   CHECK(average_signatures(six).slope[0].second.second == Approx(3.0 / std::sqrt(6.0)));
+  // Three beds, the third without "up.draft.w2" (its probe run failed): that feature is the
+  // mean of the two that have it, its error theirs over √2; one that a single bed has is
+  // dropped (one bed cannot show the scatter).
+  const Signature d =
+      average_signatures({sig({{"up.draft.w1", {1.0, 3.0}}, {"up.draft.w2", {2.0, 3.0}}}),
+                          sig({{"up.draft.w1", {2.0, 3.0}}, {"up.draft.w2", {4.0, 3.0}}}),
+                          sig({{"up.draft.w1", {3.0, 3.0}}, {"dn.draft.w1", {9.0, 3.0}}})});
+  REQUIRE(d.slope.size() == 2);
+  CHECK(d.slope[0].first == "up.draft.w1");
+  CHECK(d.slope[0].second.first == Approx(2.0));
+  CHECK(d.slope[1].first == "up.draft.w2");
+  CHECK(d.slope[1].second.first == Approx(3.0));
+  // between-bed variances of the mean 1/3 and 1 against modelled 3 and 4.5: not scaled
+  CHECK(d.slope[0].second.second == Approx(3.0 / std::sqrt(3.0)));
+  CHECK(d.slope[1].second.second == Approx(3.0 / std::sqrt(2.0)));
   // One bed is returned as it is; none is an error.
   CHECK(average_signatures({sig({{"x.y.z", {3.0, 1.0}}})}).slope[0].second.second == 1.0);
   CHECK_THROWS_AS(average_signatures({}), std::invalid_argument);
