@@ -397,7 +397,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
 
   const scenarios::FurrowConfig base = scenarios::load_furrow_config(o.scenario.string(), o.set);
   std::vector<Mechanism> mech = standard_mechanisms(base);
-  set_probes(mech, o.probes);
+  set_probes(mech, o.probes, o.mechanisms);
   if (!o.mechanisms.empty()) {
     std::vector<Mechanism> keep;
     for (const std::string& id : o.mechanisms)
@@ -553,6 +553,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       return out;
     };
     pts.push_back({L.base, restrict(sim_base)});
+    // The probe's point averages the beds whose probe ran, the base's every bed: with a lost
+    // bed the two are no longer paired bed by bed, which the errors' floor at the beds'
+    // spread (fit_parameter) covers.
     pts.push_back({L.probe, restrict(ev.probe.at(static_cast<std::size_t>(probe_of[lead])))});
     for (double t : levels) {
       std::vector<std::size_t> idx;

@@ -12,6 +12,7 @@
 #include "diagnosis/mechanism.h"
 #include "diagnosis/ranking.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -88,11 +89,12 @@ struct SignatureCoverage {
   std::string note;  ///< "" when every run ran; else which failed and what was done
 };
 
-/// The beds a condition must keep for a mechanism to be ranked: min(seeds, 3). Its signature
-/// averages the beds whose probe ran (average_signatures); with three, every leave-one-out
-/// subset keeps the two that measure the beds' scatter. Fewer would drop the condition's
-/// features, which the ranking reads as unmoved: a claim no run made.
-inline int min_signature_beds(int seeds) { return seeds < 3 ? seeds : 3; }
+/// The beds a condition must keep for a mechanism to be ranked: min(seeds, 3), i.e.
+/// kMinBedsToLeaveOut. Its signature averages the beds whose probe ran (average_signatures);
+/// with three, every leave-one-out subset keeps the two that measure the beds' scatter.
+/// Fewer would drop the condition's features, which the ranking reads as unmoved: a claim no
+/// run made.
+inline int min_signature_beds(int seeds) { return std::min(seeds, kMinBedsToLeaveOut); }
 
 /// Checks a mechanism's failed signature runs (`failed`, any order) against the `conditions`
 /// run on `seeds` beds each: ranked when every condition keeps min_signature_beds(seeds), and

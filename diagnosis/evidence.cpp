@@ -97,7 +97,7 @@ Stability leave_one_out(const Realisations& r, const FeatureSettings& features,
     if (reps.size() >= 3) numbers.insert(reps.begin(), reps.end());
   std::vector<std::pair<LeftOut, std::string>> subsets;
   for (int n : numbers) subsets.push_back({{n, -1}, "recorded pass " + std::to_string(n)});
-  if (r.base.size() >= 3)
+  if (r.base.size() >= static_cast<std::size_t>(kMinBedsToLeaveOut))
     for (std::size_t s = 0; s < r.base.size(); ++s)
       subsets.push_back({{-1, static_cast<int>(s)}, "simulated bed " + std::to_string(s + 1)});
   for (const auto& [which, label] : subsets) {

@@ -3,7 +3,9 @@
 #include "scenarios/calibration_config.h"  // value_text
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <set>
 #include <stdexcept>
 #include <string>
 
@@ -174,33 +176,43 @@ Mechanism& find_mechanism(std::vector<Mechanism>& mech, const std::string& id,
   throw std::invalid_argument(what + ": '" + id + "' is not in the registry (" + all + ")");
 }
 
-void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& probes) {
+void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& probes,
+                const std::vector<std::string>& considered) {
+  std::set<std::string> seen;
   for (const std::string& p : probes) {
+    const std::string what = "--probe '" + p + "'";
     const auto eq = p.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw std::invalid_argument("--probe '" + p + "': expected id=value (e.g. " +
-                                  "clay_steel_adhesion=14)");
+      throw std::invalid_argument(what + ": expected id=value (e.g. clay_steel_adhesion=14)");
     const std::string id = p.substr(0, eq), text = p.substr(eq + 1);
-    Mechanism* const it = &find_mechanism(mech, id, "--probe '" + p + "'");
-    double v = 0.0;
-    std::size_t used = 0;
-    try {
-      v = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
+    Mechanism& m = find_mechanism(mech, id, what);
+    if (!considered.empty() &&
+        std::find(considered.begin(), considered.end(), id) == considered.end()) {
+      std::string kept;
+      for (const std::string& c : considered) kept += (kept.empty() ? "" : ", ") + c;
+      throw std::invalid_argument(what + ": '" + id + "' is not among --mechanisms (" + kept +
+                                  "), so it has no signature to probe");
     }
-    std::string range = "[";  // appended, not "[" + …: GCC 12 warns falsely (-Wrestrict)
-    range += scenarios::value_text(it->lo) + ", " + scenarios::value_text(it->hi) + "] " + it->unit;
-    if (used == 0 || used != text.size() || !std::isfinite(v))
-      throw std::invalid_argument("--probe '" + p + "': '" + text +
-                                  "' is not a number; allowed: " + range);
-    if (v < it->lo || v > it->hi)
-      throw std::invalid_argument("--probe '" + p + "': " + text + " " + it->unit +
-                                  " is outside the plausible range " + range);
-    if (v == it->base)
-      throw std::invalid_argument("--probe '" + p + "': " + text + " " + it->unit +
-                                  " is the base value; a probe must move the parameter");
-    it->probe = v;
+    if (!seen.insert(id).second)
+      throw std::invalid_argument(what + ": " + id + " is probed twice; give it once");
+    const std::string unit = m.unit == "1" ? "" : " " + m.unit;  // a factor has no unit word
+    std::string allowed = "; allowed: [";  // appended: "…" + std::string warns falsely in GCC 12
+    allowed += scenarios::value_text(m.lo) + ", " + scenarios::value_text(m.hi) + "]" + unit +
+               ", at least " + scenarios::value_text(1e-3 * (m.hi - m.lo)) + unit +
+               " from the base value " + scenarios::value_text(m.base) + unit;
+    // from_chars: the whole text, decimal only (no leading space, no hex, no "+").
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
+      throw std::invalid_argument(what + ": '" + text + "' is not a number" + allowed);
+    if (v < m.lo || v > m.hi)
+      throw std::invalid_argument(what + ": " + text + unit + " is outside the plausible range" +
+                                  allowed);
+    // A signature is Δfeature / Δθ: a step far below the range would divide noise by nothing.
+    if (std::abs(v - m.base) < 1e-3 * (m.hi - m.lo))
+      throw std::invalid_argument(what + ": " + text + unit +
+                                  " does not move the parameter far enough" + allowed);
+    m.probe = v;
   }
 }
 

@@ -62,10 +62,12 @@ Mechanism& find_mechanism(std::vector<Mechanism>& mech, const std::string& id,
 
 /// Moves probes: each `id=value` sets that mechanism's probe θ (its parameter's unit), e.g.
 /// to the magnitude a user suspects, since a signature measured at one θ is extrapolated
-/// linearly to another. std::invalid_argument, naming `--probe`, the entry, the value and
-/// what is allowed, for text without '=', an id not in `mech`, a value that is not a number,
-/// outside [lo, hi] or equal to the base value (a probe must move the parameter).
-void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& probes);
+/// linearly to another. `considered`: the ids of --mechanisms (empty: all). Each id at most
+/// once. std::invalid_argument, naming `--probe`, the entry, the value and what is allowed,
+/// for text without '=', an id not in `mech` or not considered, a repeated id, a value that is
+/// not a decimal number, outside [lo, hi], or within 0.1 % of the range of the base value.
+void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& probes,
+                const std::vector<std::string>& considered = {});
 
 /// Every setting of m at θ, base or not, so that runs differing only in θ set the same keys:
 /// scenario keys as "key=value" in `scenario`, material-set keys as "key=value" in

@@ -184,7 +184,7 @@ Signature average_signatures(const std::vector<Signature>& per_bed) {
     const std::vector<std::pair<double, double>>& v = beds[name];
     // Two beds at least: one cannot show how much the beds' slopes scatter. A bed whose
     // probe (or base) run failed lacks that run's features; the others still measure them.
-    if (v.size() < 2) continue;
+    if (v.size() < static_cast<std::size_t>(kMinBedsForScatter)) continue;
     const double n = static_cast<double>(v.size());
     // The modelled variance of the mean: the beds' median own error² over n (not their mean:
     // one bed whose run jammed against the bin's end wall would set every bed's error, as in

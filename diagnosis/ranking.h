@@ -65,6 +65,8 @@ Signature signature(const std::string& mechanism, double step, const FeatureSet&
 /// One signature is returned as it is. The pairing shares the bed's seed; a
 /// mechanism in the bed's cache key (rolling friction) settles its own bed from that seed.
 Signature average_signatures(const std::vector<Signature>& per_bed);
+/// Beds a feature needs in average_signatures: one bed cannot show how much the beds scatter.
+inline constexpr int kMinBedsForScatter = 2;
 
 /// How alike two signatures look to the ranking: the cosine of the angle between them with
 /// each scored residual's feature weighted by 1/σ² (σ: the residual's), over the features

@@ -99,6 +99,12 @@ TEST_CASE("a mechanism with failed signature runs is ranked while each condition
   CHECK_THAT(four.note, Catch::Contains("; 2 more)"));
   CHECK_THAT(four.note, Catch::Contains("not ranked: uphill keeps fewer than the 3 beds"));
   CHECK_THAT(four.note, Catch::Contains("(5 of 6 in downhill, 2 of 6 in uphill)"));
+  // Losses are counted per condition: one in each of three conditions leaves every one 3 of 4.
+  const auto spread = signature_coverage(
+      "m", conds, 4, {{"downhill", 0, "a"}, {"uphill", 1, "b"}, {"uphill_7kmh", 2, "c"}});
+  CHECK(spread.ranked);
+  CHECK_THAT(spread.note, Catch::Contains("(3 of 4 in downhill, 3 of 4 in uphill, 3 of 4 in "
+                                          "uphill_7kmh)"));
   // Two or three beds: none may be lost (two beds must stay, or three for leave one out).
   CHECK_FALSE(signature_coverage("m", conds, 2, {{"uphill", 1, "log"}}).ranked);
   CHECK_FALSE(signature_coverage("m", conds, 3, {{"uphill", 0, "log"}}).ranked);

@@ -131,16 +131,18 @@ TEST_CASE("leaving one out drops that pass where two stay, and that bed everywhe
 
 TEST_CASE("a bed whose probe run failed leaves that condition's signature to the others",
           "[diagnosis]") {
+  // assess takes whatever beds ran; which losses still rank a mechanism is diagnose's rule
+  // (signature_coverage: with three beds, none may be lost, since leave one out would keep
+  // one). Here the signature alone: bed 1's probe of A ran condition "c" only.
   const Realisations r = realisations(1.0);
   Realisations lost = r;
-  // Bed 3's probe of A ran condition "c" only: its "d" run failed.
-  auto& bed3 = lost.probes[0].per_seed[2];
-  bed3.erase(std::remove_if(bed3.begin(), bed3.end(),
+  auto& bed1 = lost.probes[0].per_seed[0];
+  bed1.erase(std::remove_if(bed1.begin(), bed1.end(),
                             [](const io::Recording& x) { return x.conditions.condition == "d"; }),
-             bed3.end());
+             bed1.end());
   const Evidence full = assess(r, settings(), 3.0, {});
   const Evidence e = assess(lost, settings(), 3.0, {});
-  // "d" is still in the signature, from beds 1 and 2: A shifts every sample by 2 per unit θ,
+  // "d" is still in the signature, from beds 2 and 3: A shifts every sample by 2 per unit θ,
   // and each bed's pair shares its noise, so each bed's slope is 2 for a level (0 for the
   // fluctuation) and so is the mean of any beds.
   REQUIRE(e.signatures[0].slope.size() == full.signatures[0].slope.size());

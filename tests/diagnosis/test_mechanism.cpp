@@ -144,11 +144,32 @@ TEST_CASE("a probe moved with --probe is checked against its mechanism's range",
   CHECK_THAT(bad("clay_steel_adhesion"), Catch::Contains("expected id=value"));
   CHECK_THAT(bad("=3"), Catch::Contains("expected id=value"));
   CHECK_THAT(bad("glue=3"), Catch::Contains("'glue' is not in the registry (clay_steel_adhesion"));
-  CHECK_THAT(bad("clay_steel_adhesion=14x"),
-             Catch::Contains("'14x' is not a number; allowed: [0, 20] J/m²"));
+  // The base is 2.798 J/m²: what is allowed is said with every refusal.
+  const std::string allowed = "allowed: [0, 20] J/m², at least 0.02 J/m² from the base value 2.798";
+  CHECK_THAT(bad("clay_steel_adhesion=14x"), Catch::Contains("'14x' is not a number; " + allowed));
+  for (const char* text : {" 14", "14 ", "0x10", "+14", "nan", "inf", ""}) {
+    INFO("'" << text << "'");
+    CHECK_THAT(bad(std::string("clay_steel_adhesion=") + text), Catch::Contains("is not a number"));
+  }
   CHECK_THAT(bad("clay_steel_adhesion=25"),
              Catch::Contains("--probe 'clay_steel_adhesion=25': 25 J/m² is outside the plausible "
-                             "range [0, 20] J/m²"));
-  CHECK_THAT(bad("linkage_friction=0"), Catch::Contains("is the base value"));
+                             "range; " +
+                             allowed));
+  CHECK_THAT(bad("clay_steel_adhesion=2.8"), Catch::Contains("does not move the parameter"));
+  CHECK_THAT(bad("linkage_friction=0"), Catch::Contains("does not move the parameter"));
+  CHECK_THAT(bad("linkage_friction=-0"), Catch::Contains("does not move the parameter"));
   CHECK(bad("linkage_friction=100").empty());  // the range's bound is allowed
+  CHECK(bad("clay_steel_adhesion=1e1").empty());
+  // A factor has no unit word: "7 is outside", not "7 1 is outside".
+  CHECK_THAT(bad("plough_pan=7"),
+             Catch::Contains("7 is outside the plausible range; allowed: [1, 6], at least"));
+  // Once per mechanism, and only for one the diagnosis considers.
+  auto r = diagnosis::standard_mechanisms(cfg);
+  CHECK_THROWS_WITH(diagnosis::set_probes(r, {"linkage_friction=20", "linkage_friction=40"}),
+                    Catch::Contains("linkage_friction is probed twice"));
+  CHECK_THROWS_WITH(
+      diagnosis::set_probes(r, {"linkage_friction=20"}, {"plough_pan", "clay_steel_adhesion"}),
+      Catch::Contains("'linkage_friction' is not among --mechanisms (plough_pan, "
+                      "clay_steel_adhesion)"));
+  CHECK_NOTHROW(diagnosis::set_probes(r, {"linkage_friction=20"}, {"linkage_friction"}));
 }

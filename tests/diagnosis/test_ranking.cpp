@@ -293,13 +293,13 @@ TEST_CASE("signatures on several beds average, and their scatter widens the erro
     six.push_back(sig({{"up.draft.w1", {1.0 + k, k == 5 ? 3.0e4 : 3.0}}}));
   CHECK(average_signatures(six).slope[0].second.first == Approx(3.5));
   CHECK(average_signatures(six).slope[0].second.second == Approx(3.0 / std::sqrt(6.0)));
-  // Three beds, the third without "up.draft.w2" (its probe run failed): that feature is the
+  // Three beds, the first without "up.draft.w2" (its probe run failed): that feature is the
   // mean of the two that have it, its error theirs over √2; one that a single bed has is
   // dropped (one bed cannot show the scatter).
   const Signature d =
-      average_signatures({sig({{"up.draft.w1", {1.0, 3.0}}, {"up.draft.w2", {2.0, 3.0}}}),
-                          sig({{"up.draft.w1", {2.0, 3.0}}, {"up.draft.w2", {4.0, 3.0}}}),
-                          sig({{"up.draft.w1", {3.0, 3.0}}, {"dn.draft.w1", {9.0, 3.0}}})});
+      average_signatures({sig({{"up.draft.w1", {1.0, 3.0}}, {"dn.draft.w1", {9.0, 3.0}}}),
+                          sig({{"up.draft.w1", {2.0, 3.0}}, {"up.draft.w2", {2.0, 3.0}}}),
+                          sig({{"up.draft.w1", {3.0, 3.0}}, {"up.draft.w2", {4.0, 3.0}}})});
   REQUIRE(d.slope.size() == 2);
   CHECK(d.slope[0].first == "up.draft.w1");
   CHECK(d.slope[0].second.first == Approx(2.0));
