@@ -328,8 +328,8 @@ SignatureCoverage signature_coverage(const std::string& mechanism,
   const std::size_t total = conditions.size() * static_cast<std::size_t>(seeds);
   n << mechanism << ": " << failed.size() << " of its " << total << " signature runs failed (";
   for (std::size_t k = 0; k < failed.size() && k < 3; ++k)
-    n << (k > 0 ? "; " : "") << failed[k].condition << " bed " << failed[k].bed + 1 << ", see "
-      << failed[k].log;
+    n << (k > 0 ? "; " : "") << failed[k].condition << " bed " << failed[k].bed + 1 << " (seed "
+      << failed[k].seed << "), see " << failed[k].log;
   if (failed.size() > 3) n << "; " << failed.size() - 3 << " more";
   n << ")";
   const int need = min_signature_beds(seeds);
@@ -476,7 +476,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (std::size_t k = 0; k < sig_runs.size(); ++k)
       if (sig_runs[k].mechanism == m && ps.dirs[k].empty())
         failed.push_back({sig_runs[k].condition, static_cast<int>(sig_runs[k].seed - base.bin.seed),
-                          ps.logs[k].string()});
+                          sig_runs[k].seed, ps.logs[k].string()});
     const SignatureCoverage cover = signature_coverage(mech[m].id, order, plan.seeds, failed);
     if (!cover.note.empty()) {
       progress << "diagnose: " << cover.note << "\n";

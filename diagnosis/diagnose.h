@@ -13,6 +13,7 @@
 #include "diagnosis/ranking.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -79,7 +80,8 @@ BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms);
 /// and where its log is.
 struct FailedRun {
   std::string condition;
-  int bed = 0;
+  int bed = 0;             ///< 0-based, as the plan numbers the seeds
+  std::uint64_t seed = 0;  ///< the bed's bin.seed
   std::string log;
 };
 
