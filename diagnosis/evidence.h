@@ -71,15 +71,15 @@ struct Stability {
   bool stable = true;
 };
 
+/// Simulated beds needed before leave_one_out leaves one out: each subset keeps the
+/// kMinBedsForScatter that show the beds' scatter.
+inline constexpr int kMinBedsToLeaveOut = kMinBedsForScatter + 1;
+
 /// Each recorded pass number left out in turn (where every condition that has it keeps at
 /// least two passes; a condition recorded once or twice is kept whole), then each simulated
 /// bed (with three or more: one bed cannot show the bed-to-bed noise). `leader`: the full
 /// data's first candidate ("" for the null). Why: a named mechanism must not rest on one
 /// realisation (docs/diagnosis.md#statistics).
-/// Simulated beds needed before leave_one_out leaves one out: each subset keeps the
-/// kMinBedsForScatter that show the beds' scatter.
-inline constexpr int kMinBedsToLeaveOut = kMinBedsForScatter + 1;
-
 Stability leave_one_out(const Realisations& r, const FeatureSettings& features,
                         double threshold_sigma, const RankSettings& rank,
                         const std::string& leader);
