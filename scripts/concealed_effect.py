@@ -1,23 +1,30 @@
 #!/usr/bin/env python3
 """What a harness case's concealed effect does on the truth's own beds, against what the
-diagnosis' signature of that mechanism says it does (docs/diagnosis.md, the tenth look).
+diagnosis' signature of that mechanism says it does (docs/diagnosis.md, the eleventh look).
 
 The case's truth passes are paired with twins: the same generator (the same beds, the same
-noise and nuisance draws) with the concealed setting removed. The difference, pass by pass,
-is the effect on those beds. The diagnosis measured the mechanism's signature on its own
-beds (11, 12, ...) at its probe; times (truth value - base value) it is the effect it
-expects. Where the two disagree, no ranking can name the mechanism from these beds.
+seeds of noise and nuisance) with the concealed setting removed. The difference, pass by
+pass, is the effect on those beds. The generator draws every pass's noise from one stream,
+so a pass lost in only one of the two shifts the later passes' draws: the script says how
+many pairs start at the same travel (their noise cancels) and how many do not. The diagnosis
+measured the mechanism's signature on its own beds (11, 12, ...) at its probe; times
+(truth value - base value) it is the effect the ranking expects.
 
   python3 scripts/concealed_effect.py CASE [--out OUT] [--furrowsim BIN] [--diagnosis JSON]
 
 CASE: a case of scenarios/diagnosis/case_CASE.yaml whose truth and diagnosis are in
-OUT/CASE (default OUT=out/harness: `bash scripts/diagnosis_harness.sh CASE`). Writes the twin
-to OUT/CASE/twin/ (resumable: the generator keeps its finished runs) and prints, per
-feature, the effect (mean +- se and median of the six pass differences) beside the
-signature's expectation, then the effect's amplitude along the signature (1: as expected)
-and the cosine between the two (1/sigma^2-weighted). Features here are plain means of the
-samples over the steady region and its travel windows (the diagnosis' own are batch means
-over the same spans). Standard library only.
+OUT/CASE (default OUT=out/harness: `bash scripts/diagnosis_harness.sh CASE`). Writes the
+twin to OUT/CASE/twin/ (its generator.yaml and recordings; the generator keeps finished
+runs, so a second call runs nothing) and prints, per scored feature, the effect (mean, its
+error and t over the pairs, and their median) beside the expectation (and its error), then:
+- the amplitude of the effect along the expectation (1: as expected), with its error;
+- their cosine, each feature weighted by 1 / (effect error^2 + expectation error^2);
+- p: the share of the 2^n sign flips of the n pass pairs (whole passes: every condition of
+  that pass number) whose cosine reaches the observed one. Pure noise gives cosines of either
+  sign; p small says the effect lies along the signature.
+Features are the diagnosis' scored ones (diagnosis/features.cpp): medians of the samples over
+the entry and the steady region's windows, and the robust sd (IQR / 1.349) of depth and draft
+over the steady region. Standard library only.
 """
 import argparse
 import csv
@@ -64,32 +71,50 @@ def twin_generator(case_yaml, twin_yaml):
         f.write("\n".join(out) + "\n")
 
 
-def pass_features(path, start, end, windows):
-    """Plain means of each channel over the steady region and each travel window."""
-    rows = list(csv.reader(line for line in open(path, encoding="utf-8") if not line.startswith("#")))
-    head, data = rows[0], [[float(v) for v in r] for r in rows[1:]]
-    x = head.index("travel_mm")
-    out = {}
-    for name, col in CHANNELS:
-        k = head.index(col)
-
-        def mean(lo, hi):
-            v = [r[k] for r in data if lo <= r[x] < hi]
-            if not v:
-                sys.exit(f"{path}: no samples of {col} in [{lo}, {hi}) mm")
-            return sum(v) / len(v)
-
-        out[name + ".steady"] = mean(start, end)
-        for w in range(windows):
-            span = (end - start) / windows
-            out[f"{name}.w{w + 1}"] = mean(start + w * span, start + (w + 1) * span)
-    return out
-
-
 def median(v):
     s = sorted(v)
     n = len(s)
     return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
+
+
+def robust_sd(v):
+    s = sorted(v)
+    if len(s) < 4:
+        return 0.0
+
+    def q(f):
+        i = f * (len(s) - 1)
+        k = int(i)
+        t = i - k
+        return s[k] * (1 - t) + s[k + 1] * t if k + 1 < len(s) else s[k]
+
+    return (q(0.75) - q(0.25)) / 1.349
+
+
+def pass_features(path, f):
+    """The diagnosis' scored furrow features of one pass, and its first travel sample."""
+    rows = list(csv.reader(line for line in open(path, encoding="utf-8") if not line.startswith("#")))
+    head, data = rows[0], [[float(v) for v in r] for r in rows[1:]]
+    x = head.index("travel_mm")
+    a, b, entry, windows = f["steady_start_mm"], f["steady_end_mm"], f["entry_mm"], f["windows"]
+    out = {}
+    for name, col in CHANNELS:
+        k = head.index(col)
+
+        def values(lo, hi):
+            v = [r[k] for r in data if lo <= r[x] < hi]
+            if not v:
+                sys.exit(f"{path}: no samples of {col} in [{lo}, {hi}) mm")
+            return v
+
+        if entry > 0:
+            out[name + ".entry"] = median(values(a - entry, a))
+        span = (b - a) / windows
+        for w in range(windows):
+            out[f"{name}.w{w + 1}"] = median(values(a + w * span, a + (w + 1) * span))
+        if name in ("depth", "draft"):
+            out[name + ".fluctuation"] = robust_sd(values(a, b + 1e-9))
+    return out, data[0][x]
 
 
 def main():
@@ -129,43 +154,65 @@ def main():
                     "--jobs", a.jobs], check=True, stdout=subprocess.DEVNULL)
 
     f = diag["features"]
+    scored = {r["feature"] for r in diag["located"]["residuals"] if r["scored"]}
     rec_t, rec_w = os.path.join(base, "truth/recordings"), os.path.join(base, "twin/recordings")
-    diffs = {}
+    diffs = {}  # feature: {pass number: truth - twin}
+    aligned = shifted = 0
     for name in sorted(os.listdir(rec_t)):
         if not name.endswith(".csv") or name.endswith("_profile.csv"):
             continue
         if not os.path.exists(os.path.join(rec_w, name)):
             continue  # a pass lost in either (the overlap check): no pair
-        cond = name.rsplit("_", 1)[0]
-        ft = pass_features(os.path.join(rec_t, name), f["steady_start_mm"], f["steady_end_mm"], f["windows"])
-        fw = pass_features(os.path.join(rec_w, name), f["steady_start_mm"], f["steady_end_mm"], f["windows"])
+        cond, rep = name[:-4].rsplit("_", 1)
+        ft, x_t = pass_features(os.path.join(rec_t, name), f)
+        fw, x_w = pass_features(os.path.join(rec_w, name), f)
+        if abs(x_t - x_w) < 1e-9:
+            aligned += 1
+        else:
+            shifted += 1
         for k in ft:
-            diffs.setdefault(cond + "." + k, []).append(ft[k] - fw[k])
+            if cond + "." + k in scored:
+                diffs.setdefault(cond + "." + k, {})[int(rep)] = ft[k] - fw[k]
 
     print(f"{mech}: truth {truth['value']:.4g}, base {m[0]['base']:.4g}, probe {m[0]['probe']:.4g} "
           f"({m[0]['unit']}); expected = signature x {dtheta:.4g}")
-    print(f"{'feature':38s} {'effect':>9s} {'se':>8s} {'t':>5s} {'median':>9s} | {'expected':>9s} {'se':>8s}")
-    num = den = tt = ee = 0.0
-    used = 0
+    print(f"pairs: {aligned + shifted}, {aligned} with the same noise draws, {shifted} shifted "
+          "by a pass lost in one of the two")
+    print(f"{'feature':34s} {'effect':>9s} {'se':>8s} {'t':>5s} {'median':>9s} {'n':>2s} | "
+          f"{'expected':>9s} {'se':>8s}")
+    rows = []  # (weight, expected, {pass: effect}) per feature
     for k in sorted(diffs):
-        v = diffs[k]
+        v = list(diffs[k].values())
         n = len(v)
         mean = sum(v) / n
         se = math.sqrt(sum((x - mean) ** 2 for x in v) / ((n - 1) * n)) if n > 1 else float("nan")
-        s, s_se = slope.get(k, (float("nan"), float("nan")))
-        e, e_se = s * dtheta, abs(s_se * dtheta)
+        s_, s_se = slope.get(k, (float("nan"), float("nan")))
+        e, e_se = s_ * dtheta, abs(s_se * dtheta)
         t = mean / se if se > 0 else float("nan")
-        print(f"{k:38s} {mean:9.2f} {se:8.2f} {t:5.1f} {median(v):9.2f} | {e:9.2f} {e_se:8.2f}")
+        print(f"{k:34s} {mean:9.2f} {se:8.2f} {t:5.1f} {median(v):9.2f} {n:2d} | {e:9.2f} {e_se:8.2f}")
         if se > 0 and not math.isnan(e):
-            w = 1.0 / (se * se + e_se * e_se)
+            rows.append((1.0 / (se * se + e_se * e_se), e, diffs[k]))
+
+    def cosine(sign):
+        num = tt = ee = 0.0
+        for w, e, by_pass in rows:
+            mean = sum(sign.get(p, 1) * d for p, d in by_pass.items()) / len(by_pass)
             num += w * mean * e
-            den += w * e * e
             tt += w * mean * mean
             ee += w * e * e
-            used += 1
-    if den > 0 and tt > 0:
-        print(f"amplitude along the signature {num / den:.2f} (1: as expected), "
-              f"cosine {num / math.sqrt(tt * ee):.2f}, over {used} features")
+        return num / math.sqrt(tt * ee) if tt > 0 and ee > 0 else 0.0
+
+    if rows:
+        den = sum(w * e * e for w, e, _ in rows)
+        amp = sum(w * e * (sum(d.values()) / len(d)) for w, e, d in rows) / den
+        passes = sorted({p for _, _, d in rows for p in d})
+        observed = cosine({})
+        flips = [cosine({p: (-1 if (bits >> i) & 1 else 1) for i, p in enumerate(passes)})
+                 for bits in range(2 ** len(passes))]
+        p_value = sum(c >= observed - 1e-12 for c in flips) / len(flips)
+        print(f"amplitude along the expectation {amp:.2f} +- {1 / math.sqrt(den):.2f} "
+              f"(1: as expected), cosine {observed:.2f} (sign flips: p = {p_value:.3f} of "
+              f"{len(flips)}), over {len(rows)} features")
 
 
 if __name__ == "__main__":
