@@ -322,14 +322,14 @@ SignatureCoverage signature_coverage(const std::string& mechanism,
                                      const std::vector<FailedRun>& failed) {
   SignatureCoverage c;
   if (failed.empty()) return c;
-  std::map<std::string, std::set<int>> lost;  // condition: its beds whose probe failed
-  for (const FailedRun& f : failed) lost[f.condition].insert(f.bed);
+  std::map<std::string, std::set<std::uint64_t>> lost;  // condition: seeds whose probe failed
+  for (const FailedRun& f : failed) lost[f.condition].insert(f.seed);
   std::ostringstream n;
   const std::size_t total = conditions.size() * static_cast<std::size_t>(seeds);
   n << mechanism << ": " << failed.size() << " of its " << total << " signature runs failed (";
   for (std::size_t k = 0; k < failed.size() && k < 3; ++k)
-    n << (k > 0 ? "; " : "") << failed[k].condition << " bed " << failed[k].bed + 1 << " (seed "
-      << failed[k].seed << "), see " << failed[k].log;
+    n << (k > 0 ? "; " : "") << failed[k].condition << " seed " << failed[k].seed << ", see "
+      << failed[k].log;
   if (failed.size() > 3) n << "; " << failed.size() - 3 << " more";
   n << ")";
   const int need = min_signature_beds(seeds);
@@ -475,8 +475,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     std::vector<FailedRun> failed;
     for (std::size_t k = 0; k < sig_runs.size(); ++k)
       if (sig_runs[k].mechanism == m && ps.dirs[k].empty())
-        failed.push_back({sig_runs[k].condition, static_cast<int>(sig_runs[k].seed - base.bin.seed),
-                          sig_runs[k].seed, ps.logs[k].string()});
+        failed.push_back({sig_runs[k].condition, sig_runs[k].seed, ps.logs[k].string()});
     const SignatureCoverage cover = signature_coverage(mech[m].id, order, plan.seeds, failed);
     if (!cover.note.empty()) {
       progress << "diagnose: " << cover.note << "\n";

@@ -76,12 +76,10 @@ inline constexpr int kMaxSeeds = 8;
 /// every mismatch looks significant (with one, the blinded null case named a mechanism).
 BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms);
 
-/// A signature run that failed: its condition, its bed (0-based index of the plan's seeds)
-/// and where its log is.
+/// A signature run that failed: its condition, its bed's seed (bin.seed) and where its log is.
 struct FailedRun {
   std::string condition;
-  int bed = 0;             ///< 0-based, as the plan numbers the seeds
-  std::uint64_t seed = 0;  ///< the bed's bin.seed
+  std::uint64_t seed = 0;
   std::string log;
 };
 

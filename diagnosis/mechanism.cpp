@@ -1,6 +1,7 @@
 #include "diagnosis/mechanism.h"
 
 #include "scenarios/calibration_config.h"  // value_text
+#include "scenarios/config_reader.h"       // join
 
 #include <algorithm>
 #include <charconv>
@@ -171,9 +172,10 @@ Mechanism& find_mechanism(std::vector<Mechanism>& mech, const std::string& id,
   const auto it =
       std::find_if(mech.begin(), mech.end(), [&](const Mechanism& m) { return m.id == id; });
   if (it != mech.end()) return *it;
-  std::string all;
-  for (const Mechanism& m : mech) all += (all.empty() ? "" : ", ") + m.id;
-  throw std::invalid_argument(what + ": '" + id + "' is not in the registry (" + all + ")");
+  std::vector<std::string> ids;
+  for (const Mechanism& m : mech) ids.push_back(m.id);
+  throw std::invalid_argument(what + ": '" + id + "' is not in the registry (" +
+                              scenarios::join(ids, ", ") + ")");
 }
 
 void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& probes,
@@ -187,12 +189,10 @@ void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& pr
     const std::string id = p.substr(0, eq), text = p.substr(eq + 1);
     Mechanism& m = find_mechanism(mech, id, what);
     if (!considered.empty() &&
-        std::find(considered.begin(), considered.end(), id) == considered.end()) {
-      std::string kept;
-      for (const std::string& c : considered) kept += (kept.empty() ? "" : ", ") + c;
-      throw std::invalid_argument(what + ": '" + id + "' is not among --mechanisms (" + kept +
+        std::find(considered.begin(), considered.end(), id) == considered.end())
+      throw std::invalid_argument(what + ": '" + id + "' is not among --mechanisms (" +
+                                  scenarios::join(considered, ", ") +
                                   "), so it has no signature to probe");
-    }
     if (!seen.insert(id).second)
       throw std::invalid_argument(what + ": " + id + " is probed twice; give it once");
     const std::string unit = m.unit == "1" ? "" : " " + m.unit;  // a factor has no unit word

@@ -70,15 +70,6 @@ std::string describe_value(const YAML::Node& node) {
   return "a map " + flow_text(node);
 }
 
-std::string join(const std::vector<std::string>& items, std::string_view sep) {
-  std::string out;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (i > 0) out += sep;
-    out += items[i];
-  }
-  return out;
-}
-
 // Closest candidate worth suggesting, or "" if none is close.
 std::string closest(std::string_view given, const std::vector<std::string>& candidates) {
   std::string best;
@@ -263,6 +254,15 @@ void stylize(YAML::Node n, bool in_list) {
 }
 
 }  // namespace
+
+std::string join(const std::vector<std::string>& items, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (i > 0) out += sep;
+    out += items[i];
+  }
+  return out;
+}
 
 // ---------------------------------------------------------------------------------------
 

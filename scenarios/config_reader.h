@@ -79,6 +79,9 @@ struct Range {
 /// Shortest text that reads back to exactly x ("0.1", "1e+07", "-9.81").
 std::string format_number(double x);
 
+/// `items` with `sep` between them ("a, b, c" for ", "), for messages listing what is allowed.
+std::string join(const std::vector<std::string>& items, std::string_view sep);
+
 /// Records which key paths were written by `--set`, so that errors in them name the
 /// command-line argument instead of a file line. Paths are canonical ("a.b[2].c").
 class OverrideLog {

@@ -82,19 +82,18 @@ TEST_CASE("a mechanism with failed signature runs is ranked while each condition
   CHECK(all.ranked);
   CHECK(all.note.empty());
   // One of 18 failed: ranked on the five beds that ran there, and the note says so.
-  const auto one =
-      signature_coverage("adhesion", conds, 6, {{"downhill", 5, 16, "runs/x/log.txt"}});
+  const auto one = signature_coverage("adhesion", conds, 6, {{"downhill", 16, "runs/x/log.txt"}});
   CHECK(one.ranked);
-  CHECK_THAT(one.note,
-             Catch::Contains("1 of its 18 signature runs failed (downhill bed 6 (seed 16), see "
-                             "runs/x/log.txt)"));
+  CHECK_THAT(one.note, Catch::Contains("1 of its 18 signature runs failed (downhill seed 16, see "
+                                       "runs/x/log.txt)"));
   CHECK_THAT(one.note, Catch::Contains("averages the beds that ran (5 of 6 in downhill)"));
   // Three lost in one condition leaves three: still ranked; four leave two: not.
   std::vector<diagnosis::FailedRun> lost;
-  for (int b : {0, 2, 4}) lost.push_back({"uphill", b, 0, "log"});
+  for (const std::uint64_t seed : std::initializer_list<std::uint64_t>{11, 13, 15})
+    lost.push_back({"uphill", seed, "log"});
   CHECK(signature_coverage("adhesion", conds, 6, lost).ranked);
-  lost.push_back({"uphill", 5, 0, "log"});
-  lost.push_back({"downhill", 1, 0, "log"});
+  lost.push_back({"uphill", 16, "log"});
+  lost.push_back({"downhill", 12, "log"});
   const auto four = signature_coverage("adhesion", conds, 6, lost);
   CHECK_FALSE(four.ranked);
   CHECK_THAT(four.note, Catch::Contains("5 of its 18 signature runs failed"));
@@ -103,12 +102,12 @@ TEST_CASE("a mechanism with failed signature runs is ranked while each condition
   CHECK_THAT(four.note, Catch::Contains("(5 of 6 in downhill, 2 of 6 in uphill)"));
   // Losses are counted per condition: one in each of three conditions leaves every one 3 of 4.
   const auto spread = signature_coverage(
-      "m", conds, 4, {{"downhill", 0, 0, "a"}, {"uphill", 1, 0, "b"}, {"uphill_7kmh", 2, 0, "c"}});
+      "m", conds, 4, {{"downhill", 11, "a"}, {"uphill", 12, "b"}, {"uphill_7kmh", 13, "c"}});
   CHECK(spread.ranked);
   CHECK_THAT(spread.note, Catch::Contains("(3 of 4 in downhill, 3 of 4 in uphill, 3 of 4 in "
                                           "uphill_7kmh)"));
   // Two or three beds: none may be lost (two beds must stay, or three for leave one out).
-  CHECK_FALSE(signature_coverage("m", conds, 2, {{"uphill", 1, 0, "log"}}).ranked);
-  CHECK_FALSE(signature_coverage("m", conds, 3, {{"uphill", 0, 0, "log"}}).ranked);
-  CHECK(signature_coverage("m", conds, 4, {{"uphill", 0, 0, "log"}}).ranked);
+  CHECK_FALSE(signature_coverage("m", conds, 2, {{"uphill", 12, "log"}}).ranked);
+  CHECK_FALSE(signature_coverage("m", conds, 3, {{"uphill", 11, "log"}}).ranked);
+  CHECK(signature_coverage("m", conds, 4, {{"uphill", 11, "log"}}).ranked);
 }
