@@ -1,11 +1,17 @@
 #include "app/diagnose_command.h"
 
 #include "diagnosis/diagnose.h"
+#include "diagnosis/features_document.h"
 #include "diagnosis/synthetic.h"
+#include "furrow_version.h"
 #include "io/recording.h"
 #include "scenarios/config_reader.h"
+#include "scenarios/furrow_config.h"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -27,6 +33,7 @@ struct DiagnoseOptionsCli {
   double entry_mm = -1.0;
   double steady_end_mm = -1.0;
   std::vector<std::string> fit_on, set, mechanisms, probes;
+  int probe_levels = 1;
   double threshold = 3.0;
   double min_delta_bic = 10.0;
   // synthesize
@@ -65,6 +72,11 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
   d->add_option("--probe", o->probes,
                 "id=value: probe that mechanism at this value (its parameter's unit) instead of "
                 "the registry's, e.g. clay_steel_adhesion=14");
+  d->add_option("--probe-levels", o->probe_levels,
+                "Probe levels per mechanism: 1, or 2 for a far probe halfway from the probe to "
+                "the range's end (piecewise-linear signatures; mechanisms × conditions × seeds "
+                "more runs)")
+      ->check(CLI::Range(1, 2));
   d->add_option("--threshold-sigma", o->threshold, "|z| reported as significant")
       ->check(CLI::Range(1.0, 100.0));
   d->add_option("--min-delta-bic", o->min_delta_bic,
@@ -106,7 +118,25 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
   c->add_option("--diagnosis", o->diagnosis, "diagnosis.json from diagnose")
       ->required()
       ->check(CLI::ExistingFile);
-  return DiagnoseCommands(d, s, c, o);
+
+  auto* f = app.add_subcommand(
+      "features",
+      "Print the features a diagnosis scores recordings by (per recording and per condition), "
+      "as JSON");
+  f->add_option("--scenario", o->scenario,
+                "The base furrow scenario whose steady region the features use (kind: furrow)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  f->add_option("--recordings", o->recordings,
+                "Recording files (.csv, .h5) or directories of them (docs/recordings.md)")
+      ->required();
+  f->add_option("--set", o->set, "key=value override of the scenario");
+  f->add_option("--entry-mm", o->entry_mm, "As diagnose's --entry-mm")
+      ->check(CLI::Range(0.0, 1000.0));
+  f->add_option("--steady-end-mm", o->steady_end_mm, "As diagnose's --steady-end-mm")
+      ->check(CLI::Range(0.0, 1e5));
+  f->add_option("--out", o->out_dir, "JSON file to write (default: standard output)");
+  return DiagnoseCommands(d, s, c, f, o);
 }
 
 int DiagnoseCommands::run() const {
@@ -128,6 +158,7 @@ int DiagnoseCommands::run() const {
       d.set = o.set;
       d.mechanisms = o.mechanisms;
       d.probes = o.probes;
+      d.probe_levels = o.probe_levels;
       d.threshold_sigma = o.threshold;
       d.rank.min_delta_bic = o.min_delta_bic;
       d.leave_one_out = !o.no_leave_one_out;
@@ -145,6 +176,29 @@ int DiagnoseCommands::run() const {
       if (o.jobs > 0) c2.jobs = o.jobs;
       diagnosis::generate_recordings(c2, fs::absolute(o.out_dir),
                                      fs::read_symlink("/proc/self/exe").string(), std::cout);
+      return 0;
+    }
+    if (features_->parsed()) {
+      diagnosis::DiagnoseOptions d;
+      d.scenario = o.scenario;
+      d.entry_mm = o.entry_mm;
+      d.steady_end_mm = o.steady_end_mm;
+      std::vector<fs::path> paths(o.recordings.begin(), o.recordings.end());
+      const std::vector<io::Recording> recs = io::load_recordings(paths);
+      const scenarios::FurrowConfig base = scenarios::load_furrow_config(o.scenario, o.set);
+      nlohmann::ordered_json doc;
+      doc["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+      doc["scenario"] = fs::absolute(o.scenario).lexically_normal().string();
+      doc["set"] = o.set;
+      doc.update(diagnosis::features_document(recs, diagnosis::feature_settings(base, d)));
+      if (o.out_dir.empty()) {
+        std::cout << doc.dump(1) << "\n";
+      } else {
+        std::ofstream out(o.out_dir);
+        if (!(out << doc.dump(1) << "\n"))  // a path the user gave: bad input, exit 2
+          throw std::invalid_argument("--out " + o.out_dir + ": cannot be written (" +
+                                      std::strerror(errno) + ")");
+      }
       return 0;
     }
     const diagnosis::CheckOutcome c = diagnosis::check_diagnosis(o.truth, o.diagnosis);

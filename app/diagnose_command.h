@@ -3,6 +3,8 @@
 //                      [--out DIR] [--jobs N] [--fit-on COND]... [--set k=v]...
 //   furrowsim synthesize GEN.yaml --out DIR      (recordings from a concealed truth)
 //   furrowsim diagnose-check --truth T.json --diagnosis D.json   (the blinded harness' score)
+//   furrowsim features --scenario S.yaml --recordings DIR_OR_FILES... [--out F.json]
+//                      (the features a diagnosis scores, per recording and per condition)
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -15,11 +17,15 @@ struct DiagnoseOptionsCli;
 
 class DiagnoseCommands {
  public:
-  DiagnoseCommands(CLI::App* diagnose, CLI::App* synthesize, CLI::App* check,
+  DiagnoseCommands(CLI::App* diagnose, CLI::App* synthesize, CLI::App* check, CLI::App* features,
                    std::shared_ptr<DiagnoseOptionsCli> opts)
-      : diagnose_(diagnose), synthesize_(synthesize), check_(check), opts_(std::move(opts)) {}
+      : diagnose_(diagnose),
+        synthesize_(synthesize),
+        check_(check),
+        features_(features),
+        opts_(std::move(opts)) {}
   [[nodiscard]] bool parsed() const {
-    return diagnose_->parsed() || synthesize_->parsed() || check_->parsed();
+    return diagnose_->parsed() || synthesize_->parsed() || check_->parsed() || features_->parsed();
   }
   /// Runs the parsed command; the exit code: 0 done (check: every criterion passed), 1 a run
   /// or criterion failed, 2 bad input.
@@ -29,6 +35,7 @@ class DiagnoseCommands {
   CLI::App* diagnose_;
   CLI::App* synthesize_;
   CLI::App* check_;
+  CLI::App* features_;
   std::shared_ptr<DiagnoseOptionsCli> opts_;
 };
 

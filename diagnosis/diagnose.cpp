@@ -1,5 +1,6 @@
 #include "diagnosis/diagnose.h"
 
+#include "diagnosis/features_document.h"
 #include "diagnosis/run_store.h"
 
 #include "furrow_version.h"
@@ -27,8 +28,10 @@ namespace furrow::diagnosis {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-BudgetPlan plan_budget(int budget, int C, int Cf, int M) {
-  auto cost = [&](int seeds, int levels) { return 2 * seeds * C + M * C * seeds + levels * Cf; };
+BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F) {
+  auto cost = [&](int seeds, int levels) {
+    return 2 * seeds * C + (M + F) * C * seeds + levels * Cf;
+  };
   BudgetPlan p;
   p.minimum = cost(2, 2);
   if (budget == 0) {
@@ -39,7 +42,8 @@ BudgetPlan plan_budget(int budget, int C, int Cf, int M) {
       throw std::invalid_argument(
           "--budget " + std::to_string(budget) + " is below the minimum " +
           std::to_string(p.minimum) + " runs: " + std::to_string(2 * C) + " base (2 seeds) + " +
-          std::to_string(2 * M * C) + " signature (" + std::to_string(M) + " mechanisms × " +
+          std::to_string(2 * (M + F) * C) + " signature (" + std::to_string(M) + " mechanisms" +
+          (F > 0 ? " + " + std::to_string(F) + " far probes" : std::string()) + " × " +
           std::to_string(C) + " conditions × 2 seeds) + 2 fit (× " + std::to_string(Cf) +
           " fitted conditions) + " + std::to_string(2 * C) +
           " final runs; allowed: >= the minimum, or fewer mechanisms (--mechanisms)");
@@ -65,6 +69,7 @@ struct RunSpec {
   std::uint64_t seed = 1;
   int mechanism = -1;  ///< index into the registry, -1: the base model
   double theta = 0.0;
+  bool far = false;  ///< a signature run at the far probe (--probe-levels 2)
 };
 
 struct ConditionInfo {
@@ -319,14 +324,15 @@ FeatureSettings feature_settings(const scenarios::FurrowConfig& base, const Diag
 
 SignatureCoverage signature_coverage(const std::string& mechanism,
                                      const std::vector<std::string>& conditions, int seeds,
-                                     const std::vector<FailedRun>& failed) {
+                                     const std::vector<FailedRun>& failed, bool far_level) {
   SignatureCoverage c;
   if (failed.empty()) return c;
   std::map<std::string, std::set<std::uint64_t>> lost;  // condition: seeds whose probe failed
   for (const FailedRun& f : failed) lost[f.condition].insert(f.seed);
   std::ostringstream n;
   const std::size_t total = conditions.size() * static_cast<std::size_t>(seeds);
-  n << mechanism << ": " << failed.size() << " of its " << total << " signature runs failed (";
+  n << mechanism << ": " << failed.size() << " of its " << total
+    << (far_level ? " far-probe" : " signature") << " runs failed (";
   for (std::size_t k = 0; k < failed.size() && k < 3; ++k)
     n << (k > 0 ? "; " : "") << failed[k].condition << " seed " << failed[k].seed << ", see "
       << failed[k].log;
@@ -344,10 +350,14 @@ SignatureCoverage signature_coverage(const std::string& mechanism,
   }
   if (!short_of.empty()) {
     c.ranked = false;
-    n << ", so it is not ranked: " << short_of << " keeps fewer than the " << need
-      << " beds a signature needs (" << kept.str() << ")";
+    n << (far_level ? ", so its far level is left out (its signature is linear through the "
+                      "near probe): "
+                    : ", so it is not ranked: ")
+      << short_of << " keeps fewer than the " << need << " beds a signature needs (" << kept.str()
+      << ")";
   } else {
-    n << "; its signature averages the beds that ran (" << kept.str() << ")";
+    n << "; its " << (far_level ? "far level" : "signature") << " averages the beds that ran ("
+      << kept.str() << ")";
   }
   c.note = n.str();
   return c;
@@ -386,10 +396,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   if (fitted.empty()) fitted.push_back(order.front());
   for (const std::string& f : fitted)
     if (!conds.count(f)) {
-      std::string all;
-      for (const std::string& c : order) all += (all.empty() ? "" : ", ") + c;
-      throw std::invalid_argument("--fit-on " + f +
-                                  ": no such condition; the recordings have: " + all);
+      throw std::invalid_argument("--fit-on " + f + ": no such condition; the recordings have: " +
+                                  scenarios::join(order, ", "));
     }
   std::vector<std::string> held;
   for (const std::string& c : order)
@@ -409,7 +417,27 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
 
   const int C = static_cast<int>(order.size());
   const int M = static_cast<int>(mech.size());
-  const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M);
+  if (o.probe_levels < 1 || o.probe_levels > 2)
+    throw std::invalid_argument("--probe-levels " + std::to_string(o.probe_levels) +
+                                ": allowed 1 (one probe per mechanism) or 2 (and a far one)");
+  // The far probes (--probe-levels 2); NaN for a mechanism without one (its probe is at the
+  // range's end, so nothing lies beyond it).
+  std::vector<double> far(static_cast<std::size_t>(M), std::nan(""));
+  if (o.probe_levels == 2)
+    for (int m = 0; m < M; ++m)
+      if (const double f = far_probe(mech[m]);
+          std::abs(f - mech[m].probe) >= 1e-3 * (mech[m].hi - mech[m].lo))
+        far[static_cast<std::size_t>(m)] = f;
+  const int F = static_cast<int>(
+      std::count_if(far.begin(), far.end(), [](double f) { return !std::isnan(f); }));
+  const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M, F);
+  // Where each mechanism is probed, in words (progress and report).
+  auto unit_of = [&](int m) { return mech[m].unit == "1" ? std::string() : " " + mech[m].unit; };
+  auto probed_at = [&](int m) {
+    return num(mech[m].probe, 4) + unit_of(m) +
+           (std::isnan(far[m]) ? std::string(" only (its probe is at the range's end)")
+                               : " and " + num(far[m], 4) + unit_of(m));
+  };
   // A recording the features cannot read (too short, too sparse for the batches) is refused
   // now, not after the base runs.
   for (const io::Recording& r : recs) (void)recording_features(r, fset);
@@ -417,7 +445,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   progress << "diagnose: " << recs.size() << " recordings, " << C << " conditions (fit on";
   for (const std::string& f : fitted) progress << " " << f;
   progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s), "
-           << plan.fit_levels << " fit levels, up to " << plan.runs << " runs\n";
+           << plan.fit_levels << " fit levels, " << o.probe_levels << " probe level(s), up to "
+           << plan.runs << " runs\n";
+  if (o.probe_levels == 2)
+    for (int m = 0; m < M; ++m)
+      progress << "diagnose: " << mech[m].id << " probed at " << probed_at(m) << "\n";
   for (const Mechanism& m : mech)
     if (!m.caveat.empty()) progress << "diagnose: caveat, " << m.id << ": " << m.caveat << "\n";
   for (const std::string& p : o.probes) progress << "diagnose: probe moved: " << p << "\n";
@@ -436,12 +468,13 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       throw std::runtime_error("the base run of " + base_runs[k].condition + " failed: see " +
                                pb.logs[k].string());
   // [seed]: the recordings of the runs `runs[k]` of that seed, every condition.
-  auto per_seed = [&](const PhaseResult& ph, const std::vector<RunSpec>& runs, int m) {
+  auto per_seed = [&](const PhaseResult& ph, const std::vector<RunSpec>& runs, int m,
+                      bool far_level = false) {
     std::vector<std::vector<io::Recording>> out(static_cast<std::size_t>(plan.seeds));
     for (std::size_t k = 0; k < runs.size(); ++k) {
       // A failed run (signatures only: a failed base run stops the diagnosis) leaves its
       // bed without that condition; signature_coverage decided that enough beds ran.
-      if (runs[k].mechanism != m || ph.dirs[k].empty()) continue;
+      if (runs[k].mechanism != m || runs[k].far != far_level || ph.dirs[k].empty()) continue;
       const RunRecordings& rr = reader.read(ph.dirs[k], runs[k].condition);
       auto& v = out.at(static_cast<std::size_t>(runs[k].seed - base.bin.seed));
       v.push_back(rr.furrow);
@@ -458,35 +491,49 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (const std::string& s : pre.statements) progress << "  " << s << "\n";
   }
 
-  // --- signatures: each mechanism at its probe value, every condition, every seed; each bed's
-  // probe is paired with that bed's base run and the pairs averaged (one bed's signature
-  // carries that bed's chaotic response in full; S beds cut it by about √S). A bed whose
-  // probe run failed is left out of that condition's mean (signature_coverage).
+  // --- signatures: each mechanism at its probe value (and its far probe), every condition,
+  // every seed; each bed's probe is paired with that bed's base run and the pairs averaged
+  // (one bed's signature carries that bed's chaotic response in full; S beds cut it by about
+  // √S). A bed whose probe run failed is left out of that condition's mean
+  // (signature_coverage).
   std::vector<RunSpec> sig_runs;
   for (int m = 0; m < M; ++m)
-    for (const std::string& c : order)
-      for (int s = 0; s < plan.seeds; ++s)
-        sig_runs.push_back({c, base.bin.seed + s, m, mech[m].probe});
+    for (const bool at_far : {false, true}) {
+      if (at_far && std::isnan(far[m])) continue;
+      for (const std::string& c : order)
+        for (int s = 0; s < plan.seeds; ++s)
+          sig_runs.push_back({c, base.bin.seed + s, m, at_far ? far[m] : mech[m].probe, at_far});
+    }
   const PhaseResult ps =
       run_phase("signatures", o, sig_runs, mech, conds, mbase, base.resolved_yaml, progress);
   std::vector<std::string> notes;
   std::vector<int> probe_of(static_cast<std::size_t>(M), -1);  // mechanism → its probe, or -1
+  std::vector<char> far_used(static_cast<std::size_t>(M), 0);  // mechanism: its far level ranked
   for (int m = 0; m < M; ++m) {
-    std::vector<FailedRun> failed;
-    for (std::size_t k = 0; k < sig_runs.size(); ++k)
-      if (sig_runs[k].mechanism == m && ps.dirs[k].empty())
-        failed.push_back({sig_runs[k].condition, sig_runs[k].seed, ps.logs[k].string()});
-    const SignatureCoverage cover = signature_coverage(mech[m].id, order, plan.seeds, failed);
-    if (!cover.note.empty()) {
-      progress << "diagnose: " << cover.note << "\n";
-      notes.push_back(cover.note);
-    }
-    if (!cover.ranked) continue;
+    auto coverage = [&](bool at_far) {
+      std::vector<FailedRun> failed;
+      for (std::size_t k = 0; k < sig_runs.size(); ++k)
+        if (sig_runs[k].mechanism == m && sig_runs[k].far == at_far && ps.dirs[k].empty())
+          failed.push_back({sig_runs[k].condition, sig_runs[k].seed, ps.logs[k].string()});
+      const SignatureCoverage cover =
+          signature_coverage(mech[m].id, order, plan.seeds, failed, at_far);
+      if (!cover.note.empty()) {
+        progress << "diagnose: " << cover.note << "\n";
+        notes.push_back(cover.note);
+      }
+      return cover.ranked;
+    };
+    if (!coverage(false)) continue;
     probe_of[static_cast<std::size_t>(m)] = static_cast<int>(real.probes.size());
     real.probes.push_back({mech[m].id,
                            mech[m].probe - mech[m].base,
                            {mech[m].lo - mech[m].base, mech[m].hi - mech[m].base},
                            per_seed(ps, sig_runs, m)});
+    if (!std::isnan(far[m]) && coverage(true)) {
+      real.probes.back().far_step = far[m] - mech[m].base;
+      real.probes.back().far_per_seed = per_seed(ps, sig_runs, m, true);
+      far_used[static_cast<std::size_t>(m)] = 1;
+    }
   }
   const Evidence ev = assess(real, fset, o.threshold_sigma, o.rank);
   const Located& located = ev.located;
@@ -535,7 +582,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
           plan.fit_levels == 1 ? 0.0 : -0.5 + static_cast<double>(k) / (plan.fit_levels - 1);
       double t = std::clamp(est + f * spread, L.lo, L.hi);
       auto near = [&](double a) { return std::abs(a - t) < 1e-6 * (L.hi - L.lo); };
-      if (near(L.base) || near(L.probe) ||
+      if (near(L.base) || near(L.probe) || near(far[lead]) ||
           std::any_of(levels.begin(), levels.end(), [&](double a) { return near(a); }))
         t = std::clamp(t + 0.05 * (L.hi - L.lo), L.lo, L.hi);
       levels.push_back(t);
@@ -556,6 +603,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     // bed the two are no longer paired bed by bed, which the errors' floor at the beds'
     // spread (fit_parameter) covers.
     pts.push_back({L.probe, restrict(ev.probe.at(static_cast<std::size_t>(probe_of[lead])))});
+    if (far_used[static_cast<std::size_t>(lead)])
+      pts.push_back(
+          {far[lead], restrict(ev.far_probe.at(static_cast<std::size_t>(probe_of[lead])))});
     for (double t : levels) {
       std::vector<std::size_t> idx;
       for (std::size_t k = 0; k < fit_runs.size(); ++k)
@@ -705,15 +755,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                  {"plan_runs", plan.runs},
                  {"seeds", plan.seeds},
                  {"fit_levels", plan.fit_levels},
+                 {"probe_levels", o.probe_levels},
                  {"runs_executed_now", pb.ran + ps.ran + pf.ran + pfinal.ran},
                  {"runs_reused", pb.skipped + ps.skipped + pf.skipped + pfinal.skipped},
                  {"runs_failed", pb.failed + ps.failed + pf.failed + pfinal.failed},
                  {"wall_seconds", wall}};
-  j["features"] = {{"steady_start_mm", fset.steady_start_mm},
-                   {"steady_end_mm", fset.steady_end_mm},
-                   {"entry_mm", fset.entry_mm},
-                   {"windows", fset.windows},
-                   {"batches", fset.batches}};
+  j["features"] = feature_settings_json(fset);
   j["located"] = {{"statements", located.statements},
                   {"chi2", located.chi2},
                   {"features", located.n},
@@ -723,7 +770,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                   {"residuals", residuals_json(located.residuals)}};
   {
     ordered_json a = ordered_json::array();
-    for (const Mechanism& m : mech)
+    for (std::size_t k = 0; k < mech.size(); ++k) {
+      const Mechanism& m = mech[k];
       a.push_back({{"id", m.id},
                    {"title", m.title},
                    {"parameter", m.parameter},
@@ -731,8 +779,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                    {"base", m.base},
                    {"range", {m.lo, m.hi}},
                    {"probe", m.probe},
+                   // null: one probe level, none beyond the probe, or too few beds ran (the
+                   // far level's or the mechanism's, see ranking.notes)
+                   {"far_probe", far_used[k] ? ordered_json(far[k]) : ordered_json(nullptr)},
                    {"expected_signature", m.expected},
                    {"caveat", m.caveat}});
+    }
     j["mechanisms"] = a;
   }
   auto signature_of = [&](const std::string& id) -> const Signature* {
@@ -798,10 +850,17 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         if (lead_sig && sg != lead_sig)
           a.back()["signature_similarity_to_first"] =
               signature_similarity(*sg, *lead_sig, located.residuals);
-        ordered_json sl = ordered_json::array();
-        for (const auto& [name, v] : sg->slope)
-          sl.push_back({{"feature", name}, {"per_unit", v.first}, {"se", v.second}});
-        a.back()["signature"] = sl;
+        auto slopes = [](const auto& level) {
+          ordered_json sl = ordered_json::array();
+          for (const auto& [name, v] : level)
+            sl.push_back({{"feature", name}, {"per_unit", v.first}, {"se", v.second}});
+          return sl;
+        };
+        a.back()["signature"] = slopes(sg->slope);
+        if (sg->has_far()) {  // the far probe's level (--probe-levels 2), per unit θ as above
+          a.back()["far_step"] = sg->far_step;
+          a.back()["far_signature"] = slopes(sg->far_slope);
+        }
       }
     }
     j["ranking"] = {{"supported", ranking.supported},
@@ -919,12 +978,26 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   for (const Mechanism& m : mech)
     if (!m.caveat.empty()) md << "\n**Caveat, " << m.title << ":** " << m.caveat << ".\n";
   if (!o.probes.empty()) {
-    md << "\nProbes moved with `--probe` (signatures measured there, extrapolated linearly):";
+    md << "\nProbes moved with `--probe` (signatures measured there"
+       << (o.probe_levels == 2 ? ", the far probes halfway from there to the range's end"
+                               : ", extrapolated linearly")
+       << "):";
     for (const std::string& p : o.probes) md << " `" << p << "`";
     md << ".\n";
   }
+  if (o.probe_levels == 2) {
+    md << "\nTwo probe levels (`--probe-levels 2`): each signature is piecewise linear through "
+          "the base, the probe and a far probe halfway from it to the range's end:";
+    for (int m = 0; m < M; ++m)
+      md << (m > 0 ? ";" : "") << " " << mech[m].id << " at " << probed_at(m)
+         << (probe_of[m] < 0 ? " (not ranked: too few beds ran)"
+             : !std::isnan(far[m]) && !far_used[m]
+                 ? " (its far level left out: too few beds ran there)"
+                 : "");
+    md << ".\n";
+  }
   md << "\n### Detection limits\n\nHow far each parameter must be from the base before "
-        "these data would name it: residuals that are exactly Δθ × its signature (no noise, "
+        "these data would name it: residuals that are exactly its response to Δθ (no noise, "
         "every σ as estimated here), ranked as above, reach ΔBIC "
      << fixed(named_threshold, 1)
      << " (the larger of --min-delta-bic and the relabelled ΔBIC the asked p corresponds to) "

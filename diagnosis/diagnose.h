@@ -40,6 +40,10 @@ struct DiagnoseOptions {
   std::vector<std::string> mechanisms;  ///< registry ids to consider; empty: all
   /// `id=value`: that mechanism's probe θ instead of the registry's (set_probes).
   std::vector<std::string> probes;
+  /// Probe levels per mechanism: 1, or 2 for a second probe halfway from the first to the end
+  /// of the range (far_probe): the signature is then piecewise linear, and a mechanism that
+  /// acts only past a threshold above the first probe is seen (M × C × seeds more runs).
+  int probe_levels = 1;
   double threshold_sigma = 3.0;
   RankSettings rank;
   /// Name a mechanism only if it is first with each recorded pass, and each simulated bed,
@@ -68,13 +72,14 @@ struct BudgetPlan {
 };
 /// The most seeds (bed realisations) a budget buys.
 inline constexpr int kMaxSeeds = 8;
-/// C conditions (Cf fitted), M mechanisms. budget 0: seeds 2, levels 3. Otherwise the
+/// C conditions (Cf fitted), M mechanisms, F of them with a far probe (--probe-levels 2).
+/// budget 0: seeds 2, levels 3. Otherwise the
 /// largest plan within it: a third level, then seeds (2 at least, to kMaxSeeds), then levels
 /// (to 5);
 /// std::invalid_argument below the minimum (2 seeds, 2 levels), saying what it is. Two seeds
 /// at least: one bed cannot tell the diagnosis how much another bed differs, and without that
 /// every mismatch looks significant (with one, the blinded null case named a mechanism).
-BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms);
+BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms, int far_probes = 0);
 
 /// A signature run that failed: its condition, its bed's seed (bin.seed) and where its log is.
 struct FailedRun {
@@ -99,9 +104,11 @@ inline int min_signature_beds(int seeds) { return std::min(seeds, kMinBedsToLeav
 /// Checks a mechanism's failed signature runs (`failed`, any order) against the `conditions`
 /// run on `seeds` beds each: ranked when every condition keeps min_signature_beds(seeds), and
 /// the note says which runs failed and what the signature averages, or why it is not ranked.
+/// `far_level`: the runs are the far probe's (--probe-levels 2), and `ranked` false means
+/// that level is left out (the signature linear through the near probe), as the note says.
 SignatureCoverage signature_coverage(const std::string& mechanism,
                                      const std::vector<std::string>& conditions, int seeds,
-                                     const std::vector<FailedRun>& failed);
+                                     const std::vector<FailedRun>& failed, bool far_level = false);
 
 struct DiagnosisResult {
   bool supported = false;

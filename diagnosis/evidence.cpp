@@ -41,11 +41,16 @@ std::map<std::string, std::set<int>> passes(const std::vector<io::Recording>& re
 Evidence assess(const Realisations& r, const FeatureSettings& features, double threshold_sigma,
                 const RankSettings& rank, LeftOut left_out) {
   const int S = static_cast<int>(r.base.size());
-  for (const Realisations::Probe& p : r.probes)
+  for (const Realisations::Probe& p : r.probes) {
     if (static_cast<int>(p.per_seed.size()) != S)
       throw std::invalid_argument("assess: the probe of " + p.mechanism + " has " +
                                   std::to_string(p.per_seed.size()) + " beds, the base " +
                                   std::to_string(S));
+    if (p.far_step != 0.0 && static_cast<int>(p.far_per_seed.size()) != S)
+      throw std::invalid_argument("assess: the far probe of " + p.mechanism + " has " +
+                                  std::to_string(p.far_per_seed.size()) + " beds, the base " +
+                                  std::to_string(S));
+  }
   std::vector<io::Recording> recorded;
   {
     const auto count = passes(r.recorded);
@@ -73,15 +78,26 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
     if (s != skip)
       base_per_seed[static_cast<std::size_t>(s)] = combine_recordings(r.base[s], features);
   std::vector<std::pair<double, double>> spans;
-  for (const Realisations::Probe& p : r.probes) {
-    e.probe.push_back(combine_recordings(over_seeds(p.per_seed, skip), features));
+  // A level's signature: each bed's probe paired with that bed's base, averaged.
+  auto level = [&](const std::string& mechanism, double step,
+                   const std::vector<std::vector<io::Recording>>& per_seed) {
     std::vector<Signature> per_bed;
     for (int s = 0; s < S; ++s)
       if (s != skip)
         per_bed.push_back(
-            signature(p.mechanism, p.step, base_per_seed[static_cast<std::size_t>(s)],
-                      combine_recordings(p.per_seed[static_cast<std::size_t>(s)], features)));
-    e.signatures.push_back(average_signatures(per_bed));
+            signature(mechanism, step, base_per_seed[static_cast<std::size_t>(s)],
+                      combine_recordings(per_seed[static_cast<std::size_t>(s)], features)));
+    return average_signatures(per_bed);
+  };
+  for (const Realisations::Probe& p : r.probes) {
+    e.probe.push_back(combine_recordings(over_seeds(p.per_seed, skip), features));
+    e.signatures.push_back(level(p.mechanism, p.step, p.per_seed));
+    e.far_probe.emplace_back();
+    if (p.far_step != 0.0) {
+      e.far_probe.back() = combine_recordings(over_seeds(p.far_per_seed, skip), features);
+      e.signatures.back() =
+          with_far_level(e.signatures.back(), level(p.mechanism, p.far_step, p.far_per_seed));
+    }
     spans.push_back(p.span);
   }
   e.ranking = rank_mechanisms(e.located.residuals, e.signatures, spans, rank);

@@ -30,6 +30,10 @@ struct Realisations {
     /// [seed]: the runs at the probe value on that seed's bed, every condition; the same
     /// seeds, in the same order, as `base`.
     std::vector<std::vector<io::Recording>> per_seed;
+    /// A far level (Signature::far_step): far probe − base, parameter unit, 0 for none; and
+    /// its runs per seed as `per_seed` (empty without one).
+    double far_step = 0.0;
+    std::vector<std::vector<io::Recording>> far_per_seed{};
   };
   std::vector<Probe> probes;
 };
@@ -47,14 +51,15 @@ struct Evidence {
   FeatureSet recorded;                ///< the same, the bed noise pooled with the base runs'
   FeatureSet simulated;               ///< the base runs over every seed, pooled with the recordings
   std::vector<FeatureSet> probe;      ///< per probe: its runs over every seed (own noise)
+  std::vector<FeatureSet> far_probe;  ///< per probe: its far level's, as `probe` (empty: none)
   std::vector<Signature> signatures;  ///< per probe: averaged over the seeds' pairs
   Located located;
   Ranking ranking;
 };
 
 /// Locates the residuals and ranks the probes' mechanisms on the realisations, less the one
-/// left out. std::invalid_argument if a probe has another number of seeds than the base, or
-/// nothing is left to compare.
+/// left out. std::invalid_argument if a probe (or its far level) has another number of seeds
+/// than the base, or nothing is left to compare.
 Evidence assess(const Realisations& r, const FeatureSettings& features, double threshold_sigma,
                 const RankSettings& rank, LeftOut left_out = {});
 

@@ -216,6 +216,11 @@ void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& pr
   }
 }
 
+double far_probe(const Mechanism& m) {
+  const double edge = m.probe > m.base ? m.hi : m.lo;
+  return m.probe + 0.5 * (edge - m.probe);
+}
+
 void mechanism_settings(const Mechanism& m, double theta, std::vector<std::string>& scenario,
                         std::vector<std::string>& material) {
   for (const MechanismKey& k : m.keys) {

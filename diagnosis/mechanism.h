@@ -69,6 +69,12 @@ Mechanism& find_mechanism(std::vector<Mechanism>& mech, const std::string& id,
 void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& probes,
                 const std::vector<std::string>& considered = {});
 
+/// The far probe θ of a second probe level (`--probe-levels 2`, parameter unit): halfway from
+/// the probe to the end of the range on its side (hi for a probe above the base, lo below). A
+/// rule for every mechanism, not a value per mechanism: the near probes sit low in the range,
+/// where a threshold mechanism may not act yet (docs/diagnosis.md, the twelfth look).
+double far_probe(const Mechanism& m);
+
 /// Every setting of m at θ, base or not, so that runs differing only in θ set the same keys:
 /// scenario keys as "key=value" in `scenario`, material-set keys as "key=value" in
 /// `material` (to be appended to the scenario's materials_set list).

@@ -145,20 +145,135 @@ Signature signature(const std::string& mechanism, double step, const FeatureSet&
   return s;
 }
 
+Signature with_far_level(Signature near, const Signature& far) {
+  if (far.mechanism != near.mechanism)
+    throw std::invalid_argument("with_far_level: the far level is of " + far.mechanism +
+                                ", the near of " + near.mechanism);
+  if (!(far.step * near.step > 0.0 && std::abs(far.step) > std::abs(near.step)))
+    throw std::invalid_argument("with_far_level: " + near.mechanism + "'s far step " +
+                                num(far.step, 4) + " is not beyond its near step " +
+                                num(near.step, 4) + " on the same side of the base");
+  near.far_step = far.step;
+  near.far_slope = far.slope;
+  return near;
+}
+
+namespace {
+
+// One feature's signature at its levels, looked up once (the ranking's scan evaluates it at
+// ~500 Δθ): slope and error per unit θ at the near step, and at the far step if `far`.
+struct Knots {
+  double step = 1.0, s = 0.0, ss = 0.0;
+  bool far = false;
+  double far_step = 0.0, fs = 0.0, fss = 0.0;
+};
+
+Knots knots_of(const Signature& sig, const std::map<std::string, std::pair<double, double>>& near,
+               const std::map<std::string, std::pair<double, double>>& far,
+               const std::string& name) {
+  Knots k;
+  k.step = sig.step;
+  const auto it = near.find(name);
+  const auto f = sig.has_far() ? far.find(name) : far.end();
+  if (it == near.end()) {
+    // Measured at the far probe alone (the near runs of too few beds had it): the line through
+    // that probe. Measured at neither: unmoved, s = 0.
+    if (f != far.end()) {
+      k.step = sig.far_step;
+      k.s = f->second.first;
+      k.ss = f->second.second;
+    }
+    return k;
+  }
+  k.s = it->second.first;
+  k.ss = it->second.second;
+  if (f != far.end()) {
+    k.far = true;
+    k.far_step = sig.far_step;
+    k.fs = f->second.first;
+    k.fss = f->second.second;
+  }
+  return k;
+}
+
+// The correlation of the two levels' errors: each level is a probe run less the same bed's base
+// run, of about equal noise, so the base's share of each level's variance is about half.
+constexpr double kLevelCorrelation = 0.5;
+
+// The response at Δθ and its variance: linear through 0 and the near step (on the base's
+// other side too), then linear from the near to the far step and on beyond it. Between the
+// levels the variance counts their shared base (kLevelCorrelation): without it σ would dip
+// between the probes (to half at the midpoint with equal errors); beyond the far probe the
+// term, negative there, keeps it from growing faster than the segment's own error does.
+void response_at(const Knots& k, double dt, double& mean, double& var) {
+  if (!k.far || dt * k.step <= 0.0 || std::abs(dt) <= std::abs(k.step)) {
+    mean = dt * k.s;
+    var = dt * dt * k.ss * k.ss;
+    return;
+  }
+  const double u = (dt - k.step) / (k.far_step - k.step);
+  const double e1 = k.step * k.ss, e2 = k.far_step * k.fss;  // the levels' responses' errors
+  const double a = (1.0 - u) * e1, b = u * e2;
+  mean = (1.0 - u) * k.step * k.s + u * k.far_step * k.fs;
+  var = a * a + b * b + 2.0 * kLevelCorrelation * a * b;  // ≥ 0: (a + b/2)² + 3b²/4
+}
+
+std::map<std::string, std::pair<double, double>> slope_map(
+    const std::vector<std::pair<std::string, std::pair<double, double>>>& v) {
+  return {v.begin(), v.end()};
+}
+
+}  // namespace
+
+std::pair<double, double> signature_response(const Signature& sig, const std::string& name,
+                                             double delta_theta) {
+  double mean = 0.0, var = 0.0;
+  response_at(knots_of(sig, slope_map(sig.slope), slope_map(sig.far_slope), name), delta_theta,
+              mean, var);
+  return {mean, std::sqrt(var)};
+}
+
 double signature_similarity(const Signature& a, const Signature& b,
                             const std::vector<Residual>& res) {
-  std::map<std::string, double> sa, sb;
-  for (const auto& [name, sl] : a.slope) sa[name] = sl.first;
-  for (const auto& [name, sl] : b.slope) sb[name] = sl.first;
+  if (!(a.has_far() && b.has_far())) {  // the near levels alone
+    std::map<std::string, double> sa, sb;
+    for (const auto& [name, sl] : a.slope) sa[name] = sl.first;
+    for (const auto& [name, sl] : b.slope) sb[name] = sl.first;
+    double ab = 0.0, aa = 0.0, bb = 0.0;
+    for (const Residual& r : res) {
+      if (!r.scored) continue;
+      const auto ia = sa.find(r.name), ib = sb.find(r.name);
+      if (ia == sa.end() || ib == sb.end()) continue;
+      const double w = 1.0 / (r.sigma() * r.sigma());
+      ab += w * ia->second * ib->second;
+      aa += w * ia->second * ia->second;
+      bb += w * ib->second * ib->second;
+    }
+    return aa > 0.0 && bb > 0.0 ? ab / std::sqrt(aa * bb) : 0.0;
+  }
+  // Both levels, each as the response per unit θ the ranking uses there (signature_response at
+  // the level's step, over it: a feature one level lacks is what the ranking makes of it), so
+  // a linear mechanism's two levels weigh alike.
+  const auto na = slope_map(a.slope), fa = slope_map(a.far_slope);
+  const auto nb = slope_map(b.slope), fb = slope_map(b.far_slope);
+  auto in = [](const auto& n, const auto& f, const std::string& name) {
+    return n.count(name) > 0 || f.count(name) > 0;
+  };
+  auto levels = [](const Signature& s, const Knots& k) {
+    double m1 = 0.0, m2 = 0.0, v = 0.0;
+    response_at(k, s.step, m1, v);
+    response_at(k, s.far_step, m2, v);
+    return std::pair<double, double>{m1 / s.step, m2 / s.far_step};
+  };
   double ab = 0.0, aa = 0.0, bb = 0.0;
   for (const Residual& r : res) {
-    if (!r.scored) continue;
-    const auto ia = sa.find(r.name), ib = sb.find(r.name);
-    if (ia == sa.end() || ib == sb.end()) continue;
+    if (!r.scored || !in(na, fa, r.name) || !in(nb, fb, r.name)) continue;
+    const auto [a1, a2] = levels(a, knots_of(a, na, fa, r.name));
+    const auto [b1, b2] = levels(b, knots_of(b, nb, fb, r.name));
     const double w = 1.0 / (r.sigma() * r.sigma());
-    ab += w * ia->second * ib->second;
-    aa += w * ia->second * ia->second;
-    bb += w * ib->second * ib->second;
+    ab += w * (a1 * b1 + a2 * b2);
+    aa += w * (a1 * a1 + a2 * a2);
+    bb += w * (b1 * b1 + b2 * b2);
   }
   return aa > 0.0 && bb > 0.0 ? ab / std::sqrt(aa * bb) : 0.0;
 }
@@ -236,27 +351,27 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
     // Per scored residual: r = recorded − simulated, σ_r², the slope and its error (0 where
     // the signature lacks the feature), looked up once: the scan below evaluates ~500 Δθ.
     struct Term {
-      double r, var, s, ss;
+      double r, var;
+      Knots k;
     };
     std::vector<Term> t;
     {
-      const std::map<std::string, std::pair<double, double>> slope(sigs[m].slope.begin(),
-                                                                   sigs[m].slope.end());
+      const auto near = slope_map(sigs[m].slope), far = slope_map(sigs[m].far_slope);
       t.reserve(scored.size());
-      for (const Residual* r : scored) {
-        const auto it = slope.find(r->name);
+      for (const Residual* r : scored)
         t.push_back({r->recorded - r->simulated, r->sigma() * r->sigma(),
-                     it == slope.end() ? 0.0 : it->second.first,
-                     it == slope.end() ? 0.0 : it->second.second});
-      }
+                     knots_of(sigs[m], near, far, r->name)});
     }
-    // r ≈ Δθ × slope; σ² = σ_r² + Δθ² σ_slope². With `direction` false the slope is taken
-    // as 0: the noise-only twin, which can only loosen σ by the signature's error.
+    // r ≈ the response at Δθ (Δθ × slope without a far level); σ² = σ_r² + its variance
+    // (Δθ² σ_slope²). With `direction` false the response is taken as 0: the noise-only
+    // twin, which can only loosen σ by the signature's error.
     auto terms = [&](double dt, bool direction, double& chi2, double& nll) {
       chi2 = nll = 0.0;
       for (const Term& x : t) {
-        const double s2 = x.var + dt * dt * x.ss * x.ss;
-        const double d = x.r - (direction ? dt * x.s : 0.0);
+        double mean = 0.0, var = 0.0;
+        response_at(x.k, dt, mean, var);
+        const double s2 = x.var + var;
+        const double d = x.r - (direction ? mean : 0.0);
         chi2 += d * d / s2;
         nll += d * d / s2 + std::log(s2);
       }
@@ -369,30 +484,45 @@ double detection_limit(const std::vector<Residual>& res, const Signature& sig,
   // The effect per unit θ the residual is made of: each slope with its noise taken out
   // (ŝ √(1 − σ_s²/ŝ²)₊, so effect² = (ŝ² − σ_s²)₊ and E[effect²] ≈ s², not s² + σ_s²): a
   // signature that is noise alone must not promise a detection.
-  const std::map<std::string, double> slope = [&] {
-    std::map<std::string, double> m;
-    for (const auto& [name, sl] : sig.slope) {
-      const double s2 = sl.first * sl.first;
-      m[name] =
-          s2 > 0.0 ? sl.first * std::sqrt(std::max(0.0, 1.0 - sl.second * sl.second / s2)) : 0.0;
-    }
-    return m;
+  // Each level's slopes so shrunk (the far level's too), their response as the ranking's.
+  const Signature effect = [&] {
+    Signature e = sig;
+    for (auto* level : {&e.slope, &e.far_slope})
+      for (auto& [name, sl] : *level) {
+        const double s2 = sl.first * sl.first;
+        sl.first =
+            s2 > 0.0 ? sl.first * std::sqrt(std::max(0.0, 1.0 - sl.second * sl.second / s2)) : 0.0;
+      }
+    return e;
   }();
+  const auto near = slope_map(effect.slope), far = slope_map(effect.far_slope);
   auto evidence = [&](double dt) {
     std::vector<Residual> asimov = res;
     for (Residual& r : asimov) {
-      const auto it = slope.find(r.name);
-      r.recorded = r.simulated + (it == slope.end() ? 0.0 : dt * it->second);
+      double mean = 0.0, var = 0.0;
+      response_at(knots_of(effect, near, far, r.name), dt, mean, var);
+      r.recorded = r.simulated + mean;
     }
     const Ranking rk = rank_mechanisms(asimov, {sig}, {bound});
     for (const Candidate& c : rk.candidates)
       if (!c.mechanism.empty()) return c.delta_bic;
     return 0.0;
   };
-  if (!(evidence(edge) >= threshold)) return std::numeric_limits<double>::quiet_NaN();
-  // Bisection between 0 and the bound for a crossing (the evidence is taken to grow with
-  // |Δθ|, as it does while the mechanism's fit stays exact and the null's χ² grows as Δθ²).
   double a = 0.0, b = edge;
+  if (sig.has_far()) {
+    // A piecewise response may rise and fall (a far level below the near one): the first of
+    // 200 steps toward the bound that reaches the threshold brackets the smallest |Δθ|.
+    const int N = 200;
+    int k = 1;
+    while (k <= N && !(evidence(edge * k / N) >= threshold)) ++k;
+    if (k > N) return std::numeric_limits<double>::quiet_NaN();
+    a = edge * (k - 1) / N;
+    b = edge * k / N;
+  } else if (!(evidence(edge) >= threshold)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  // Bisection for the crossing (with one level the evidence is taken to grow with |Δθ|, as
+  // it does while the mechanism's fit stays exact and the null's χ² grows as Δθ²).
   for (int it = 0; it < 40; ++it) {
     const double m = 0.5 * (a + b);
     (evidence(m) >= threshold ? b : a) = m;

@@ -43,14 +43,40 @@ Located locate(const FeatureSet& recorded, const FeatureSet& simulated,
 
 /// A mechanism's simulated signature: features at its probe value minus the base run's
 /// (the same bed: common random numbers), per unit of (probe − base).
+///
+/// With a far level (a second probe further along the same side, `--probe-levels 2`) the
+/// response is piecewise linear: through the base and the near probe, then through the near
+/// and the far probe, and beyond the far one along that segment. A mechanism that acts only
+/// past a threshold (Coulomb friction that must exceed the spring's torque to hold) leaves
+/// nothing at a near probe below it and all of its effect at the far one (docs/diagnosis.md,
+/// the twelfth look). Without one it is linear through the base and the probe.
 struct Signature {
   std::string mechanism;
-  double step = 1.0;  ///< probe − base, parameter unit
-  /// Per feature name: Δ feature per unit θ, and its standard error.
+  double step = 1.0;  ///< near probe − base, parameter unit
+  /// Per feature name: Δ feature per unit θ at the near probe, and its standard error.
   std::vector<std::pair<std::string, std::pair<double, double>>> slope;
+  /// far probe − base, parameter unit: the same sign as `step` and larger; 0 for none.
+  double far_step = 0.0;
+  /// Per feature name: Δ feature per unit θ at the far probe (Δ / far_step), and its error.
+  /// A feature it lacks is extrapolated linearly from the near probe; one only it has is
+  /// linear through the far probe.
+  std::vector<std::pair<std::string, std::pair<double, double>>> far_slope{};
+  [[nodiscard]] bool has_far() const { return far_step != 0.0; }
 };
 Signature signature(const std::string& mechanism, double step, const FeatureSet& base,
                     const FeatureSet& probe);
+
+/// `near` with `far`'s level as its far probe (far.step → far_step, far.slope → far_slope).
+/// std::invalid_argument unless far.step has near.step's sign and a larger magnitude, and
+/// both are of one mechanism.
+Signature with_far_level(Signature near, const Signature& far);
+
+/// The change of feature `name` that a Δθ (parameter unit) away from the base predicts, and
+/// its standard error (between and beyond the levels, their errors combined with a
+/// correlation of ½: each level is a probe run less the same base run, of about equal noise);
+/// (0, 0) for a feature the signature lacks.
+std::pair<double, double> signature_response(const Signature& sig, const std::string& name,
+                                             double delta_theta);
 
 /// The mean of one mechanism's signatures on several beds, each paired with its own bed's
 /// base run (the beds' own differences cancel in each pair): per feature, the mean slope and
@@ -70,15 +96,16 @@ inline constexpr int kMinBedsForScatter = 2;
 
 /// How alike two signatures look to the ranking: the cosine of the angle between them with
 /// each scored residual's feature weighted by 1/σ² (σ: the residual's), over the features
-/// both have; in [−1, 1], 0 when either is zero there. Near ±1 the residuals cannot tell
-/// the two mechanisms apart whatever their ΔBIC says about the null.
+/// both have (with a far level in both, the response per unit θ at each level, as the ranking
+/// reads it, both levels counted; else the near slopes); in [−1, 1], 0 when either is zero. Near ±1
+/// the residuals cannot tell the two mechanisms apart whatever their ΔBIC says about the null.
 double signature_similarity(const Signature& a, const Signature& b,
                             const std::vector<Residual>& res);
 
 struct Candidate {
   std::string mechanism;   ///< "" for the null: no missing physics
-  double delta_theta = 0;  ///< fitted θ − base, parameter unit (linear in the signature)
-  double chi2 = 0.0;       ///< Σ (r − Δθ s)² / σ²(Δθ)
+  double delta_theta = 0;  ///< fitted θ − base, parameter unit (signature_response)
+  double chi2 = 0.0;  ///< Σ (r − response(Δθ))² / σ²(Δθ); the response Δθ s with one level
   double neg2_log_l = 0.0;  ///< chi2 + Σ ln σ²(Δθ) (σ depends on Δθ through the signature's error)
   int parameters = 0;  ///< 0 (null) or 1
   double bic = 0.0;    ///< neg2_log_l + parameters × ln n
@@ -109,7 +136,8 @@ struct RankSettings {
   double max_null_p = 0.01;
 };
 
-/// Ranks the mechanisms by how well Δθ × signature explains the scored residuals (weighted
+/// Ranks the mechanisms by how well the signature's response to Δθ (signature_response:
+/// Δθ × slope without a far level) explains the scored residuals (weighted
 /// least squares; Δθ within [lo − base, hi − base] of each), against the better of the null
 /// and each mechanism's noise-only twin (Candidate::delta_bic). `bounds` per
 /// signature: (lo − base, hi − base).
@@ -119,13 +147,14 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
 
 /// How far a mechanism must be off before these data would name it: the |Δθ| (parameter
 /// unit, returned with the sign of `direction`, ±1; bisection, the evidence taken to grow
-/// with |Δθ|) at which residuals that are
-/// exactly Δθ × its signature (the Asimov data set: the noise at its expectation, every σ as
-/// estimated in `res`; each slope ŝ shrunk to ŝ √(1 − σ_s²/ŝ²)₊, so that the signature's own
-/// noise is not counted as effect) reach `threshold` in the ranking's evidence (against the
-/// null and the noise-only twin, as rank_mechanisms, with the signature as measured). The
-/// mechanism is ranked alone: being confused with another is not counted. NaN when the
-/// range's bound in that direction does not reach it.
+/// with |Δθ|; with a far level, whose response may rise and fall, the smallest such |Δθ|: a
+/// scan of 200 steps, then bisection) at which residuals that are
+/// exactly its response to Δθ (signature_response; the Asimov data set: the noise at its
+/// expectation, every σ as estimated in `res`; each slope ŝ shrunk to ŝ √(1 − σ_s²/ŝ²)₊, so that
+/// the signature's own noise is not counted as effect) reach `threshold` in the ranking's evidence
+/// (against the null and the noise-only twin, as rank_mechanisms, with the signature as measured).
+/// The mechanism is ranked alone: being confused with another is not counted. NaN when the range's
+/// bound in that direction does not reach it.
 double detection_limit(const std::vector<Residual>& res, const Signature& sig,
                        std::pair<double, double> bound, double threshold, int direction);
 

@@ -8,7 +8,8 @@ pass, is the effect on those beds. The generator draws every pass's noise from o
 so a pass lost in only one of the two shifts the later passes' draws: the script says how
 many pairs start at the same travel (their noise cancels) and how many do not. The diagnosis
 measured the mechanism's signature on its own beds (11, 12, ...) at its probe; times
-(truth value - base value) it is the effect the ranking expects.
+(truth value - base value) it is the effect the ranking expects (the near probe's line; a
+far level of `--probe-levels 2` is not used here).
 
   python3 scripts/concealed_effect.py CASE [--out OUT] [--furrowsim BIN] [--diagnosis JSON]
 
@@ -22,12 +23,11 @@ error and t over the pairs, and their median) beside the expectation (and its er
 - p: the share of the 2^n sign flips of the n pass pairs (whole passes: every condition of
   that pass number) whose cosine reaches the observed one. Pure noise gives cosines of either
   sign; p small says the effect lies along the signature.
-Features are the diagnosis' scored ones (diagnosis/features.cpp): medians of the samples over
-the entry and the steady region's windows, and the robust sd (IQR / 1.349) of depth and draft
-over the steady region. Standard library only.
+Features are the diagnosis' scored ones, computed by `furrowsim features` with the
+diagnosis' own scenario and travel regions (no copy of the feature code here). Standard
+library only.
 """
 import argparse
-import csv
 import json
 import math
 import os
@@ -36,8 +36,6 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-CHANNELS = [("depth", "depth_mm"), ("draft", "draft_N"), ("vertical", "vertical_N"),
-            ("spring_deflection", "spring_deflection_mm")]
 
 
 def twin_generator(case_yaml, twin_yaml):
@@ -77,44 +75,26 @@ def median(v):
     return s[n // 2] if n % 2 else 0.5 * (s[n // 2 - 1] + s[n // 2])
 
 
-def robust_sd(v):
-    s = sorted(v)
-    if len(s) < 4:
-        return 0.0
-
-    def q(f):
-        i = f * (len(s) - 1)
-        k = int(i)
-        t = i - k
-        return s[k] * (1 - t) + s[k + 1] * t if k + 1 < len(s) else s[k]
-
-    return (q(0.75) - q(0.25)) / 1.349
+def first_travel(path):
+    """The first travel_mm sample of a furrow recording (CSV): where its pass starts."""
+    with open(path, encoding="utf-8") as f:
+        rows = [line for line in f if not line.startswith("#")]
+    head = rows[0].strip().split(",")
+    return float(rows[1].split(",")[head.index("travel_mm")])
 
 
-def pass_features(path, f):
-    """The diagnosis' scored furrow features of one pass, and its first travel sample."""
-    rows = list(csv.reader(line for line in open(path, encoding="utf-8") if not line.startswith("#")))
-    head, data = rows[0], [[float(v) for v in r] for r in rows[1:]]
-    x = head.index("travel_mm")
-    a, b, entry, windows = f["steady_start_mm"], f["steady_end_mm"], f["entry_mm"], f["windows"]
-    out = {}
-    for name, col in CHANNELS:
-        k = head.index(col)
-
-        def values(lo, hi):
-            v = [r[k] for r in data if lo <= r[x] < hi]
-            if not v:
-                sys.exit(f"{path}: no samples of {col} in [{lo}, {hi}) mm")
-            return v
-
-        if entry > 0:
-            out[name + ".entry"] = median(values(a - entry, a))
-        span = (b - a) / windows
-        for w in range(windows):
-            out[f"{name}.w{w + 1}"] = median(values(a + w * span, a + (w + 1) * span))
-        if name in ("depth", "draft"):
-            out[name + ".fluctuation"] = robust_sd(values(a, b + 1e-9))
-    return out, data[0][x]
+def pass_features(furrowsim, diag, recordings):
+    """Per furrow recording file name: its features as the diagnosis computes them."""
+    f = diag["features"]
+    run = subprocess.run([furrowsim, "features", "--scenario", diag["scenario"], "--recordings",
+                          recordings, "--entry-mm", repr(f["entry_mm"]), "--steady-end-mm",
+                          repr(f["steady_end_mm"])] + sum((["--set", x] for x in diag["set"]), []),
+                         capture_output=True, text=True)
+    if run.returncode != 0:
+        sys.exit(f"furrowsim features on {recordings} failed ({run.returncode}): {run.stderr.strip()}")
+    out = run.stdout
+    return {os.path.basename(r["source"]): {x["name"]: x["value"] for x in r["features"]}
+            for r in json.loads(out)["recordings"] if r["kind"] == "furrow"}
 
 
 def main():
@@ -153,26 +133,24 @@ def main():
     subprocess.run([a.furrowsim, "synthesize", twin_yaml, "--out", os.path.join(base, "twin"),
                     "--jobs", a.jobs], check=True, stdout=subprocess.DEVNULL)
 
-    f = diag["features"]
     scored = {r["feature"] for r in diag["located"]["residuals"] if r["scored"]}
     rec_t, rec_w = os.path.join(base, "truth/recordings"), os.path.join(base, "twin/recordings")
+    feat_t = pass_features(a.furrowsim, diag, rec_t)
+    feat_w = pass_features(a.furrowsim, diag, rec_w)
     diffs = {}  # feature: {pass number: truth - twin}
     aligned = shifted = 0
-    for name in sorted(os.listdir(rec_t)):
-        if not name.endswith(".csv") or name.endswith("_profile.csv"):
-            continue
-        if not os.path.exists(os.path.join(rec_w, name)):
+    for name in sorted(feat_t):
+        if name not in feat_w:
             continue  # a pass lost in either (the overlap check): no pair
-        cond, rep = name[:-4].rsplit("_", 1)
-        ft, x_t = pass_features(os.path.join(rec_t, name), f)
-        fw, x_w = pass_features(os.path.join(rec_w, name), f)
-        if abs(x_t - x_w) < 1e-9:
+        rep = name[:-4].rsplit("_", 1)[1]
+        if abs(first_travel(os.path.join(rec_t, name)) - first_travel(os.path.join(rec_w, name))) < 1e-9:
             aligned += 1
         else:
             shifted += 1
+        ft, fw = feat_t[name], feat_w[name]
         for k in ft:
-            if cond + "." + k in scored:
-                diffs.setdefault(cond + "." + k, {})[int(rep)] = ft[k] - fw[k]
+            if k in scored and k in fw:
+                diffs.setdefault(k, {})[int(rep)] = ft[k] - fw[k]
 
     print(f"{mech}: truth {truth['value']:.4g}, base {m[0]['base']:.4g}, probe {m[0]['probe']:.4g} "
           f"({m[0]['unit']}); expected = signature x {dtheta:.4g}")

@@ -67,6 +67,10 @@ TEST_CASE("a bad steady end or an unreadable recording is refused before any run
   // (it was said after the base runs)
   o.steady_end_mm = 250.5;
   CHECK_THROWS_WITH(diagnosis::run_diagnosis(o, progress), Catch::Contains("uphill_1.csv"));
+  o.steady_end_mm = -1.0;
+  o.probe_levels = 3;
+  CHECK_THROWS_WITH(diagnosis::run_diagnosis(o, progress),
+                    Catch::Contains("--probe-levels 3: allowed 1") && Catch::Contains("or 2"));
   CHECK_FALSE(fs::exists(dir.path() / "out" / "runs"));
 }
 
@@ -110,4 +114,21 @@ TEST_CASE("a mechanism with failed signature runs is ranked while each condition
   CHECK_FALSE(signature_coverage("m", conds, 2, {{"uphill", 12, "log"}}).ranked);
   CHECK_FALSE(signature_coverage("m", conds, 3, {{"uphill", 11, "log"}}).ranked);
   CHECK(signature_coverage("m", conds, 4, {{"uphill", 11, "log"}}).ranked);
+}
+
+TEST_CASE("a far probe level with too few beds is left out, not its mechanism", "[diagnosis]") {
+  using diagnosis::signature_coverage;
+  const std::vector<std::string> conds{"downhill", "uphill"};
+  const auto one = signature_coverage("m", conds, 6, {{"uphill", 12, "log"}}, true);
+  CHECK(one.ranked);
+  CHECK_THAT(one.note, Catch::Contains("1 of its 12 far-probe runs failed"));
+  CHECK_THAT(one.note, Catch::Contains("its far level averages the beds that ran (5 of 6"));
+  std::vector<diagnosis::FailedRun> lost;
+  for (const std::uint64_t seed : std::initializer_list<std::uint64_t>{11, 12, 13, 14})
+    lost.push_back({"uphill", seed, "log"});
+  const auto four = signature_coverage("m", conds, 6, lost, true);
+  CHECK_FALSE(four.ranked);
+  CHECK_THAT(four.note, Catch::Contains("so its far level is left out (its signature is linear "
+                                        "through the near probe): uphill keeps fewer"));
+  CHECK_THAT(four.note, !Catch::Contains("not ranked"));
 }

@@ -32,8 +32,9 @@ FeatureSettings settings() {
 
 // Condition "c": 4 recorded passes; condition "d": 2. Three simulated beds, each with a
 // bed offset, and two probes on each: A shifts every sample by 2 (per unit θ), B by −2
-// before x = 360 mm and +2 after. The recordings carry `a_shift` of A's kind.
-Realisations realisations(double a_shift) {
+// before x = 360 mm and +2 after. The recordings carry `a_shift` of A's kind. With
+// `a_far_shift` ≠ 0, A has a far level at Δθ = 3 that shifts every sample by it.
+Realisations realisations(double a_shift, double a_far_shift = 0.0) {
   std::mt19937 rng(11);
   std::normal_distribution<double> bed(0.0, 0.3);
   const auto none = [](double) { return 0.0; };
@@ -55,6 +56,10 @@ Realisations realisations(double a_shift) {
     r.base.push_back(runs(none));
     r.probes[0].per_seed.push_back(runs(a));
     r.probes[1].per_seed.push_back(runs(b));
+    if (a_far_shift != 0.0) {
+      r.probes[0].far_step = 3.0;
+      r.probes[0].far_per_seed.push_back(runs([&](double) { return a_far_shift; }));
+    }
   }
   return r;
 }
@@ -359,4 +364,35 @@ TEST_CASE(
   const double sd = std::sqrt(0.1 * 0.9 / n);
   CHECK(rejected / n < 0.1 + 3 * sd);
   CHECK(rejected / n > 0.1 - 3 * sd);
+}
+
+TEST_CASE("a probe's far level is paired bed by bed and bends the fitted response", "[diagnosis]") {
+  // A: 2 per unit θ up to its probe (Δθ = 1), then on to 9 at Δθ = 3. The recordings carry 5:
+  // 3/7 of the way from the probe to the far one, Δθ = 1 + 2 × 3/7 (linear: 2.5).
+  const Realisations r = realisations(5.0, 9.0);
+  const Evidence e = assess(r, settings(), 3.0, {});
+  REQUIRE(e.signatures.size() == 2);
+  const Signature& a = e.signatures[0];
+  REQUIRE(a.has_far());
+  CHECK(a.far_step == 3.0);
+  CHECK_FALSE(e.signatures[1].has_far());
+  REQUIRE(a.far_slope.size() == a.slope.size());
+  for (const auto& [name, sl] : a.far_slope) {
+    INFO(name);
+    CHECK(sl.first ==
+          Approx(name.find("fluctuation") == std::string::npos ? 3.0 : 0.0).margin(1e-9));
+  }
+  CHECK_FALSE(e.far_probe.at(0).empty());
+  CHECK(e.far_probe.at(1).empty());
+  REQUIRE(e.ranking.supported);
+  CHECK(e.ranking.candidates.front().mechanism == "A");
+  CHECK(e.ranking.candidates.front().delta_theta == Approx(1.0 + 2.0 * 3.0 / 7.0).margin(0.1));
+  // Without the far level the same recordings fit the near line's 2.5.
+  const Evidence one = assess(realisations(5.0), settings(), 3.0, {});
+  CHECK(one.ranking.candidates.front().delta_theta == Approx(2.5).margin(0.1));
+  // A far level on another number of beds than the base is refused.
+  Realisations bad = r;
+  bad.probes[0].far_per_seed.pop_back();
+  CHECK_THROWS_WITH(assess(bad, settings(), 3.0, {}),
+                    Catch::Contains("the far probe of A has 2 beds, the base 3"));
 }

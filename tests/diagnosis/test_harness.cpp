@@ -12,9 +12,12 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 
 using namespace furrow;
+using Approx = Catch::Detail::Approx;
 namespace fs = std::filesystem;
 
 namespace {
@@ -131,6 +134,49 @@ TEST_CASE(
   CHECK(a["budget"]["runs_executed_now"] == 0);
   CHECK(a["ranking"] == p["ranking"]);
   CHECK(a["fit"] == p["fit"]);
+
+  // Two probe levels (--probe-levels 2): the same base and near runs, a far probe per
+  // mechanism on both beds, and the far runs a point of the fit. The plan at 42 runs: 4 base +
+  // 32 signature + 2 fit + 4 final. The ranking's Δθ stays below the near probe, so its fit
+  // levels are the one-level diagnosis' runs; the far point changes the fit (measured, in
+  // docs/diagnosis.md, the twelfth look: 0.304 [0.277, 0.326] → 0.413 [0.242, 0.499] against
+  // the truth 0.35), and every criterion of the checker is held to it here.
+  std::vector<std::string> two = diagnose;
+  const auto budget = std::find(two.begin(), two.end(), "--budget");
+  REQUIRE(budget + 1 < two.end());
+  *(budget + 1) = "42";
+  two.insert(two.end(), {"--probe-levels", "2", "--recordings",
+                         dir.file("positive") + "/recordings", "--out", dir.file("two")});
+  REQUIRE(run_program(two, dir.path() / "two.txt") == 0);
+  const int two_check =
+      run_program({cli, "diagnose-check", "--truth", dir.file("positive") + "/truth.json",
+                   "--diagnosis", dir.file("two") + "/diagnosis.json"},
+                  dir.path() / "two_check.txt");
+  INFO(test::read_text(dir.path() / "two.txt"));
+  INFO(test::read_text(dir.path() / "two_check.txt"));
+  const auto t = read_json(dir.file("two") + "/diagnosis.json");
+  CHECK(t["budget"]["probe_levels"] == 2);
+  // Every run of the plan ran now or was reused, the 20 base and near signature runs among
+  // the reused and the 16 far ones among the new.
+  CHECK(t["budget"]["runs_reused"].get<int>() + t["budget"]["runs_executed_now"].get<int>() == 42);
+  CHECK(t["budget"]["runs_reused"].get<int>() >= 20);
+  CHECK(t["budget"]["runs_executed_now"].get<int>() >= 16);
+  CHECK(two_check == 0);
+  CHECK(t["ranking"]["leading"] == "rolling_resistance");
+  // Rolling friction: base 0.104, probe 0.302, far probe halfway to 0.5.
+  const auto& mechs = t["mechanisms"];
+  const auto roll = std::find_if(mechs.begin(), mechs.end(),
+                                 [](const auto& m) { return m["id"] == "rolling_resistance"; });
+  REQUIRE(roll != mechs.end());
+  const double far = 0.302 + 0.5 * (0.5 - 0.302);
+  CHECK((*roll)["far_probe"].get<double>() == Approx(far));
+  const auto& lead = t["ranking"]["candidates"][0];
+  CHECK(lead["far_step"].get<double>() == Approx(far - 0.104));
+  CHECK(lead["far_signature"].size() == lead["signature"].size());
+  const auto& thetas = t["fit"]["run_thetas"];
+  CHECK(std::any_of(thetas.begin(), thetas.end(), [&](const auto& x) {
+    return std::abs(x.template get<double>() - far) < 1e-9;
+  }));
 }
 
 TEST_CASE("diagnose refuses a budget below its minimum and an unknown fit condition",

@@ -5,8 +5,10 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 using namespace furrow;
+using Approx = Catch::Detail::Approx;
 
 namespace {
 
@@ -172,4 +174,26 @@ TEST_CASE("a probe moved with --probe is checked against its mechanism's range",
       Catch::Contains("'linkage_friction' is not among --mechanisms (plough_pan, "
                       "clay_steel_adhesion)"));
   CHECK_NOTHROW(diagnosis::set_probes(r, {"linkage_friction=20"}, {"linkage_friction"}));
+}
+
+TEST_CASE("the far probe is halfway from the probe to the range's end on its side", "[diagnosis]") {
+  const auto cfg = scenarios::load_furrow_config(
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml", {});
+  auto reg = diagnosis::standard_mechanisms(cfg);
+  const diagnosis::Mechanism& f = find(reg, "linkage_friction");  // 0 in [0, 100], probe 30
+  CHECK(diagnosis::far_probe(f) == Approx(65.0));
+  diagnosis::set_probes(reg, {"linkage_friction=80"});
+  CHECK(diagnosis::far_probe(find(reg, "linkage_friction")) == Approx(90.0));
+  // Below the base the far probe lies toward lo.
+  diagnosis::Mechanism m = f;
+  m.base = 50.0;
+  m.probe = 30.0;
+  CHECK(diagnosis::far_probe(m) == Approx(15.0));
+  for (const diagnosis::Mechanism& x : diagnosis::standard_mechanisms(cfg)) {
+    INFO(x.id);
+    const double far = diagnosis::far_probe(x);
+    CHECK(std::abs(far - x.base) > std::abs(x.probe - x.base));
+    CHECK(far >= x.lo);
+    CHECK(far <= x.hi);
+  }
 }

@@ -312,3 +312,180 @@ TEST_CASE("signatures on several beds average, and their scatter widens the erro
   CHECK(average_signatures({sig({{"x.y.z", {3.0, 1.0}}})}).slope[0].second.second == 1.0);
   CHECK_THROWS_AS(average_signatures({}), std::invalid_argument);
 }
+
+namespace {
+
+// A threshold mechanism (friction that acts only past some θ): nothing at the near probe
+// (Δθ = 30), `far_response[k]` at the far one (Δθ = 65); every error `se` per unit θ.
+Signature threshold_signature(const std::vector<double>& far_response, double se) {
+  Signature s{"T", 30.0, {}};
+  Signature far{"T", 65.0, {}};
+  for (std::size_t k = 0; k < far_response.size(); ++k) {
+    s.slope.push_back({fname(static_cast<int>(k)), {0.0, se}});
+    far.slope.push_back({fname(static_cast<int>(k)), {far_response[k] / 65.0, se}});
+  }
+  return with_far_level(s, far);
+}
+
+}  // namespace
+
+TEST_CASE("a far probe level makes the signature piecewise linear through base, probe and far",
+          "[diagnosis]") {
+  Signature s{"m", 2.0, {{"a", {1.0, 0.1}}, {"b", {-0.5, 0.2}}}};
+  // "b" lacks a far level; "c" has only a far level.
+  const Signature far{"m", 6.0, {{"a", {2.0, 0.05}}, {"c", {0.7, 0.1}}}};
+  const Signature two = with_far_level(s, far);
+  REQUIRE(two.has_far());
+  CHECK(two.far_step == 6.0);
+  // Up to the near probe, and on the base's other side: Δθ × slope, error |Δθ| × se.
+  CHECK(signature_response(two, "a", 1.5).first == Approx(1.5));
+  CHECK(signature_response(two, "a", 1.5).second == Approx(0.15));
+  CHECK(signature_response(two, "a", -3.0).first == Approx(-3.0));
+  CHECK(signature_response(two, "a", -3.0).second == Approx(0.3));
+  // Between the probes: from (2, 2 ± 0.2) to (6, 12 ± 0.3), the errors correlated by ½ (a
+  // shared base): halfway (Δθ = 4) 7, error √(0.1² + 0.15² + 0.1 × 0.15).
+  CHECK(signature_response(two, "a", 4.0).first == Approx(7.0));
+  CHECK(signature_response(two, "a", 4.0).second == Approx(std::sqrt(0.0475)));
+  CHECK(signature_response(two, "a", 6.0).first == Approx(12.0));
+  CHECK(signature_response(two, "a", 6.0).second == Approx(0.3));
+  // Beyond the far probe along that segment: (8, 17), error √(0.1² + 0.45² − 0.1 × 0.45).
+  CHECK(signature_response(two, "a", 8.0).first == Approx(17.0));
+  CHECK(signature_response(two, "a", 8.0).second == Approx(std::sqrt(0.1675)));
+  // A feature without a far level is linear through the near probe; one the signature lacks
+  // is unmoved.
+  CHECK(signature_response(two, "b", 8.0).first == Approx(-4.0));
+  CHECK(signature_response(two, "b", 8.0).second == Approx(1.6));
+  CHECK(signature_response(two, "zz", 4.0).first == 0.0);
+  // One the far level alone has is linear through the far probe.
+  CHECK(signature_response(two, "c", 4.0).first == Approx(2.8));
+  CHECK(signature_response(two, "c", 4.0).second == Approx(0.4));
+  // Without a far level it is the near line throughout.
+  CHECK(signature_response(s, "a", 6.0).first == Approx(6.0));
+  // The far level must lie beyond the near one, on its side, of the same mechanism.
+  CHECK_THROWS_WITH(with_far_level(s, Signature{"m", -6.0, {}}),
+                    Catch::Contains("not beyond its near step"));
+  CHECK_THROWS_WITH(with_far_level(s, Signature{"m", 1.0, {}}),
+                    Catch::Contains("not beyond its near step"));
+  CHECK_THROWS_WITH(with_far_level(s, Signature{"other", 6.0, {}}),
+                    Catch::Contains("the far level is of other"));
+}
+
+TEST_CASE("a far level collinear with the near one ranks as the near level alone", "[diagnosis]") {
+  // Exact slopes (no error): the piecewise line through collinear levels is the near line,
+  // so Δθ, χ² and the evidence are the single level's.
+  const Setup s = setup(10);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  FeatureSet rec, far_probe;
+  for (int k = 0; k < 10; ++k) {
+    rec.push_back(feat(fname(k), 3.7 * (1.0 + k) + noise(rng), 1.0));
+    far_probe.push_back(feat(fname(k), 5.0 * (1.0 + k), 0.0));
+  }
+  FeatureSet base = s.base, near_probe = s.probe_a;
+  for (Feature& f : base) f.se = 0.0;
+  for (Feature& f : near_probe) f.se = 0.0;
+  const Signature one = signature("A", 1.0, base, near_probe);
+  const Signature two = with_far_level(one, signature("A", 5.0, base, far_probe));
+  const auto res = residuals(rec, s.base);
+  const Candidate a1 = rank_mechanisms(res, {one}, {{-10.0, 10.0}}).candidates.front();
+  const Candidate a2 = rank_mechanisms(res, {two}, {{-10.0, 10.0}}).candidates.front();
+  REQUIRE(a1.mechanism == "A");
+  REQUIRE(a2.mechanism == "A");
+  // Equal σ: Δθ is the least-squares Σ s r / Σ s² (3.7 and the noise; beyond the near probe).
+  double sr = 0.0, ss = 0.0;
+  for (int k = 0; k < 10; ++k) {
+    sr += (1.0 + k) * rec[static_cast<std::size_t>(k)].value;
+    ss += (1.0 + k) * (1.0 + k);
+  }
+  CHECK(a1.delta_theta == Approx(sr / ss).epsilon(1e-6));
+  CHECK(a1.delta_theta > 1.0);
+  CHECK(a2.delta_theta == Approx(a1.delta_theta).epsilon(1e-6));
+  CHECK(a2.chi2 == Approx(a1.chi2).epsilon(1e-6));
+  CHECK(a2.delta_bic == Approx(a1.delta_bic).epsilon(1e-6));
+}
+
+TEST_CASE("a mechanism acting only past its near probe is ranked by its far level", "[diagnosis]") {
+  // Residuals that are the threshold mechanism's response at Δθ = 50 (4/7 of the way from the
+  // near to the far probe), σ 1: the near level alone sees nothing in them; with the far
+  // level Δθ and the residual come back exactly.
+  const std::vector<double> far_response = {6.0, -4.0, 5.0, 3.0, -6.0, 4.0, 2.0, -3.0};
+  const Signature two = threshold_signature(far_response, 1e-6);
+  Signature one = two;
+  one.far_step = 0.0;
+  one.far_slope.clear();
+  const double u = (50.0 - 30.0) / (65.0 - 30.0);
+  std::vector<Residual> res;
+  for (std::size_t k = 0; k < far_response.size(); ++k)
+    res.push_back({fname(static_cast<int>(k)), "c", "depth", "steady", "mm", u * far_response[k],
+                   0.0, 1.0, 0.0, true});
+  const std::pair<double, double> span{0.0, 100.0};
+  const Ranking r2 = rank_mechanisms(res, {two}, {span});
+  const Ranking r1 = rank_mechanisms(res, {one}, {span});
+  REQUIRE(r2.candidates.front().mechanism == "T");
+  CHECK(r2.candidates.front().delta_theta == Approx(50.0).epsilon(1e-4));
+  CHECK(r2.candidates.front().chi2 == Approx(0.0).margin(1e-6));
+  CHECK(r2.supported);
+  // The near level alone: the null leads (its slopes are 0, it explains nothing).
+  CHECK(r1.candidates.front().mechanism.empty());
+  CHECK_FALSE(r1.supported);
+  // Detection limits: none with the near level alone; past the near probe with the far one
+  // (below it the response is 0), where Σ(u r)² − ln 8 reaches 10: u = √((10 + ln 8) / Σ r²).
+  CHECK(std::isnan(detection_limit(res, one, span, 10.0, +1)));
+  double sum2 = 0.0;
+  for (double x : far_response) sum2 += x * x;
+  const double expect = 30.0 + 35.0 * std::sqrt((10.0 + std::log(8.0)) / sum2);
+  CHECK(detection_limit(res, two, span, 10.0, +1) == Approx(expect).epsilon(1e-4));
+}
+
+TEST_CASE("two signatures alike at the near probe differ by their far levels", "[diagnosis]") {
+  std::vector<Residual> res;
+  for (int k = 0; k < 4; ++k)
+    res.push_back({fname(k), "c", "depth", "steady", "mm", 0.0, 0.0, 1.0, 0.0, true});
+  Signature a{"a", 1.0, {}}, b{"b", 1.0, {}}, fa{"a", 3.0, {}}, fb{"b", 3.0, {}};
+  for (int k = 0; k < 4; ++k) {
+    a.slope.push_back({fname(k), {1.0, 0.1}});
+    b.slope.push_back({fname(k), {1.0, 0.1}});
+    // Far slopes (per unit θ, as the near ones): a's +1 on every feature; b's +1 on the
+    // first two, −1 on the others.
+    fa.slope.push_back({fname(k), {1.0, 0.1}});
+    fb.slope.push_back({fname(k), {k < 2 ? 1.0 : -1.0, 0.1}});
+  }
+  CHECK(signature_similarity(a, b, res) == Approx(1.0));
+  // (near · near + far · far) = 4 + (1 + 1 − 1 − 1) = 4; each norm² 4 + 4 = 8.
+  const Signature a2 = with_far_level(a, fa), b2 = with_far_level(b, fb);
+  CHECK(signature_similarity(a2, b2, res) == Approx(0.5));
+  // Two linear mechanisms (each far slope its near one) are as alike with far levels as
+  // without: the levels weigh alike, per unit θ.
+  Signature c{"c", 1.0, {}}, d{"d", 1.0, {}};
+  const double cs[] = {1.0, 2.0, 0.0, 1.0}, ds[] = {2.0, 1.0, 1.0, 0.0};
+  for (int k = 0; k < 4; ++k) {
+    c.slope.push_back({fname(k), {cs[k], 0.1}});
+    d.slope.push_back({fname(k), {ds[k], 0.1}});
+  }
+  const double near_only = signature_similarity(c, d, res);
+  CHECK(near_only == Approx(4.0 / 6.0));  // (2 + 2 + 0 + 0) / √(6 × 6)
+  CHECK(signature_similarity(with_far_level(c, Signature{"c", 4.0, c.slope}),
+                             with_far_level(d, Signature{"d", 4.0, d.slope}),
+                             res) == Approx(near_only));
+  // One of the two without a far level: the near levels alone are compared.
+  CHECK(signature_similarity(a2, b, res) == Approx(1.0));
+}
+
+TEST_CASE("a second probe level costs mechanisms × conditions × seeds more runs", "[diagnosis]") {
+  // 3 conditions, 1 fitted, 8 mechanisms (the harness): one level at 183 buys 6 seeds; a far
+  // probe for each costs 2·6·3 + (8 + 8)·3·6 + 3 = 327 for the same six.
+  CHECK(plan_budget(183, 3, 1, 8).seeds == 6);
+  const BudgetPlan two = plan_budget(327, 3, 1, 8, 8);
+  CHECK(two.seeds == 6);
+  CHECK(two.fit_levels == 3);
+  CHECK(two.runs == 327);
+  CHECK(plan_budget(326, 3, 1, 8, 8).seeds == 5);
+  CHECK(plan_budget(0, 3, 1, 8, 8).runs == 2 * 2 * 3 + 2 * 8 * 3 * 2 + 3);
+  CHECK(plan_budget(0, 3, 1, 8, 8).minimum == 2 * 2 * 3 + 2 * 8 * 3 * 2 + 2);
+  // Only the mechanisms with a far probe pay for it: 7 of 8 cost 18 runs less at 6 beds.
+  CHECK(plan_budget(309, 3, 1, 8, 7).seeds == 6);
+  CHECK(plan_budget(308, 3, 1, 8, 7).seeds == 5);
+  CHECK_THROWS_WITH(plan_budget(100, 3, 1, 8, 8),
+                    Catch::Contains("below the minimum 110 runs") &&
+                        Catch::Contains("8 mechanisms + 8 far probes"));
+}
