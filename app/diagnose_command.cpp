@@ -72,10 +72,11 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
   d->add_option("--probe", o->probes,
                 "id=value: probe that mechanism at this value (its parameter's unit) instead of "
                 "the registry's, e.g. clay_steel_adhesion=14");
-  d->add_option("--probe-levels", o->probe_levels,
-                "Probe levels per mechanism: 1, or 2 for a far probe halfway from the probe to "
-                "the range's end (piecewise-linear signatures; mechanisms × conditions × seeds "
-                "more runs)")
+  d->add_option(
+       "--probe-levels", o->probe_levels,
+       "Probe levels per mechanism: 1, or 2 for a far probe halfway from the probe to "
+       "the range's end (piecewise-linear signatures; a far run per mechanism, condition and seed "
+       "more runs)")
       ->check(CLI::Range(1, 2));
   d->add_option("--threshold-sigma", o->threshold, "|z| reported as significant")
       ->check(CLI::Range(1.0, 100.0));

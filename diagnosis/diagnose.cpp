@@ -952,7 +952,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
        << fixed(r.se_simulated, 2) << " | " << r.unit << " | " << fixed(r.z(), 1) << " |\n";
   md << "\n![residuals](plots/residuals.png)\n\n## Candidate mechanisms, ranked\n\n"
      << "Each candidate's signature is simulated (its probe value against the base, the same "
-        "bed); the residual is fitted by θ × signature, and candidates are ranked by ΔBIC "
+        "bed); the residual is fitted by θ × signature (with --probe-levels 2, along the "
+        "piecewise response through the probe and the far probe), and candidates are ranked by "
+        "ΔBIC "
         "against the better of two explanations without them: the null (nothing missing) and "
         "the mechanism's noise-only twin (its signature's error loosening the noise, its "
         "slope set to 0). ΔBIC > "

@@ -42,7 +42,8 @@ struct DiagnoseOptions {
   std::vector<std::string> probes;
   /// Probe levels per mechanism: 1, or 2 for a second probe halfway from the first to the end
   /// of the range (far_probe): the signature is then piecewise linear, and a mechanism that
-  /// acts only past a threshold above the first probe is seen (M × C × seeds more runs).
+  /// acts only past a threshold above the first probe can show in its signature (F × C × seeds
+  /// more runs, F the mechanisms with a far probe: those whose probe is not at the range's end).
   int probe_levels = 1;
   double threshold_sigma = 3.0;
   RankSettings rank;

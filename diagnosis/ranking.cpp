@@ -202,9 +202,9 @@ constexpr double kLevelCorrelation = 0.5;
 
 // The response at Δθ and its variance: linear through 0 and the near step (on the base's
 // other side too), then linear from the near to the far step and on beyond it. Between the
-// levels the variance counts their shared base (kLevelCorrelation): without it σ would dip
-// between the probes (to half at the midpoint with equal errors); beyond the far probe the
-// term, negative there, keeps it from growing faster than the segment's own error does.
+// levels the variance counts their shared base (kLevelCorrelation): σ still dips there, as an
+// average of two measurements does, but to √¾ of equal errors at the midpoint, not √½ as
+// independent ones would; beyond the far probe the term, negative there, slows its growth.
 void response_at(const Knots& k, double dt, double& mean, double& var) {
   if (!k.far || dt * k.step <= 0.0 || std::abs(dt) <= std::abs(k.step)) {
     mean = dt * k.s;

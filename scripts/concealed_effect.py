@@ -78,9 +78,9 @@ def median(v):
 def first_travel(path):
     """The first travel_mm sample of a furrow recording (CSV): where its pass starts."""
     with open(path, encoding="utf-8") as f:
-        rows = [line for line in f if not line.startswith("#")]
-    head = rows[0].strip().split(",")
-    return float(rows[1].split(",")[head.index("travel_mm")])
+        rows = (line for line in f if not line.startswith("#"))
+        head = next(rows).strip().split(",")
+        return float(next(rows).split(",")[head.index("travel_mm")])
 
 
 def pass_features(furrowsim, diag, recordings):

@@ -147,33 +147,33 @@ TEST_CASE(
   *(budget + 1) = "42";
   two.insert(two.end(), {"--probe-levels", "2", "--recordings",
                          dir.file("positive") + "/recordings", "--out", dir.file("two")});
-  REQUIRE(run_program(two, dir.path() / "two.txt") == 0);
+  const int two_rc = run_program(two, dir.path() / "two.txt");
+  INFO(test::read_text(dir.path() / "two.txt"));
+  REQUIRE(two_rc == 0);
   const int two_check =
       run_program({cli, "diagnose-check", "--truth", dir.file("positive") + "/truth.json",
                    "--diagnosis", dir.file("two") + "/diagnosis.json"},
                   dir.path() / "two_check.txt");
-  INFO(test::read_text(dir.path() / "two.txt"));
   INFO(test::read_text(dir.path() / "two_check.txt"));
   const auto t = read_json(dir.file("two") + "/diagnosis.json");
-  CHECK(t["budget"]["probe_levels"] == 2);
-  // Every run of the plan ran now or was reused, the 20 base and near signature runs among
-  // the reused and the 16 far ones among the new.
-  CHECK(t["budget"]["runs_reused"].get<int>() + t["budget"]["runs_executed_now"].get<int>() == 42);
-  CHECK(t["budget"]["runs_reused"].get<int>() >= 20);
-  CHECK(t["budget"]["runs_executed_now"].get<int>() >= 16);
+  CHECK(t.at("budget").at("probe_levels") == 2);
+  // Reused: 4 base, 16 near signature and the 2 fit runs (the one-level fit levels); run now:
+  // the 16 far runs and 4 final ones at the new θ̂.
+  CHECK(t.at("budget").at("runs_reused") == 22);
+  CHECK(t.at("budget").at("runs_executed_now") == 20);
   CHECK(two_check == 0);
-  CHECK(t["ranking"]["leading"] == "rolling_resistance");
+  CHECK(t.at("ranking").at("leading") == "rolling_resistance");
   // Rolling friction: base 0.104, probe 0.302, far probe halfway to 0.5.
-  const auto& mechs = t["mechanisms"];
+  const auto& mechs = t.at("mechanisms");
   const auto roll = std::find_if(mechs.begin(), mechs.end(),
-                                 [](const auto& m) { return m["id"] == "rolling_resistance"; });
+                                 [](const auto& m) { return m.at("id") == "rolling_resistance"; });
   REQUIRE(roll != mechs.end());
   const double far = 0.302 + 0.5 * (0.5 - 0.302);
-  CHECK((*roll)["far_probe"].get<double>() == Approx(far));
-  const auto& lead = t["ranking"]["candidates"][0];
-  CHECK(lead["far_step"].get<double>() == Approx(far - 0.104));
-  CHECK(lead["far_signature"].size() == lead["signature"].size());
-  const auto& thetas = t["fit"]["run_thetas"];
+  CHECK(roll->at("far_probe").get<double>() == Approx(far));
+  const auto& lead = t.at("ranking").at("candidates").at(0);
+  CHECK(lead.at("far_step").get<double>() == Approx(far - 0.104));
+  CHECK(lead.at("far_signature").size() == lead.at("signature").size());
+  const auto& thetas = t.at("fit").at("run_thetas");
   CHECK(std::any_of(thetas.begin(), thetas.end(), [&](const auto& x) {
     return std::abs(x.template get<double>() - far) < 1e-9;
   }));
