@@ -188,7 +188,7 @@ int DiagnoseCommands::run() const {
       const std::vector<io::Recording> recs = io::load_recordings(paths);
       const scenarios::FurrowConfig base = scenarios::load_furrow_config(o.scenario, o.set);
       nlohmann::ordered_json doc;
-      doc["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+      doc["furrowsim_version"] = std::string(kVersionText);
       doc["scenario"] = fs::absolute(o.scenario).lexically_normal().string();
       doc["set"] = o.set;
       doc.update(diagnosis::features_document(recs, diagnosis::feature_settings(base, d)));

@@ -137,8 +137,7 @@ std::string scenario_kind(const std::string& path) {
 
 int main(int argc, char** argv) {
   CLI::App app{"furrowsim: open MBD-DEM co-simulation of a furrow opener in sticky clay"};
-  app.set_version_flag("--version",
-                       std::string(furrow::kVersion) + " (" + furrow::kGitVersion + ")");
+  app.set_version_flag("--version", std::string(furrow::kVersionText));
   app.require_subcommand(1);
 
   auto* run = app.add_subcommand("run", "Run a scenario file");

@@ -729,7 +729,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   // --- diagnosis.json
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ordered_json j;
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   j["scenario"] = fs::absolute(o.scenario).lexically_normal().string();
   j["set"] = o.set;
   j["probes_set"] = o.probes;
@@ -919,8 +919,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     md << " with";
     for (const std::string& s : o.set) md << " `" << s << "`";
   }
-  md << "; " << recs.size() << " recordings; furrowsim " << kVersion << " (" << kGitVersion
-     << ").\n\n**Verdict:** " << ranking.verdict << ".\n\n";
+  md << "; " << recs.size() << " recordings; furrowsim " << kVersionText << ".\n\n**Verdict:** "
+     << ranking.verdict << ".\n\n";
   if (lead >= 0)
     md << "**Fitted:** " << mech[lead].title << ": " << mech[lead].parameter << " = "
        << num(pfit.theta, 4) << " " << mech[lead].unit << " (interval " << num(pfit.lo, 4) << " – "

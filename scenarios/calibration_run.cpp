@@ -250,7 +250,7 @@ CalibrationResult run_calibration(const CalibrationConfig& cfg, const Calibratio
   // --- files
   ordered_json j;
   j["calibration"] = cfg.source_path;
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   j["scenario"] = cfg.scenario.path;
   j["set"] = cfg.set;
   j["response"] = cfg.response;

@@ -464,7 +464,7 @@ DirectShearSummary run_direct_shear(const DirectShearConfig& cfg, const fs::path
   // --- outputs
   nlohmann::json j;
   j["scenario"] = "direct_shear";
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   j["model"] = sum.model;
   j["peak_shear_stress_kPa"] = sum.peak_shear_stress / kKpa;
   j["peak_shear_stress_corrected_area_kPa"] = sum.peak_shear_stress_corrected / kKpa;

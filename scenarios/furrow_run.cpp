@@ -114,7 +114,7 @@ std::optional<io::Checkpoint> newest_checkpoint(const fs::path& dir, const Furro
 std::string FurrowSummary::to_json() const {
   nlohmann::ordered_json j;
   j["scenario"] = "furrow";
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   j["slope_deg"] = slope_deg;
   j["speed_kmh"] = speed_kmh;
   j["spring_precompression_mm"] = spring_precompression_mm;
@@ -437,7 +437,7 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
   };
   auto write_checkpoint_to = [&](const fs::path& path) {
     io::Checkpoint cp;
-    cp.header.code_version = std::string(kVersion) + " (" + kGitVersion + ")";
+    cp.header.code_version = std::string(kVersionText);
     cp.header.kind = "furrow";
     cp.header.resolved_config = cfg.resolved_yaml;
     cp.header.time = cosim.time();

@@ -105,7 +105,7 @@ BondBreakZones bond_break_zones(const dem::BondSet& bonds, const dem::ParticleSt
 std::string PenetrometerSummary::to_json() const {
   nlohmann::json j;
   j["scenario"] = "penetrometer";
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   j["cone_pressure_kPa"] = cone_pressure_kPa;
   j["final_depth_mm"] = final_depth_mm;
   j["final_force_N"] = final_force_N;

@@ -84,7 +84,7 @@ std::string PlanterSummary::to_json() const {
   j["mean_linkage_angle_rad"] = mean_linkage_angle;
   j["max_loop_closure_error_m"] = max_loop_closure_error;
   j["max_opener_pitch_rad"] = max_opener_pitch;
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   return j.dump(2);
 }
 
@@ -107,8 +107,7 @@ PlanterSummary run_planter(const PlanterConfig& cfg, const std::filesystem::path
   std::filesystem::create_directories(out_dir);
   {
     std::ofstream c(out_dir / "config.yaml");
-    c << "# furrowsim " << kVersion << " (" << kGitVersion << "), resolved configuration\n"
-      << cfg.resolved_yaml;
+    c << "# furrowsim " << kVersionText << ", resolved configuration\n" << cfg.resolved_yaml;
   }
   mbd::PlanterSimSettings settings;
   settings.time_step = cfg.dt;
@@ -119,8 +118,7 @@ PlanterSummary run_planter(const PlanterConfig& cfg, const std::filesystem::path
   std::optional<io::Hdf5Output> h5;
   std::optional<io::CsvSeries> csv;
   if (cfg.output.hdf5) {
-    h5.emplace(out_dir / "run.h5", cfg.resolved_yaml,
-               std::string(kVersion) + " (" + kGitVersion + ")", 0);
+    h5.emplace(out_dir / "run.h5", cfg.resolved_yaml, std::string(kVersionText), 0);
     for (const auto& c : kColumns) h5->add_series(c.name, c.unit);
     h5->write_attribute("/", "scenario_kind", std::string_view("planter"));
   }

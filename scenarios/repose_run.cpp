@@ -330,7 +330,7 @@ ReposeSummary run_repose(const ReposeConfig& cfg, const std::filesystem::path& o
   };
   nlohmann::json j;
   j["scenario"] = "repose";
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   j["angle_of_repose_deg"] = num(p.angle_deg);
   j["left"] = flank_json(p.left);
   j["right"] = flank_json(p.right);

@@ -205,7 +205,7 @@ RollingSummary run_rolling(const RollingConfig& cfg, const std::filesystem::path
 
   nlohmann::json j;
   j["scenario"] = "rolling";
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   j["rolling_distance_mm"] = sum.distance ? nlohmann::json(*sum.distance * 1e3) : nullptr;
   j["status"] = sum.status;
   j["final_x_mm"] = sum.final_x * 1e3;

@@ -72,10 +72,10 @@ void RunRecorder::open(const dem::StateArchive* resume) {
   }
   {
     std::ofstream cfg(settings_.directory / "config.yaml");
-    cfg << "# furrowsim " << kVersion << " (" << kGitVersion << "), resolved configuration\n"
+    cfg << "# furrowsim " << kVersionText << ", resolved configuration\n"
         << settings_.resolved_yaml;
   }
-  const std::string version = std::string(kVersion) + " (" + kGitVersion + ")";
+  const std::string version = std::string(kVersionText);
   std::vector<std::pair<std::string, std::string>> cols = {
       {"kinetic_energy", "J"}, {"contacts", "1"}, {"max_relative_overlap", "1"}};
   for (const std::string& w : settings_.wall_names) {
@@ -101,8 +101,8 @@ void RunRecorder::open(const dem::StateArchive* resume) {
       breaks_.emplace(path, std::ios::app);
     } else {
       breaks_.emplace(path);
-      *breaks_ << "# furrowsim " << kVersion << " (" << kGitVersion
-               << "): bond breakages; position = bond centre, world frame\n"
+      *breaks_ << "# furrowsim " << kVersionText
+               << ": bond breakages; position = bond centre, world frame\n"
                << "time_s,x_m,y_m,z_m,id_i,id_j,mode,normal_stress_pa,shear_stress_pa\n";
       breaks_->flush();
     }

@@ -91,7 +91,7 @@ SettleScene build_settle_scene(const SettleConfig& cfg,
 std::string SettleSummary::to_json() const {
   nlohmann::ordered_json j;
   j["scenario"] = "settle";
-  j["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  j["furrowsim_version"] = std::string(kVersionText);
   j["particles"] = particles;
   j["dt_s"] = dt;
   j["rayleigh_step_s"] = rayleigh_step;

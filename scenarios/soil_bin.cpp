@@ -257,7 +257,7 @@ PreparedBed prepare_soil_bin(const FurrowConfig& cfg, bool quiet) {
     fs::create_directories(bed.file.parent_path());
     const fs::path tmp = bed.file.string() + ".tmp";
     {
-      io::Hdf5Output out(tmp, bed.key, std::string(kVersion) + " (" + kGitVersion + ")", b.seed);
+      io::Hdf5Output out(tmp, bed.key, std::string(kVersionText), b.seed);
       out.write_snapshot(0.0, bed.state);
       out.close();
     }

@@ -467,7 +467,7 @@ SweepMergeResult merge_sweep(const SweepConfig& cfg, const fs::path& out_dir) {
     rows.push_back(row);
   }
   json table;
-  table["furrowsim_version"] = std::string(kVersion) + " (" + kGitVersion + ")";
+  table["furrowsim_version"] = std::string(kVersionText);
   table["sweep"] = cfg.source_path;
   table["scenarios"] = json::array();
   for (const SweepScenario& s : cfg.scenarios) table["scenarios"].push_back(s.name);
