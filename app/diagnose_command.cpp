@@ -34,6 +34,7 @@ struct DiagnoseOptionsCli {
   double steady_end_mm = -1.0;
   std::vector<std::string> fit_on, set, mechanisms, probes;
   int probe_levels = 1;
+  bool correlated_noise = false;
   double threshold = 3.0;
   double min_delta_bic = 10.0;
   // synthesize
@@ -78,6 +79,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
        "the range's end (piecewise-linear signatures; a far run per mechanism, condition and seed "
        "more runs)")
       ->check(CLI::Range(1, 2));
+  d->add_flag("--correlated-noise", o->correlated_noise,
+              "Rank with the features' bed-to-bed correlation, estimated from the recorded "
+              "passes and the simulated beds (default: the features independent)");
   d->add_option("--threshold-sigma", o->threshold, "|z| reported as significant")
       ->check(CLI::Range(1.0, 100.0));
   d->add_option("--min-delta-bic", o->min_delta_bic,
@@ -162,6 +166,7 @@ int DiagnoseCommands::run() const {
       d.probe_levels = o.probe_levels;
       d.threshold_sigma = o.threshold;
       d.rank.min_delta_bic = o.min_delta_bic;
+      d.rank.correlated = o.correlated_noise;
       d.leave_one_out = !o.no_leave_one_out;
       d.max_permutation_p = o.max_permutation_p;
       d.entry_mm = o.entry_mm;

@@ -536,6 +536,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     }
   }
   const Evidence ev = assess(real, fset, o.threshold_sigma, o.rank);
+  if (o.rank.correlated)
+    progress << "diagnose: correlated noise: " << ev.correlation.names.size() << " features, "
+             << ev.correlation.degrees_of_freedom << " degrees of freedom, shrinkage "
+             << fixed(ev.correlation.shrinkage, 2) << ", first mode "
+             << fixed(100 * ev.correlation.first_mode_share, 0) << " % of the scatter\n";
   const Located& located = ev.located;
   const FeatureSet& recorded = ev.recorded;
   const FeatureSet& recorded_own = ev.recorded_own;
@@ -803,8 +808,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   for (const Mechanism& m : mech)
     if (const Signature* sg = signature_of(m.id)) {
       const std::pair<double, double> span{m.lo - m.base, m.hi - m.base};
-      limits[m.id] = {m.base + detection_limit(located.residuals, *sg, span, named_threshold, -1),
-                      m.base + detection_limit(located.residuals, *sg, span, named_threshold, +1)};
+      limits[m.id] = {m.base + detection_limit(located.residuals, *sg, span, named_threshold, -1,
+                                               ev.correlation),
+                      m.base + detection_limit(located.residuals, *sg, span, named_threshold, +1,
+                                               ev.correlation)};
     }
   auto named_from = [&](const std::string& id) -> ordered_json {
     const auto it = limits.find(id);
@@ -873,6 +880,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                     {"notes", notes}};
     if (!twin.empty())
       j["ranking"]["most_similar_to_first"] = {{"mechanism", twin}, {"cosine", twin_cos}};
+    // --correlated-noise: how the features were taken to go together (null: independent).
+    j["ranking"]["correlation"] =
+        !o.rank.correlated ? ordered_json(nullptr)
+                           : ordered_json{{"features", ev.correlation.names.size()},
+                                          {"realisations", ev.correlation.realisations},
+                                          {"degrees_of_freedom", ev.correlation.degrees_of_freedom},
+                                          {"shrinkage", ev.correlation.shrinkage},
+                                          {"first_mode_share", ev.correlation.first_mode_share}};
     ordered_json subsets = ordered_json::array();
     for (const LeaveOneOut& l : stability.subsets)
       subsets.push_back({{"left_out", l.left_out},
@@ -998,6 +1013,16 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                  : "");
     md << ".\n";
   }
+  if (o.rank.correlated)
+    md << "\nCorrelated noise (`--correlated-noise`): the likelihood counts how the "
+       << ev.correlation.names.size()
+       << " scored features go together from one bed to the next, estimated from the scatter "
+          "of the recorded passes and of the base beds, each about its own median ("
+       << ev.correlation.degrees_of_freedom
+       << " degrees of freedom), pulled toward "
+          "independence by "
+       << fixed(100 * ev.correlation.shrinkage, 0) << " %; its first mode carries "
+       << fixed(100 * ev.correlation.first_mode_share, 0) << " % of the standardised scatter.\n";
   md << "\n### Detection limits\n\nHow far each parameter must be from the base before "
         "these data would name it: residuals that are exactly its response to Δθ (no noise, "
         "every σ as estimated here), ranked as above, reach ΔBIC "

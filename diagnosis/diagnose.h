@@ -71,8 +71,9 @@ struct BudgetPlan {
   int runs = 0;     ///< the plan's total, if a mechanism is fitted
   int minimum = 0;  ///< the smallest budget that can run at all
 };
-/// The most seeds (bed realisations) a budget buys.
-inline constexpr int kMaxSeeds = 8;
+/// The most seeds (bed realisations) a budget buys: 16 since 2026-12-22 (8 before), for the
+/// thirteenth look's twelve-bed harness (docs/diagnosis.md).
+inline constexpr int kMaxSeeds = 16;
 /// C conditions (Cf fitted), M mechanisms, F of them with a far probe (--probe-levels 2).
 /// budget 0: seeds 2, levels 3. Otherwise the
 /// largest plan within it: a third level, then seeds (2 at least, to kMaxSeeds), then levels

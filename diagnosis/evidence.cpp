@@ -36,6 +36,26 @@ std::map<std::string, std::set<int>> passes(const std::vector<io::Recording>& re
   return out;
 }
 
+// Each seed's runs (less the one skipped) as one realisation each.
+std::vector<Realisation> seed_realisations(const std::vector<std::vector<io::Recording>>& per_seed,
+                                           const FeatureSettings& features, int skip) {
+  std::vector<Realisation> out;
+  for (std::size_t s = 0; s < per_seed.size(); ++s) {
+    if (static_cast<int>(s) == skip) continue;
+    std::vector<FeatureSet> f;
+    for (const io::Recording& rec : per_seed[s]) f.push_back(recording_features(rec, features));
+    out.push_back(realisation_of(f));
+  }
+  return out;
+}
+
+std::vector<std::string> scored_names(const std::vector<Residual>& res) {
+  std::vector<std::string> out;
+  for (const Residual& x : res)
+    if (x.scored) out.push_back(x.name);
+  return out;
+}
+
 }  // namespace
 
 Evidence assess(const Realisations& r, const FeatureSettings& features, double threshold_sigma,
@@ -100,7 +120,19 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
     }
     spans.push_back(p.span);
   }
-  e.ranking = rank_mechanisms(e.located.residuals, e.signatures, spans, rank);
+  if (rank.correlated) {
+    // The recorded passes by pass number (every condition of it), and the base beds. Not the
+    // probes' runs: they are on the base's beds, and would count each bed's deviation again.
+    std::map<int, std::vector<FeatureSet>> by_pass;
+    for (const io::Recording& rec : recorded)
+      if (rec.kind == "furrow" || rec.kind == "profile")
+        by_pass[rec.conditions.repeat].push_back(recording_features(rec, features));
+    std::vector<std::vector<Realisation>> groups(2);
+    for (const auto& [pass, f] : by_pass) groups[0].push_back(realisation_of(f));
+    groups[1] = seed_realisations(r.base, features, skip);
+    e.correlation = estimate_correlation(groups, scored_names(e.located.residuals));
+  }
+  e.ranking = rank_mechanisms(e.located.residuals, e.signatures, spans, rank, e.correlation);
   return e;
 }
 
@@ -195,18 +227,27 @@ Permutation permutation_null(const Realisations& r, const Evidence& full,
                                 std::to_string(full.signatures.size()) + " signatures, the " +
                                 "realisations " + std::to_string(spans.size()) + " probes");
 
+  // With correlated features: each unit as one realisation, once.
+  std::vector<Realisation> unit_values;
+  if (rank.correlated)
+    for (const std::vector<FeatureSet>& u : units) unit_values.push_back(realisation_of(u));
   // The best ΔBIC (0 where the null leads) when the units flagged are the recorded ones.
   auto best_of = [&](const std::vector<char>& as_recorded) {
     std::vector<FeatureSet> rec = fixed, sim;
+    std::vector<std::vector<Realisation>> groups(2);
     for (int u = 0; u < N; ++u) {
-      auto& to = as_recorded[static_cast<std::size_t>(u)] ? rec : sim;
+      const bool side = as_recorded[static_cast<std::size_t>(u)] != 0;
+      auto& to = side ? rec : sim;
       to.insert(to.end(), units[static_cast<std::size_t>(u)].begin(),
                 units[static_cast<std::size_t>(u)].end());
+      if (rank.correlated) groups[side ? 0 : 1].push_back(unit_values[static_cast<std::size_t>(u)]);
     }
     FeatureSet recorded = combine_features(rec), simulated = combine_features(sim);
     pool_bed_noise(recorded, simulated);
-    const Ranking rk =
-        rank_mechanisms(residuals(recorded, simulated), full.signatures, spans, rank);
+    const std::vector<Residual> res = residuals(recorded, simulated);
+    FeatureCorrelation corr;
+    if (rank.correlated) corr = estimate_correlation(groups, scored_names(res));
+    const Ranking rk = rank_mechanisms(res, full.signatures, spans, rank, corr);
     return std::max(0.0, rk.candidates.front().delta_bic);
   };
 

@@ -53,13 +53,17 @@ struct Evidence {
   std::vector<FeatureSet> probe;      ///< per probe: its runs over every seed (own noise)
   std::vector<FeatureSet> far_probe;  ///< per probe: its far level's, as `probe` (empty: none)
   std::vector<Signature> signatures;  ///< per probe: averaged over the seeds' pairs
+  /// The scored features' bed-to-bed correlation (RankSettings::correlated; empty without):
+  /// from the recorded passes and the base beds, each about its own side's median.
+  FeatureCorrelation correlation;
   Located located;
   Ranking ranking;
 };
 
 /// Locates the residuals and ranks the probes' mechanisms on the realisations, less the one
-/// left out. std::invalid_argument if a probe (or its far level) has another number of seeds
-/// than the base, or nothing is left to compare.
+/// left out; with rank.correlated, with the features' correlation estimated from them.
+/// std::invalid_argument if a probe (or its far level) has another number of seeds than the base,
+/// or nothing is left to compare.
 Evidence assess(const Realisations& r, const FeatureSettings& features, double threshold_sigma,
                 const RankSettings& rank, LeftOut left_out = {});
 
@@ -142,8 +146,9 @@ struct Permutation {
 /// Relabels the recorded passes (furrow and profile recordings, by `conditions.repeat`;
 /// other kinds stay recorded) and the simulated beds (`base`), ranks each relabelling
 /// with `full`'s signatures and the probes' spans, and places the observed best ΔBIC among
-/// them. `full`: assess(r, …) with nothing left out. Needs a recorded pass and a bed
-/// (std::invalid_argument otherwise).
+/// them. With rank.correlated each relabelling estimates the correlation from its own two
+/// sides. `full`: assess(r, …) with nothing left
+/// out. Needs a recorded pass and a bed (std::invalid_argument otherwise).
 Permutation permutation_null(const Realisations& r, const Evidence& full,
                              const FeatureSettings& features, const RankSettings& rank,
                              const PermutationSettings& settings = {});

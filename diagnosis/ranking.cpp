@@ -331,18 +331,61 @@ Signature average_signatures(const std::vector<Signature>& per_bed) {
 
 Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Signature>& sigs,
                         const std::vector<std::pair<double, double>>& bounds,
-                        const RankSettings& settings) {
+                        const RankSettings& settings, const FeatureCorrelation& correlation) {
   std::vector<const Residual*> scored;
   for (const Residual& r : res)
     if (r.scored) scored.push_back(&r);
   const double n = static_cast<double>(scored.size());
+  const auto dim = static_cast<Eigen::Index>(scored.size());
   Ranking R;
   Candidate null;
-  for (const Residual* r : scored) {
-    const double s2 = r->sigma() * r->sigma();
-    const double d = r->simulated - r->recorded;
-    null.chi2 += d * d / s2;
-    null.neg2_log_l += d * d / s2 + std::log(s2);
+  // Correlated errors: Σ_r = D C D over the scored residuals (D: their σ), its Cholesky factor
+  // L, and L⁻¹ r. Every likelihood below is then in L's whitened coordinates.
+  const bool correlated = !correlation.empty();
+  Eigen::MatrixXd cov_r;
+  Eigen::LLT<Eigen::MatrixXd> chol_r;
+  Eigen::VectorXd r_vec(dim), white_r;
+  double logdet_r = 0.0;
+  if (correlated) {
+    std::map<std::string, std::size_t> row;
+    for (std::size_t i = 0; i < correlation.names.size(); ++i) row[correlation.names[i]] = i;
+    std::vector<std::ptrdiff_t> at(scored.size(), -1);
+    for (std::size_t i = 0; i < scored.size(); ++i)
+      if (const auto it = row.find(scored[i]->name); it != row.end())
+        at[i] = static_cast<std::ptrdiff_t>(it->second);
+    cov_r.resize(dim, dim);
+    const std::size_t m = correlation.names.size();
+    for (Eigen::Index i = 0; i < dim; ++i)
+      for (Eigen::Index j = 0; j < dim; ++j) {
+        const auto ai = at[static_cast<std::size_t>(i)], aj = at[static_cast<std::size_t>(j)];
+        const double c =
+            i == j ? 1.0
+            : ai >= 0 && aj >= 0
+                ? correlation
+                      .matrix[static_cast<std::size_t>(ai) * m + static_cast<std::size_t>(aj)]
+                : 0.0;
+        cov_r(i, j) = c * scored[static_cast<std::size_t>(i)]->sigma() *
+                      scored[static_cast<std::size_t>(j)]->sigma();
+      }
+    chol_r.compute(cov_r);
+    if (chol_r.info() != Eigen::Success)
+      throw std::invalid_argument(
+          "rank_mechanisms: the residuals' covariance is not positive "
+          "definite (a correlation matrix that is not one?)");
+    for (Eigen::Index i = 0; i < dim; ++i)
+      r_vec(i) = scored[static_cast<std::size_t>(i)]->recorded -
+                 scored[static_cast<std::size_t>(i)]->simulated;
+    white_r = chol_r.matrixL().solve(r_vec);
+    logdet_r = 2.0 * chol_r.matrixLLT().diagonal().array().log().sum();
+    null.chi2 = white_r.squaredNorm();
+    null.neg2_log_l = null.chi2 + logdet_r;
+  } else {
+    for (const Residual* r : scored) {
+      const double s2 = r->sigma() * r->sigma();
+      const double d = r->simulated - r->recorded;
+      null.chi2 += d * d / s2;
+      null.neg2_log_l += d * d / s2 + std::log(s2);
+    }
   }
   null.bic = null.neg2_log_l;
   null.bic_noise_only = null.bic;  // the null is its own twin
@@ -362,11 +405,59 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
         t.push_back({r->recorded - r->simulated, r->sigma() * r->sigma(),
                      knots_of(sigs[m], near, far, r->name)});
     }
+    // Correlated, where every feature's response is linear (Δθ s, variance Δθ² σ_s², i.e.
+    // Σ = Σ_r + Δθ² S²): with M = L⁻¹ S² L⁻ᵀ = Q Λ Qᵀ, Σ = L Q (I + Δθ² Λ) Qᵀ Lᵀ, so
+    // dᵀ Σ⁻¹ d = Σ_i (α_i − Δθ β_i)² / (1 + Δθ² λ_i) with α = Qᵀ L⁻¹ r, β = Qᵀ L⁻¹ s, and
+    // ln det Σ = ln det Σ_r + Σ_i ln(1 + Δθ² λ_i): O(n) per Δθ after one eigensolve.
+    Eigen::VectorXd alpha, beta, lambda;
+    if (correlated) {
+      Eigen::VectorXd s_vec(dim);
+      Eigen::MatrixXd S = Eigen::MatrixXd::Zero(dim, dim);
+      for (Eigen::Index i = 0; i < dim; ++i) {
+        s_vec(i) = t[static_cast<std::size_t>(i)].k.s;
+        S(i, i) = t[static_cast<std::size_t>(i)].k.ss;
+      }
+      const Eigen::MatrixXd B = chol_r.matrixL().solve(S);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(B * B.transpose());
+      lambda = eig.eigenvalues().cwiseMax(0.0);
+      alpha = eig.eigenvectors().transpose() * white_r;
+      beta = eig.eigenvectors().transpose() * chol_r.matrixL().solve(s_vec);
+    }
+    auto linear_at = [&](double dt) {
+      return std::all_of(t.begin(), t.end(), [&](const Term& x) {
+        return !x.k.far || dt * x.k.step <= 0.0 || std::abs(dt) <= std::abs(x.k.step);
+      });
+    };
     // r ≈ the response at Δθ (Δθ × slope without a far level); σ² = σ_r² + its variance
     // (Δθ² σ_slope²). With `direction` false the response is taken as 0: the noise-only
     // twin, which can only loosen σ by the signature's error.
     auto terms = [&](double dt, bool direction, double& chi2, double& nll) {
       chi2 = nll = 0.0;
+      if (correlated && linear_at(dt)) {
+        nll = logdet_r;
+        for (Eigen::Index i = 0; i < dim; ++i) {
+          const double q = 1.0 + dt * dt * lambda(i);
+          const double d = alpha(i) - (direction ? dt * beta(i) : 0.0);
+          chi2 += d * d / q;
+          nll += std::log(q);
+        }
+        nll += chi2;
+        return;
+      }
+      if (correlated) {  // between or beyond two levels: Σ_r + the responses' variances
+        Eigen::MatrixXd cov = cov_r;
+        Eigen::VectorXd d(dim);
+        for (Eigen::Index i = 0; i < dim; ++i) {
+          double mean = 0.0, var = 0.0;
+          response_at(t[static_cast<std::size_t>(i)].k, dt, mean, var);
+          cov(i, i) += var;
+          d(i) = r_vec(i) - (direction ? mean : 0.0);
+        }
+        const Eigen::LLT<Eigen::MatrixXd> chol(cov);
+        chi2 = chol.matrixL().solve(d).squaredNorm();
+        nll = chi2 + 2.0 * chol.matrixLLT().diagonal().array().log().sum();
+        return;
+      }
       for (const Term& x : t) {
         double mean = 0.0, var = 0.0;
         response_at(x.k, dt, mean, var);
@@ -477,7 +568,8 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
 }
 
 double detection_limit(const std::vector<Residual>& res, const Signature& sig,
-                       std::pair<double, double> bound, double threshold, int direction) {
+                       std::pair<double, double> bound, double threshold, int direction,
+                       const FeatureCorrelation& correlation) {
   const double edge = direction >= 0 ? bound.second : bound.first;
   if (edge == 0.0 || (direction >= 0) != (edge > 0.0))
     return std::numeric_limits<double>::quiet_NaN();
@@ -503,7 +595,7 @@ double detection_limit(const std::vector<Residual>& res, const Signature& sig,
       response_at(knots_of(effect, near, far, r.name), dt, mean, var);
       r.recorded = r.simulated + mean;
     }
-    const Ranking rk = rank_mechanisms(asimov, {sig}, {bound});
+    const Ranking rk = rank_mechanisms(asimov, {sig}, {bound}, {}, correlation);
     for (const Candidate& c : rk.candidates)
       if (!c.mechanism.empty()) return c.delta_bic;
     return 0.0;

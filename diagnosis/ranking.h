@@ -5,6 +5,7 @@
 // per channel before and after (errors). docs/diagnosis.md#statistics.
 #pragma once
 
+#include "diagnosis/feature_correlation.h"
 #include "diagnosis/features.h"
 
 #include <string>
@@ -134,6 +135,10 @@ struct RankSettings {
   /// Below this p the mismatch is called significant in the verdict's words (the decision is
   /// the BIC margin's alone).
   double max_null_p = 0.01;
+  /// Whether the likelihood counts how the features go together: assess estimates their
+  /// bed-to-bed correlation (estimate_correlation) and the ranking uses it (`--correlated-noise`).
+  /// false: independent features, as before 2026-12-22.
+  bool correlated = false;
 };
 
 /// Ranks the mechanisms by how well the signature's response to Δθ (signature_response:
@@ -141,9 +146,16 @@ struct RankSettings {
 /// least squares; Δθ within [lo − base, hi − base] of each), against the better of the null
 /// and each mechanism's noise-only twin (Candidate::delta_bic). `bounds` per
 /// signature: (lo − base, hi − base).
+///
+/// With a `correlation` (not empty) the residuals' errors are correlated as it says: their
+/// covariance is σ_i σ_j C_ij, plus the signature's own variance on the diagonal, and
+/// −2 ln L = dᵀ Σ⁻¹ d + ln det Σ (d: the residual less the response). A feature it does not hold
+/// is uncorrelated with the others. Empty: the features independent (every C_ij = 0 off the
+/// diagonal, computed as before, to the bit).
 Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Signature>& sigs,
                         const std::vector<std::pair<double, double>>& bounds,
-                        const RankSettings& settings = {});
+                        const RankSettings& settings = {},
+                        const FeatureCorrelation& correlation = {});
 
 /// How far a mechanism must be off before these data would name it: the |Δθ| (parameter
 /// unit, returned with the sign of `direction`, ±1; bisection, the evidence taken to grow
@@ -154,9 +166,10 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
 /// the signature's own noise is not counted as effect) reach `threshold` in the ranking's evidence
 /// (against the null and the noise-only twin, as rank_mechanisms, with the signature as measured).
 /// The mechanism is ranked alone: being confused with another is not counted. NaN when the range's
-/// bound in that direction does not reach it.
+/// bound in that direction does not reach it. `correlation`: as in rank_mechanisms.
 double detection_limit(const std::vector<Residual>& res, const Signature& sig,
-                       std::pair<double, double> bound, double threshold, int direction);
+                       std::pair<double, double> bound, double threshold, int direction,
+                       const FeatureCorrelation& correlation = {});
 
 /// Runs of one mechanism at parameter values θ, each a simulated feature set.
 struct FitPoint {

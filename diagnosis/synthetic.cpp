@@ -8,11 +8,13 @@
 #include "scenarios/furrow_config.h"
 #include "scenarios/sweep_run.h"
 
+#include <boost/math/distributions/chi_squared.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <ostream>
 #include <random>
 #include <sstream>
@@ -298,15 +300,31 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
     criterion("ranked first", leading == truth,
               "leading '" + leading + "', concealed '" + truth + "'");
     // Key channels: per held-out condition, those where the base model's mismatch there is
-    // significant (a channel already within noise cannot halve its error).
+    // significant (a channel already within noise cannot halve its error): one scored feature
+    // at |z| ≥ the threshold, or its scored features' Σ z² as improbable under noise as that
+    // (P(χ²_n ≥ Σ z²) ≤ P(|N(0,1)| ≥ threshold), 0.0027 at 3σ; for one feature the same rule).
+    // The second half since 2026-12-22: with one feature's rule alone, a mismatch spread over
+    // four windows at 2.2σ each (χ² 19 on 4, p 0.0008) was not key, and whether a channel was
+    // key depended on how many windows it was cut into (docs/diagnosis.md, the thirteenth look).
     const double thr = d.at("located").at("threshold_sigma").get<double>();
-    std::vector<std::string> key;  // "condition/channel"
-    for (const auto& r : d.at("located").at("residuals"))
-      if (r.at("scored").get<bool>() && std::abs(r.at("z").get<double>()) >= thr) {
-        const std::string k =
-            r.at("condition").get<std::string>() + "/" + r.at("channel").get<std::string>();
-        if (std::find(key.begin(), key.end(), k) == key.end()) key.push_back(k);
-      }
+    std::vector<std::string> key;                                // "condition/channel"
+    std::map<std::string, std::pair<double, int>> channel_chi2;  // Σ z², features
+    for (const auto& r : d.at("located").at("residuals")) {
+      if (!r.at("scored").get<bool>()) continue;
+      const std::string k =
+          r.at("condition").get<std::string>() + "/" + r.at("channel").get<std::string>();
+      const double z = r.at("z").get<double>();
+      auto& c = channel_chi2[k];
+      c.first += z * z;
+      ++c.second;
+      if (std::abs(z) >= thr && std::find(key.begin(), key.end(), k) == key.end()) key.push_back(k);
+    }
+    const double tail = std::erfc(thr / std::sqrt(2.0));
+    for (const auto& [k, c] : channel_chi2)
+      if (std::find(key.begin(), key.end(), k) == key.end() &&
+          boost::math::cdf(boost::math::complement(boost::math::chi_squared(c.second), c.first)) <=
+              tail)
+        key.push_back(k);
     const auto& imp = d.at("errors").at("improvement");
     int evaluated = 0;
     int held_out = 0;
@@ -333,11 +351,13 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
     // pass (nothing was shown to halve), but said apart from "no fit", with the numbers.
     std::string halved_detail = det.str();
     if (evaluated == 0)
-      halved_detail = held_out == 0 ? std::string("no fit, so no held-out errors")
-                                    : "not testable: no held-out channel's base-model mismatch "
-                                      "reaches " +
-                                          scenarios::format_number(thr) + "σ (held-out RMS z " +
-                                          all.str() + ")";
+      halved_detail = held_out == 0
+                          ? std::string("no fit, so no held-out errors")
+                          : "not testable: no held-out channel's base-model mismatch "
+                            "reaches " +
+                                scenarios::format_number(thr) +
+                                "σ, in one feature or over its features (held-out RMS z " +
+                                all.str() + ")";
     criterion("held-out error halved", evaluated > 0 && halved, halved_detail);
     bool within = false;
     std::string fit_detail = "no fit";

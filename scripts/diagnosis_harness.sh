@@ -5,8 +5,9 @@
 #   bash scripts/diagnosis_harness.sh                 # every case in scenarios/diagnosis/
 #   bash scripts/diagnosis_harness.sh null adhesion   # some of them
 # Environment: FURROWSIM (the binary, default build/app/furrowsim), OUT (default out/harness),
-# JOBS (runs at once, default: the core count), BUDGET (runs per diagnosis, default 183: six
-# beds and three fit levels with the cases' three conditions; docs/diagnosis.md#budget-and-cost),
+# JOBS (runs at once, default: the core count), BUDGET (runs per diagnosis, default 363: twelve
+# beds and three fit levels with the cases' three conditions, 183 for six until 2026-12-22;
+# docs/diagnosis.md#budget-and-cost),
 # DIAGNOSE_ARGS (extra diagnose options). Every case's runs go to one store, $OUT/runs, so the
 # base and signature runs are made once for all cases.
 # Every step is resumable: rerun the script after an interruption and finished runs are kept.
@@ -15,7 +16,7 @@ cd "$(dirname "$0")/.."
 FURROWSIM=${FURROWSIM:-build/app/furrowsim}
 OUT=${OUT:-out/harness}
 JOBS=${JOBS:-$(nproc)}
-BUDGET=${BUDGET:-183}
+BUDGET=${BUDGET:-363}
 BASE=scenarios/diagnosis/furrow_coarse.yaml
 cases=("$@")
 if [ ${#cases[@]} -eq 0 ]; then

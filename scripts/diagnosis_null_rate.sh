@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # How often does a diagnosis name a mechanism when nothing is concealed? The harness' null
 # case (scenarios/diagnosis/case_null.yaml) drawn again on COUNT independent sets of truth
-# beds (seeds FIRST, FIRST+1, … FIRST+5; then FIRST+STEP, …) and noise seeds, each diagnosed
+# beds (seeds FIRST, FIRST+1, … one per repeat; then FIRST+STEP, …) and noise seeds, each diagnosed
 # as the harness does. Prints one line per set and the count that named something: the
 # false-positive rate of the naming rule (docs/diagnosis.md#how-often-the-null-is-named).
 #   COUNT=8 bash scripts/diagnosis_null_rate.sh
@@ -12,7 +12,7 @@
 # Environment: FURROWSIM (default build/app/furrowsim), OUT (default out/null_rate), RUNS (the
 # store of diagnosis runs, default $OUT/runs: point it at a harness' store to reuse its base
 # and signature runs), COUNT (default 8), FIRST (default 1001), STEP (between sets' first
-# beds, default 100), CASE (default null), JOBS, BUDGET (default 183), DIAGNOSE_ARGS.
+# beds, default 100), CASE (default null), JOBS, BUDGET (default 363: twelve beds), DIAGNOSE_ARGS.
 # Resumable: finished truth and diagnosis runs are kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,10 +25,11 @@ STEP=${STEP:-100}
 CASE=${CASE:-null}
 GEN=scenarios/diagnosis/case_$CASE.yaml
 [ -f "$GEN" ] || { echo "no such case: $GEN" >&2; exit 2; }
-# Each set uses six beds (the cases' repeats): a smaller step would share beds between sets.
-[ "$STEP" -ge 6 ] || { echo "STEP=$STEP: the sets' first beds must be at least 6 apart" >&2; exit 2; }
+# Each set uses as many beds as the case has repeats: a smaller step would share beds between sets.
+REPEATS=$(sed -n 's/^repeats: *\([0-9]*\).*/\1/p' "$GEN")
+[ "$STEP" -ge "$REPEATS" ] || { echo "STEP=$STEP: the sets' first beds must be at least $REPEATS apart (the repeats of $GEN)" >&2; exit 2; }
 JOBS=${JOBS:-$(nproc)}
-BUDGET=${BUDGET:-183}
+BUDGET=${BUDGET:-363}
 BASE=scenarios/diagnosis/furrow_coarse.yaml
 scenario=$(realpath scenarios/diagnosis/furrow_coarse.yaml)
 mkdir -p "$OUT"
@@ -43,7 +44,7 @@ for k in $(seq 1 "$COUNT"); do
     -e "s|^seed: .*|seed: $seed|" \
     -e "s|^  seed: .*|  seed: $((seed + 7))|" \
     "$GEN" >"$dir/generator.yaml"
-  echo "=== $CASE set $k: beds $seed-$((seed + 5))"
+  echo "=== $CASE set $k: beds $seed-$((seed + REPEATS - 1))"
   "$FURROWSIM" synthesize "$dir/generator.yaml" --out "$dir/truth" --jobs "$JOBS"
   # shellcheck disable=SC2086
   "$FURROWSIM" diagnose --scenario "$BASE" --recordings "$dir/truth/recordings" \
@@ -57,7 +58,7 @@ for k in $(seq 1 "$COUNT"); do
     result=$([ "$CASE" = null ] && echo "NAMED" || echo "check FAILED")
     failed=$((failed + 1))
   fi
-  lines+="beds $seed-$((seed + 5)): $result: $verdict"$'\n'
+  lines+="beds $seed-$((seed + REPEATS - 1)): $result: $verdict"$'\n'
 done
 echo "=== the $CASE case on $COUNT independent sets of truth beds"
 printf '%s' "$lines"

@@ -10,8 +10,8 @@ conditions:
   - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: uphill_7kmh, slope_deg: 15, speed_kmh: 7, spring_precompression_mm: 30}  # held out: another speed
-repeats: 6                 # six passes per condition, a replicated field trial
-seed: 701                  # the truth's beds (701-706; 601-606 lost a pass to the overlap check, docs/diagnosis.md): each case its own; the diagnosis uses 11, 12, ...
+repeats: 12                # twelve passes per condition, a replicated field trial (six until 2026-12-22: docs/diagnosis.md, the thirteenth look)
+seed: 701                  # the truth's beds (701-712; 601-606 lost a pass to the overlap check, docs/diagnosis.md): each case its own; the diagnosis uses 11, 12, ...
 noise:                     # white measurement noise, one sd per sample
   depth_mm: 1.0
   draft_N: 15

@@ -75,6 +75,39 @@ Ranking names_a(double delta_bic) {
   return r;
 }
 
+// Data set k of the shared-offset tests: each realisation (a recorded pass or a simulated
+// bed, both conditions) carries one depth offset of sd 1 mm shared by every window and the
+// entry of both conditions, and white noise of 0.3 mm; four of each, nothing concealed.
+// Probe A shifts every sample by 2 (it follows the offset exactly), B by ∓2 either side of
+// x = 360 mm.
+Realisations shared_offset_data(int k) {
+  const auto shift = [](double) { return 2.0; };
+  const auto step = [](double x) { return x < 360.0 ? -2.0 : 2.0; };
+  const auto none = [](double) { return 0.0; };
+  std::mt19937 rng(1000 + static_cast<unsigned>(k));
+  std::normal_distribution<double> bed(0.0, 1.0);
+  Realisations r;
+  for (int p = 1; p <= 4; ++p) {
+    const double off = bed(rng);
+    r.recorded.push_back(pass("c", p, 10.0 + off, none, rng));
+    r.recorded.push_back(pass("d", p, 12.0 + off, none, rng));
+  }
+  r.probes = {{"A", 1.0, {-5.0, 5.0}, {}}, {"B", 1.0, {-5.0, 5.0}, {}}};
+  for (int s = 0; s < 4; ++s) {
+    const double off = bed(rng);
+    const auto noise = static_cast<unsigned>(rng());
+    auto runs = [&](auto f) {
+      std::mt19937 own(noise);  // common random numbers within a bed
+      return std::vector<io::Recording>{pass("c", 1, 10.0 + off, f, own),
+                                        pass("d", 1, 12.0 + off, f, own)};
+    };
+    r.base.push_back(runs(none));
+    r.probes[0].per_seed.push_back(runs(shift));
+    r.probes[1].per_seed.push_back(runs(step));
+  }
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("a concealed shift is named, and stays first with any realisation left out",
@@ -322,33 +355,10 @@ TEST_CASE(
   // recorded and simulated are one population. A probe that shifts every sample follows the
   // offset exactly, so the likelihood, which counts the six as independent, gains ~6 z² from
   // one z: ΔBIC ≥ 10 needs z² ≳ 2 (P ≈ 0.16) rather than the χ²₁ tail it assumes (P ≈ 5e-4).
-  const auto shift = [](double) { return 2.0; };
-  const auto step = [](double x) { return x < 360.0 ? -2.0 : 2.0; };
-  const auto none = [](double) { return 0.0; };
   const int datasets = 200;
   int named = 0, rejected = 0;
   for (int k = 0; k < datasets; ++k) {
-    std::mt19937 rng(1000 + static_cast<unsigned>(k));
-    std::normal_distribution<double> bed(0.0, 1.0);
-    Realisations r;
-    for (int p = 1; p <= 4; ++p) {
-      const double off = bed(rng);
-      r.recorded.push_back(pass("c", p, 10.0 + off, none, rng));
-      r.recorded.push_back(pass("d", p, 12.0 + off, none, rng));
-    }
-    r.probes = {{"A", 1.0, {-5.0, 5.0}, {}}, {"B", 1.0, {-5.0, 5.0}, {}}};
-    for (int s = 0; s < 4; ++s) {
-      const double off = bed(rng);
-      const auto noise = static_cast<unsigned>(rng());
-      auto runs = [&](auto f) {
-        std::mt19937 own(noise);  // common random numbers within a bed
-        return std::vector<io::Recording>{pass("c", 1, 10.0 + off, f, own),
-                                          pass("d", 1, 12.0 + off, f, own)};
-      };
-      r.base.push_back(runs(none));
-      r.probes[0].per_seed.push_back(runs(shift));
-      r.probes[1].per_seed.push_back(runs(step));
-    }
+    const Realisations r = shared_offset_data(k);
     const Evidence e = assess(r, settings(), 3.0, {});
     if (e.ranking.supported) ++named;
     const Permutation perm = permutation_null(r, e, settings(), {});
@@ -395,4 +405,45 @@ TEST_CASE("a probe's far level is paired bed by bed and bends the fitted respons
   bad.probes[0].far_per_seed.pop_back();
   CHECK_THROWS_WITH(assess(bad, settings(), 3.0, {}),
                     Catch::Contains("the far probe of A has 2 beds, the base 3"));
+}
+
+TEST_CASE("with the features' correlation counted, features that move together are one z",
+          "[diagnosis]") {
+  // The data sets of the test above, ranked with --correlated-noise: the likelihood now sees
+  // the shared offset as mostly one deviation, and noise passes the ΔBIC threshold at most
+  // half as often as with independent features (~0.16). Not as rarely as it claims: σ and the
+  // correlation are both estimated from 4 + 4 realisations, 6 degrees of freedom for 8
+  // features (σ alone would give P(|t₆| ≥ 3.48) ≈ 0.013 per candidate). The relabelling p
+  // stays calibrated.
+  const int datasets = 200;
+  int named_indep = 0, named_corr = 0, rejected = 0;
+  RankSettings corr;
+  corr.correlated = true;
+  double shrinkage = 0.0, first_mode = 0.0;
+  for (int k = 0; k < datasets; ++k) {
+    const Realisations r = shared_offset_data(k);
+    if (assess(r, settings(), 3.0, {}).ranking.supported) ++named_indep;
+    const Evidence e = assess(r, settings(), 3.0, corr);
+    REQUIRE(e.correlation.names.size() == 8);
+    shrinkage += e.correlation.shrinkage / datasets;
+    first_mode += e.correlation.first_mode_share / datasets;
+    if (e.ranking.supported) ++named_corr;
+    const Permutation perm = permutation_null(r, e, settings(), corr);
+    REQUIRE(perm.splits == 70);
+    // The observed split estimates its correlation from the same groups as assess.
+    CHECK(perm.observed ==
+          Approx(std::max(0.0, e.ranking.candidates.front().delta_bic)).margin(1e-9));
+    if (perm.p <= 0.1) ++rejected;
+  }
+  INFO("ΔBIC ≥ 10: " << named_indep << " independent, " << named_corr << " correlated of "
+                     << datasets << "; relabelled p ≤ 0.1 in " << rejected << "; mean shrinkage "
+                     << shrinkage << ", first mode " << first_mode);
+  const double n = datasets;
+  CHECK(named_indep / n > 0.16 - 3 * std::sqrt(0.16 * 0.84 / n));  // as the test above
+  CHECK(2 * named_corr <= named_indep);
+  const double sd = std::sqrt(0.1 * 0.9 / n);
+  CHECK(rejected / n < 0.1 + 3 * sd);
+  CHECK(rejected / n > 0.1 - 3 * sd);
+  // Six of the eight scored features are one offset: the first mode carries most of it.
+  CHECK(first_mode > 0.5);
 }

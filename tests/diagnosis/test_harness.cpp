@@ -3,7 +3,7 @@
 // (the machinery check), and blinded from one with nothing concealed on other beds,
 // diagnosed from the base scenario alone, scored by diagnose-check. One
 // repeat, two seeds, four of the eight candidates and the smallest budget (26 runs, 4 truth
-// runs): about ten minutes on 2 cores. The full harness (three repeats, two seeds, all eight
+// runs): about ten minutes on 2 cores. The full harness (twelve passes, twelve beds, all eight
 // candidates, every case): scripts/diagnosis_harness.sh.
 #include "scenarios/child_process.h"
 #include "support/read_text.h"
@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 
 using namespace furrow;
 using Approx = Catch::Detail::Approx;
@@ -122,6 +123,42 @@ TEST_CASE(
           CHECK(e["ratio"].get<double>() < 1.0);
         }
       CHECK(held_out == 4);  // depth, draft, vertical, spring deflection
+    }
+  }
+  // The null case again with the features' correlation counted (--correlated-noise), from
+  // the runs it has (nothing named, so no fit). One pass per condition gives the recorded side
+  // no scatter and the two base beds 1 degree of freedom: too few to estimate a correlation, so
+  // the identity, and the ranking is the independent one (to rounding: it is computed the
+  // correlated way).
+  {
+    std::vector<std::string> argv = diagnose;
+    argv.insert(argv.end(), {"--correlated-noise", "--recordings", dir.file("null") + "/recordings",
+                             "--out", dir.file("null_corr")});
+    const int rc = run_program(argv, dir.path() / "null_corr.txt");
+    INFO(test::read_text(dir.path() / "null_corr.txt"));
+    REQUIRE(rc == 0);
+    CHECK(run_program({cli, "diagnose-check", "--truth", dir.file("null") + "/truth.json",
+                       "--diagnosis", dir.file("null_corr") + "/diagnosis.json"},
+                      dir.path() / "null_corr_check.txt") == 0);
+    const auto n = read_json(dir.file("null_corr") + "/diagnosis.json");
+    const auto i = read_json(dir.file("null") + "/diagnosis/diagnosis.json");
+    CHECK(n.at("budget").at("runs_executed_now") == 0);
+    const auto& corr = n.at("ranking").at("correlation");
+    CHECK(corr.at("features") == n.at("located").at("features"));
+    CHECK(corr.at("degrees_of_freedom") == 1);
+    CHECK(corr.at("shrinkage") == 1.0);
+    CHECK(i.at("ranking").at("correlation").is_null());
+    // By mechanism, not by rank: candidates tied to rounding may swap places.
+    std::map<std::string, double> indep;
+    for (const auto& c : i.at("ranking").at("candidates"))
+      indep[c.at("mechanism").get<std::string>()] = c.at("delta_bic").get<double>();
+    const auto& cn = n.at("ranking").at("candidates");
+    REQUIRE(cn.size() == indep.size());
+    for (const auto& c : cn) {
+      const std::string m = c.at("mechanism").get<std::string>();
+      INFO("candidate " << m);
+      REQUIRE(indep.count(m) == 1);
+      CHECK(c.at("delta_bic").get<double>() == Approx(indep[m]).margin(1e-6));
     }
   }
   // Resumed: a second diagnosis of the same recordings reruns nothing and says the same.

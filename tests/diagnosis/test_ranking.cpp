@@ -4,6 +4,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -235,12 +237,13 @@ TEST_CASE("the budget buys a third level, then seeds, then levels, and refuses t
   CHECK(plan_budget(56, 2, 1, 7).seeds == 2);
   CHECK(plan_budget(56, 2, 1, 7).fit_levels == 5);
   CHECK(plan_budget(40, 2, 1, 7).fit_levels == 4);
-  // A large budget buys beds up to kMaxSeeds, then levels: with 8 mechanisms a seed costs
-  // 2·2 + 16 = 20 runs, so 8 seeds and 3 levels are 163, and 165 reaches 5 levels.
-  const BudgetPlan big = plan_budget(200, 2, 1, 8);
+  // A large budget buys beds up to kMaxSeeds (16), then levels: with 8 mechanisms a seed
+  // costs 2·2 + 16 = 20 runs, so 16 seeds and 3 levels are 323, and 325 reaches 5 levels.
+  CHECK(plan_budget(200, 2, 1, 8).seeds == 9);  // 9 × 20 + 3 = 183 ≤ 200 < 203
+  const BudgetPlan big = plan_budget(400, 2, 1, 8);
   CHECK(big.seeds == kMaxSeeds);
   CHECK(big.fit_levels == 5);
-  CHECK(big.runs == 165);
+  CHECK(big.runs == 325);
   CHECK(plan_budget(123, 2, 1, 8).seeds == 6);  // the full harness' plan
   CHECK(plan_budget(123, 2, 1, 8).fit_levels == 3);
   CHECK_THROWS_WITH(plan_budget(37, 2, 1, 7), Catch::Contains("below the minimum 38 runs"));
@@ -488,4 +491,180 @@ TEST_CASE("a second probe level costs mechanisms × conditions × seeds more run
   CHECK_THROWS_WITH(plan_budget(100, 3, 1, 8, 8),
                     Catch::Contains("below the minimum 110 runs") &&
                         Catch::Contains("8 mechanisms + 8 far probes"));
+}
+
+namespace {
+
+// Every scored feature of `res` correlated with every other by rho.
+FeatureCorrelation uniform_correlation(const std::vector<Residual>& res, double rho) {
+  FeatureCorrelation c;
+  for (const Residual& r : res) c.names.push_back(r.name);
+  const std::size_t n = c.names.size();
+  c.matrix.assign(n * n, rho);
+  for (std::size_t i = 0; i < n; ++i) c.matrix[i * n + i] = 1.0;
+  c.shrinkage = 0.0;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("with an identity correlation the ranking is the independent one", "[diagnosis]") {
+  const Setup s = setup(12);
+  std::mt19937 rng(13);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  FeatureSet rec;
+  for (int k = 0; k < 12; ++k) rec.push_back(feat(fname(k), 0.3 * (1.0 + k) + noise(rng), 1.0));
+  const auto res = residuals(rec, s.base);
+  const std::vector<Signature> sigs = {signature("A", 1.0, s.base, s.probe_a),
+                                       signature("B", 1.0, s.base, s.probe_b)};
+  const std::vector<std::pair<double, double>> bounds = {{-10.0, 10.0}, {-10.0, 10.0}};
+  const Ranking a = rank_mechanisms(res, sigs, bounds);
+  const Ranking b = rank_mechanisms(res, sigs, bounds, {}, uniform_correlation(res, 0.0));
+  REQUIRE(a.candidates.size() == b.candidates.size());
+  for (std::size_t k = 0; k < a.candidates.size(); ++k) {
+    CHECK(b.candidates[k].mechanism == a.candidates[k].mechanism);
+    CHECK(b.candidates[k].delta_theta == Approx(a.candidates[k].delta_theta).margin(1e-6));
+    CHECK(b.candidates[k].neg2_log_l == Approx(a.candidates[k].neg2_log_l).epsilon(1e-9));
+    CHECK(b.candidates[k].bic_noise_only == Approx(a.candidates[k].bic_noise_only).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("correlated errors: an offset every feature shares is one z, not six", "[diagnosis]") {
+  // Six features, σ = 1, correlated by ρ = 0.9: one bed offset read six times. The residual
+  // is 2 in every one. Independent, χ² = 6·4 = 24; correlated, χ² = 4 · 1ᵀC⁻¹1 =
+  // 4 · 6/(1 + 5ρ) = 4.36. A mechanism that shifts them all alike (exact slope 1) fits it
+  // exactly: its ΔBIC is the null's χ² − ln 6, named (22.2) as independent, not (2.57) when
+  // the correlation is counted. A residual of ±2 in turn (against the shared mode) is the
+  // other way: 4 · 6/(1 − ρ) = 240.
+  const int n = 6;
+  const double rho = 0.9;
+  FeatureSet base, probe, common, differential;
+  for (int k = 0; k < n; ++k) {
+    base.push_back(feat(fname(k), 0.0, 0.0));
+    probe.push_back(feat(fname(k), 1.0, 0.0));
+    common.push_back(feat(fname(k), 2.0, 1.0));
+    differential.push_back(feat(fname(k), k % 2 ? 2.0 : -2.0, 1.0));
+  }
+  const Signature shift = signature("shift", 1.0, base, probe);
+  const auto res = residuals(common, base);
+  const FeatureCorrelation c = uniform_correlation(res, rho);
+  const Ranking indep = rank_mechanisms(res, {shift}, {{-10.0, 10.0}});
+  const Ranking corr = rank_mechanisms(res, {shift}, {{-10.0, 10.0}}, {}, c);
+  auto of = [](const Ranking& r, const std::string& m) {
+    for (const Candidate& x : r.candidates)
+      if (x.mechanism == m) return x;
+    return Candidate{};
+  };
+  CHECK(of(indep, "").chi2 == Approx(24.0));
+  CHECK(of(corr, "").chi2 == Approx(4.0 * n / (1 + (n - 1) * rho)));
+  CHECK(of(indep, "shift").delta_theta == Approx(2.0).margin(1e-6));
+  CHECK(of(corr, "shift").delta_theta == Approx(2.0).margin(1e-6));
+  CHECK(of(indep, "shift").delta_bic == Approx(24.0 - std::log(6.0)).epsilon(1e-6));
+  CHECK(of(corr, "shift").delta_bic ==
+        Approx(4.0 * n / (1 + (n - 1) * rho) - std::log(6.0)).epsilon(1e-6));
+  CHECK(indep.supported);
+  CHECK_FALSE(corr.supported);
+  // ln det Σ enters −2 ln L: the null's is χ² + ln det C (σ = 1), det C = (1−ρ)^(n−1)(1+(n−1)ρ).
+  CHECK(of(corr, "").neg2_log_l ==
+        Approx(of(corr, "").chi2 + (n - 1) * std::log(1 - rho) + std::log(1 + (n - 1) * rho)));
+  const auto res_d = residuals(differential, base);
+  CHECK(of(rank_mechanisms(res_d, {shift}, {{-10.0, 10.0}}, {}, c), "").chi2 ==
+        Approx(4.0 * n / (1 - rho)));
+}
+
+TEST_CASE("correlated errors rank a far level as the near one where the two are collinear",
+          "[diagnosis]") {
+  // The two code paths of the correlated likelihood (one eigensolve on the linear part, a
+  // Cholesky factor per Δθ beyond the near probe) agree where they must: exact collinear
+  // levels, Δθ beyond the near probe.
+  const Setup s = setup(10);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  FeatureSet rec, far_probe;
+  for (int k = 0; k < 10; ++k) {
+    rec.push_back(feat(fname(k), 3.7 * (1.0 + k) + noise(rng), 1.0));
+    far_probe.push_back(feat(fname(k), 5.0 * (1.0 + k), 0.0));
+  }
+  FeatureSet base = s.base, near_probe = s.probe_a;
+  for (Feature& f : base) f.se = 0.0;
+  for (Feature& f : near_probe) f.se = 0.0;
+  const Signature one = signature("A", 1.0, base, near_probe);
+  const Signature two = with_far_level(one, signature("A", 5.0, base, far_probe));
+  const auto res = residuals(rec, s.base);
+  const FeatureCorrelation c = uniform_correlation(res, 0.4);
+  const Candidate a1 = rank_mechanisms(res, {one}, {{-10.0, 10.0}}, {}, c).candidates.front();
+  const Candidate a2 = rank_mechanisms(res, {two}, {{-10.0, 10.0}}, {}, c).candidates.front();
+  REQUIRE(a1.mechanism == "A");
+  CHECK(a1.delta_theta > 1.0);
+  CHECK(a2.delta_theta == Approx(a1.delta_theta).epsilon(1e-6));
+  CHECK(a2.neg2_log_l == Approx(a1.neg2_log_l).epsilon(1e-9));
+  CHECK(a2.delta_bic == Approx(a1.delta_bic).epsilon(1e-6));
+  // Generalised least squares: Δθ = sᵀC⁻¹r / sᵀC⁻¹s, with C = (1−ρ)I + ρ11ᵀ (σ = 1).
+  Eigen::MatrixXd C = Eigen::MatrixXd::Constant(10, 10, 0.4);
+  C.diagonal().setOnes();
+  Eigen::VectorXd sv(10), rv(10);
+  for (int k = 0; k < 10; ++k) {
+    sv(k) = 1.0 + k;
+    rv(k) = rec[static_cast<std::size_t>(k)].value;
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(C);
+  CHECK(a1.delta_theta == Approx(sv.dot(ldlt.solve(rv)) / sv.dot(ldlt.solve(sv))).epsilon(1e-6));
+}
+
+TEST_CASE("the correlated likelihood is the dense one, on both sides of a near probe",
+          "[diagnosis]") {
+  // Eight features of unequal σ, correlated unequally, a signature with its own error and a
+  // far level that bends away from the near line. −2 ln L at the fitted Δθ against a dense
+  // evaluation: Σ = D C D + diag(var of the response), d = r − response, dᵀΣ⁻¹d + ln det Σ.
+  // Residuals of 0.6 × the near signature fit below the near probe (the one-eigensolve path),
+  // of 3 × beyond it (the factor-per-Δθ path).
+  const int n = 8;
+  FeatureSet base, near_probe, far_probe;
+  for (int k = 0; k < n; ++k) {
+    base.push_back(feat(fname(k), 0.0, 0.05 * (1 + k % 3)));
+    near_probe.push_back(feat(fname(k), 1.0 + 0.5 * k, 0.1));
+    far_probe.push_back(feat(fname(k), 2.0 * (1.0 + 0.5 * k) + (k % 2 ? 1.5 : -1.0), 0.2));
+  }
+  const Signature sig =
+      with_far_level(signature("A", 1.0, base, near_probe), signature("A", 4.0, base, far_probe));
+  FeatureCorrelation c;
+  for (int k = 0; k < n; ++k) c.names.push_back(fname(k));
+  c.matrix.assign(static_cast<std::size_t>(n * n), 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      c.matrix[static_cast<std::size_t>(i * n + j)] =
+          i == j ? 1.0 : 0.5 * std::pow(0.8, std::abs(i - j)) * (i % 3 == 2 ? -1.0 : 1.0);
+  c.shrinkage = 0.0;
+  for (const double scale : {0.6, 3.0}) {
+    FeatureSet rec;
+    std::mt19937 rng(23);
+    std::normal_distribution<double> noise(0.0, 0.3);
+    for (int k = 0; k < n; ++k)
+      rec.push_back(feat(fname(k), scale * (1.0 + 0.5 * k) + noise(rng), 0.3 + 0.1 * k));
+    const auto res = residuals(rec, base);
+    const Ranking rk = rank_mechanisms(res, {sig}, {{-2.0, 6.0}}, {}, c);
+    const Candidate* a = nullptr;
+    for (const Candidate& x : rk.candidates)
+      if (x.mechanism == "A") a = &x;
+    REQUIRE(a != nullptr);
+    INFO("scale " << scale << ": Δθ " << a->delta_theta);
+    CHECK((scale < 1.0 ? a->delta_theta < 1.0 : a->delta_theta > 1.0));
+    Eigen::MatrixXd S(n, n);
+    Eigen::VectorXd d(n);
+    for (int i = 0; i < n; ++i) {
+      const Residual& ri = res[static_cast<std::size_t>(i)];
+      for (int j = 0; j < n; ++j)
+        S(i, j) = c.matrix[static_cast<std::size_t>(i * n + j)] * ri.sigma() *
+                  res[static_cast<std::size_t>(j)].sigma();
+      const auto [mean, se] = signature_response(sig, ri.name, a->delta_theta);
+      S(i, i) += se * se;
+      d(i) = ri.recorded - ri.simulated - mean;
+    }
+    const Eigen::LLT<Eigen::MatrixXd> llt(S);
+    REQUIRE(llt.info() == Eigen::Success);
+    const double chi2 = d.dot(llt.solve(d));
+    const double logdet = 2.0 * llt.matrixLLT().diagonal().array().log().sum();
+    CHECK(a->chi2 == Approx(chi2).epsilon(1e-9));
+    CHECK(a->neg2_log_l == Approx(chi2 + logdet).epsilon(1e-9));
+  }
 }

@@ -117,12 +117,32 @@ TEST_CASE("the checker says why the held-out criterion was not met", "[diagnosis
       diagnosis_json("m", R"({"scored": true, "z": 1.2, "condition": "down", "channel": "draft"})",
                      down_draft, fit));
   CHECK_FALSE(untestable.passed);
-  CHECK_THAT(
-      untestable.text,
-      Catch::Contains("FAIL held-out error halved: not testable: no held-out channel's "
-                      "base-model mismatch reaches 3σ (held-out RMS z down draft 3.8 -> 1.5)"));
+  CHECK_THAT(untestable.text,
+             Catch::Contains("FAIL held-out error halved: not testable: no held-out channel's "
+                             "base-model mismatch reaches 3σ, in one feature or over its features "
+                             "(held-out RMS z down draft 3.8 -> 1.5)"));
   CHECK_THAT(untestable.text, Catch::Contains("PASS ranked first"));
   CHECK_THAT(untestable.text, Catch::Contains("PASS truth within interval"));
+  // A mismatch spread over a channel's features: four at |z| = 2.2, none at 3σ, but Σ z² =
+  // 19.4 on 4 has P = 0.00067 ≤ 0.0027 (3σ's two-sided tail): a key channel. Four at 1.5
+  // (Σ z² = 9, P = 0.061) are not, and one at 3.1 among them still is.
+  auto four = [](double z) {
+    std::string out;
+    for (int k = 0; k < 4; ++k)
+      out += std::string(k ? ", " : "") + R"({"scored": true, "z": )" +
+             std::to_string(k % 2 ? -z : z) + R"(, "condition": "down", "channel": "draft"})";
+    return out;
+  };
+  const auto spread = check(diagnosis_json("m", four(2.2), down_draft, fit));
+  CHECK(spread.passed);
+  CHECK_THAT(spread.text,
+             Catch::Contains("PASS held-out error halved: down draft RMS z 3.8 -> 1.5"));
+  CHECK_FALSE(check(diagnosis_json("m", four(1.5), down_draft, fit)).passed);
+  CHECK(check(diagnosis_json("m",
+                             four(1.5) + R"(, {"scored": true, "z": 3.1, "condition": "down", )"
+                                         R"("channel": "draft"})",
+                             down_draft, fit))
+            .passed);
   // No fit at all: no held-out errors, no interval.
   const auto none = check(diagnosis_json("none", "", "", "null"));
   CHECK_FALSE(none.passed);
