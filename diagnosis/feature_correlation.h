@@ -37,7 +37,7 @@ struct FeatureCorrelation {
   double shrinkage = 1.0;
   /// Realisations in groups of two or more, and Σ over those groups (realisations − 1): the
   /// count for a feature every realisation has (one a realisation lacks has fewer; each pair's
-  /// own count sets its shrinkage).
+  /// own count sets its Var(r) in the shrinkage).
   int realisations = 0;
   int degrees_of_freedom = 0;
   /// The largest eigenvalue of the matrix over its size: the share of the standardised

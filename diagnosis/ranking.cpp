@@ -355,6 +355,16 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
         at[i] = static_cast<std::ptrdiff_t>(it->second);
     cov_r.resize(dim, dim);
     const std::size_t m = correlation.names.size();
+    if (correlation.matrix.size() != m * m)
+      throw std::invalid_argument("rank_mechanisms: a correlation of " + std::to_string(m) +
+                                  " features has " + std::to_string(correlation.matrix.size()) +
+                                  " entries, not " + std::to_string(m * m));
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        if (std::abs(correlation.matrix[i * m + j] - correlation.matrix[j * m + i]) > 1e-12)
+          throw std::invalid_argument("rank_mechanisms: the correlation of " +
+                                      correlation.names[i] + " and " + correlation.names[j] +
+                                      " is not symmetric");
     for (Eigen::Index i = 0; i < dim; ++i)
       for (Eigen::Index j = 0; j < dim; ++j) {
         const auto ai = at[static_cast<std::size_t>(i)], aj = at[static_cast<std::size_t>(j)];
@@ -454,6 +464,8 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
           d(i) = r_vec(i) - (direction ? mean : 0.0);
         }
         const Eigen::LLT<Eigen::MatrixXd> chol(cov);
+        if (chol.info() != Eigen::Success)  // Σ_r plus a diagonal ≥ 0 is positive definite
+          throw std::logic_error("rank_mechanisms: a covariance lost positive definiteness");
         chi2 = chol.matrixL().solve(d).squaredNorm();
         nll = chi2 + 2.0 * chol.matrixLLT().diagonal().array().log().sum();
         return;
@@ -542,10 +554,11 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
     if (p_null > settings.max_null_p)
       v << "no missing physics is supported: the mismatch as a whole is within noise "
            "(χ² = "
-        << num(null.chi2, 1) << " on " << scored.size() << " features, p = " << num(p_null, 3)
-        << ")";
+        << num(null.chi2, 1) << " on " << scored.size() << " features"
+        << (correlated ? " with their correlation" : "") << ", p = " << num(p_null, 3) << ")";
     else
       v << "no missing physics is supported: the mismatch is significant (p = " << num(p_null, 4)
+        << (correlated ? ", the features' correlation counted" : "")
         << ") but no candidate explains it decisively";
     if (best_mech)
       v << " (best: " << best_mech->mechanism << ", ΔBIC = " << num(best_mech->delta_bic, 1)

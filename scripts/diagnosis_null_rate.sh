@@ -27,6 +27,7 @@ GEN=scenarios/diagnosis/case_$CASE.yaml
 [ -f "$GEN" ] || { echo "no such case: $GEN" >&2; exit 2; }
 # Each set uses as many beds as the case has repeats: a smaller step would share beds between sets.
 REPEATS=$(sed -n 's/^repeats: *\([0-9]*\).*/\1/p' "$GEN")
+: "${REPEATS:?$GEN has no repeats: line}"
 [ "$STEP" -ge "$REPEATS" ] || { echo "STEP=$STEP: the sets' first beds must be at least $REPEATS apart (the repeats of $GEN)" >&2; exit 2; }
 JOBS=${JOBS:-$(nproc)}
 BUDGET=${BUDGET:-363}

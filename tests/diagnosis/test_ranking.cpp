@@ -567,6 +567,11 @@ TEST_CASE("correlated errors: an offset every feature shares is one z, not six",
   // ln det Σ enters −2 ln L: the null's is χ² + ln det C (σ = 1), det C = (1−ρ)^(n−1)(1+(n−1)ρ).
   CHECK(of(corr, "").neg2_log_l ==
         Approx(of(corr, "").chi2 + (n - 1) * std::log(1 - rho) + std::log(1 + (n - 1) * rho)));
+  // A matrix that is not a correlation is refused, naming the pair.
+  FeatureCorrelation lopsided = c;
+  lopsided.matrix[1] = 0.2;  // C(f0, f1) against C(f1, f0) = 0.9
+  CHECK_THROWS_WITH(rank_mechanisms(res, {shift}, {{-10.0, 10.0}}, {}, lopsided),
+                    Catch::Contains("the correlation of f1 and f0 is not symmetric"));
   const auto res_d = residuals(differential, base);
   CHECK(of(rank_mechanisms(res_d, {shift}, {{-10.0, 10.0}}, {}, c), "").chi2 ==
         Approx(4.0 * n / (1 - rho)));
@@ -633,7 +638,9 @@ TEST_CASE("the correlated likelihood is the dense one, on both sides of a near p
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       c.matrix[static_cast<std::size_t>(i * n + j)] =
-          i == j ? 1.0 : 0.5 * std::pow(0.8, std::abs(i - j)) * (i % 3 == 2 ? -1.0 : 1.0);
+          i == j ? 1.0
+                 : 0.5 * std::pow(0.8, std::abs(i - j)) * (i % 3 == 2 ? -1.0 : 1.0) *
+                       (j % 3 == 2 ? -1.0 : 1.0);  // s_i s_j: symmetric
   c.shrinkage = 0.0;
   for (const double scale : {0.6, 3.0}) {
     FeatureSet rec;

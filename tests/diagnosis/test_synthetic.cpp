@@ -125,7 +125,8 @@ TEST_CASE("the checker says why the held-out criterion was not met", "[diagnosis
   CHECK_THAT(untestable.text, Catch::Contains("PASS truth within interval"));
   // A mismatch spread over a channel's features: four at |z| = 2.2, none at 3σ, but Σ z² =
   // 19.4 on 4 has P = 0.00067 ≤ 0.0027 (3σ's two-sided tail): a key channel. Four at 1.5
-  // (Σ z² = 9, P = 0.061) are not, and one at 3.1 among them still is.
+  // (Σ z² = 9, P = 0.061) are not. One at 3.1 beside four at 0.5 (Σ z² = 10.6 on 5, P = 0.060)
+  // is key by the one-feature rule alone.
   auto four = [](double z) {
     std::string out;
     for (int k = 0; k < 4; ++k)
@@ -139,7 +140,7 @@ TEST_CASE("the checker says why the held-out criterion was not met", "[diagnosis
              Catch::Contains("PASS held-out error halved: down draft RMS z 3.8 -> 1.5"));
   CHECK_FALSE(check(diagnosis_json("m", four(1.5), down_draft, fit)).passed);
   CHECK(check(diagnosis_json("m",
-                             four(1.5) + R"(, {"scored": true, "z": 3.1, "condition": "down", )"
+                             four(0.5) + R"(, {"scored": true, "z": 3.1, "condition": "down", )"
                                          R"("channel": "draft"})",
                              down_draft, fit))
             .passed);
