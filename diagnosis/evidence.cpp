@@ -13,19 +13,23 @@ namespace furrow::diagnosis {
 
 namespace {
 
-// The realisations of several seeds' beds as repeats of one set (renumbered, so that each
-// seed's run is one repeat), less the seed left out.
-std::vector<io::Recording> over_seeds(const std::vector<std::vector<io::Recording>>& per_seed,
-                                      int skip) {
-  std::vector<io::Recording> out;
-  for (std::size_t s = 0; s < per_seed.size(); ++s) {
-    if (static_cast<int>(s) == skip) continue;
-    for (io::Recording rec : per_seed[s]) {
-      rec.conditions.repeat = static_cast<int>(s) + 1;
-      out.push_back(std::move(rec));
-    }
-  }
+// [seed][recording]: each run's features (recording_features), computed once for every use.
+using SeedFeatures = std::vector<std::vector<FeatureSet>>;
+SeedFeatures seed_features(const std::vector<std::vector<io::Recording>>& per_seed,
+                           const FeatureSettings& features) {
+  SeedFeatures out(per_seed.size());
+  for (std::size_t s = 0; s < per_seed.size(); ++s)
+    for (const io::Recording& rec : per_seed[s])
+      out[s].push_back(recording_features(rec, features));
   return out;
+}
+
+// Several seeds' beds combined as repeats of one set, less the seed left out.
+FeatureSet over_seeds(const SeedFeatures& per_seed, int skip) {
+  std::vector<FeatureSet> all;
+  for (std::size_t s = 0; s < per_seed.size(); ++s)
+    if (static_cast<int>(s) != skip) all.insert(all.end(), per_seed[s].begin(), per_seed[s].end());
+  return combine_features(all);
 }
 
 // Furrow passes per condition.
@@ -37,15 +41,10 @@ std::map<std::string, std::set<int>> passes(const std::vector<io::Recording>& re
 }
 
 // Each seed's runs (less the one skipped) as one realisation each.
-std::vector<Realisation> seed_realisations(const std::vector<std::vector<io::Recording>>& per_seed,
-                                           const FeatureSettings& features, int skip) {
+std::vector<Realisation> seed_realisations(const SeedFeatures& per_seed, int skip) {
   std::vector<Realisation> out;
-  for (std::size_t s = 0; s < per_seed.size(); ++s) {
-    if (static_cast<int>(s) == skip) continue;
-    std::vector<FeatureSet> f;
-    for (const io::Recording& rec : per_seed[s]) f.push_back(recording_features(rec, features));
-    out.push_back(realisation_of(f));
-  }
+  for (std::size_t s = 0; s < per_seed.size(); ++s)
+    if (static_cast<int>(s) != skip) out.push_back(realisation_of(per_seed[s]));
   return out;
 }
 
@@ -86,37 +85,40 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
     throw std::invalid_argument("assess: nothing is left to compare");
 
   Evidence e;
-  e.recorded = combine_recordings(recorded, features);
+  std::vector<FeatureSet> recorded_features;
+  for (const io::Recording& rec : recorded)
+    recorded_features.push_back(recording_features(rec, features));
+  const SeedFeatures base = seed_features(r.base, features);
+  e.recorded = combine_features(recorded_features);
   e.recorded_own = e.recorded;
-  e.simulated = combine_recordings(over_seeds(r.base, skip), features);
+  e.simulated = over_seeds(base, skip);
   pool_bed_noise(e.recorded, e.simulated);
   e.located = locate(e.recorded, e.simulated, threshold_sigma);
 
   // Each seed's base features: the left side of every mechanism's pair on that bed.
   std::vector<FeatureSet> base_per_seed(static_cast<std::size_t>(S));
   for (int s = 0; s < S; ++s)
-    if (s != skip)
-      base_per_seed[static_cast<std::size_t>(s)] = combine_recordings(r.base[s], features);
+    if (s != skip) base_per_seed[static_cast<std::size_t>(s)] = combine_features(base[s]);
   std::vector<std::pair<double, double>> spans;
   // A level's signature: each bed's probe paired with that bed's base, averaged.
-  auto level = [&](const std::string& mechanism, double step,
-                   const std::vector<std::vector<io::Recording>>& per_seed) {
+  auto level = [&](const std::string& mechanism, double step, const SeedFeatures& per_seed) {
     std::vector<Signature> per_bed;
     for (int s = 0; s < S; ++s)
       if (s != skip)
-        per_bed.push_back(
-            signature(mechanism, step, base_per_seed[static_cast<std::size_t>(s)],
-                      combine_recordings(per_seed[static_cast<std::size_t>(s)], features)));
+        per_bed.push_back(signature(mechanism, step, base_per_seed[static_cast<std::size_t>(s)],
+                                    combine_features(per_seed[static_cast<std::size_t>(s)])));
     return average_signatures(per_bed);
   };
   for (const Realisations::Probe& p : r.probes) {
-    e.probe.push_back(combine_recordings(over_seeds(p.per_seed, skip), features));
-    e.signatures.push_back(level(p.mechanism, p.step, p.per_seed));
+    const SeedFeatures near = seed_features(p.per_seed, features);
+    e.probe.push_back(over_seeds(near, skip));
+    e.signatures.push_back(level(p.mechanism, p.step, near));
     e.far_probe.emplace_back();
     if (p.far_step != 0.0) {
-      e.far_probe.back() = combine_recordings(over_seeds(p.far_per_seed, skip), features);
+      const SeedFeatures far = seed_features(p.far_per_seed, features);
+      e.far_probe.back() = over_seeds(far, skip);
       e.signatures.back() =
-          with_far_level(e.signatures.back(), level(p.mechanism, p.far_step, p.far_per_seed));
+          with_far_level(e.signatures.back(), level(p.mechanism, p.far_step, far));
     }
     spans.push_back(p.span);
   }
@@ -124,12 +126,12 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
     // The recorded passes by pass number (every condition of it), and the base beds. Not the
     // probes' runs: they are on the base's beds, and would count each bed's deviation again.
     std::map<int, std::vector<FeatureSet>> by_pass;
-    for (const io::Recording& rec : recorded)
-      if (rec.kind == "furrow" || rec.kind == "profile")
-        by_pass[rec.conditions.repeat].push_back(recording_features(rec, features));
+    for (std::size_t k = 0; k < recorded.size(); ++k)
+      if (recorded[k].kind == "furrow" || recorded[k].kind == "profile")
+        by_pass[recorded[k].conditions.repeat].push_back(recorded_features[k]);
     std::vector<std::vector<Realisation>> groups(2);
     for (const auto& [pass, f] : by_pass) groups[0].push_back(realisation_of(f));
-    groups[1] = seed_realisations(r.base, features, skip);
+    groups[1] = seed_realisations(base, skip);
     e.correlation = estimate_correlation(groups, scored_names(e.located.residuals));
   }
   e.ranking = rank_mechanisms(e.located.residuals, e.signatures, spans, rank, e.correlation);
