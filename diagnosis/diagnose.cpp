@@ -258,6 +258,15 @@ ordered_json residuals_json(const std::vector<Residual>& res) {
   return a;
 }
 
+// The correlation's summary (its matrix is not written: some forty features squared).
+ordered_json correlation_json(const FeatureCorrelation& c) {
+  return {{"features", c.names.size()},
+          {"realisations", c.realisations},
+          {"degrees_of_freedom", c.degrees_of_freedom},
+          {"shrinkage", c.shrinkage},
+          {"first_mode_share", c.first_mode_share}};
+}
+
 ordered_json errors_json(const std::vector<ChannelError>& e) {
   ordered_json a = ordered_json::array();
   for (const ChannelError& x : e)
@@ -774,6 +783,22 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                   {"threshold_sigma", o.threshold_sigma},
                   {"residuals", residuals_json(located.residuals)}};
   {
+    // Per condition and channel, its features' mismatch together, independent and with the
+    // features' bed-to-bed correlation (estimated whether or not the ranking counts it): what
+    // diagnose-check reads to find the key channels.
+    ordered_json a = ordered_json::array();
+    for (const ChannelMismatch& c : channel_mismatches(located.residuals, ev.correlation))
+      a.push_back({{"condition", c.condition},
+                   {"channel", c.channel},
+                   {"features", c.features},
+                   {"chi2", c.chi2},
+                   {"p", c.p},
+                   {"chi2_correlated", c.chi2_correlated},
+                   {"p_correlated", c.p_correlated}});
+    j["located"]["channels"] = a;
+    j["located"]["correlation"] = correlation_json(ev.correlation);
+  }
+  {
     ordered_json a = ordered_json::array();
     for (std::size_t k = 0; k < mech.size(); ++k) {
       const Mechanism& m = mech[k];
@@ -805,13 +830,16 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       std::max(o.rank.min_delta_bic,
                perm.can_reach(o.max_permutation_p) ? perm.needed(o.max_permutation_p) : 0.0);
   std::map<std::string, std::pair<double, double>> limits;  // id → (below, above); NaN: none
+  // The correlation as the ranking counted it (ev.correlation is estimated either way).
+  const FeatureCorrelation ranked_correlation =
+      o.rank.correlated ? ev.correlation : FeatureCorrelation{};
   for (const Mechanism& m : mech)
     if (const Signature* sg = signature_of(m.id)) {
       const std::pair<double, double> span{m.lo - m.base, m.hi - m.base};
       limits[m.id] = {m.base + detection_limit(located.residuals, *sg, span, named_threshold, -1,
-                                               ev.correlation),
+                                               ranked_correlation),
                       m.base + detection_limit(located.residuals, *sg, span, named_threshold, +1,
-                                               ev.correlation)};
+                                               ranked_correlation)};
     }
   auto named_from = [&](const std::string& id) -> ordered_json {
     const auto it = limits.find(id);
@@ -882,12 +910,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       j["ranking"]["most_similar_to_first"] = {{"mechanism", twin}, {"cosine", twin_cos}};
     // --correlated-noise: how the features were taken to go together (null: independent).
     j["ranking"]["correlation"] =
-        !o.rank.correlated ? ordered_json(nullptr)
-                           : ordered_json{{"features", ev.correlation.names.size()},
-                                          {"realisations", ev.correlation.realisations},
-                                          {"degrees_of_freedom", ev.correlation.degrees_of_freedom},
-                                          {"shrinkage", ev.correlation.shrinkage},
-                                          {"first_mode_share", ev.correlation.first_mode_share}};
+        !o.rank.correlated ? ordered_json(nullptr) : correlation_json(ev.correlation);
     ordered_json subsets = ordered_json::array();
     for (const LeaveOneOut& l : stability.subsets)
       subsets.push_back({{"left_out", l.left_out},

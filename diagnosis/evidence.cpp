@@ -122,7 +122,9 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
     }
     spans.push_back(p.span);
   }
-  if (rank.correlated) {
+  {
+    // Estimated with or without rank.correlated: the ranking uses it only with it, the
+    // located channels' χ² (channel_mismatches) always.
     // The recorded passes by pass number (every condition of it), and the base beds. Not the
     // probes' runs: they are on the base's beds, and would count each bed's deviation again.
     std::map<int, std::vector<FeatureSet>> by_pass;
@@ -134,7 +136,8 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
     groups[1] = seed_realisations(base, skip);
     e.correlation = estimate_correlation(groups, scored_names(e.located.residuals));
   }
-  e.ranking = rank_mechanisms(e.located.residuals, e.signatures, spans, rank, e.correlation);
+  e.ranking = rank_mechanisms(e.located.residuals, e.signatures, spans, rank,
+                              rank.correlated ? e.correlation : FeatureCorrelation{});
   return e;
 }
 

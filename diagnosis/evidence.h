@@ -53,15 +53,17 @@ struct Evidence {
   std::vector<FeatureSet> probe;      ///< per probe: its runs over every seed (own noise)
   std::vector<FeatureSet> far_probe;  ///< per probe: its far level's, as `probe` (empty: none)
   std::vector<Signature> signatures;  ///< per probe: averaged over the seeds' pairs
-  /// The scored features' bed-to-bed correlation (RankSettings::correlated; empty without):
-  /// from the recorded passes and the base beds, each about its own side's median.
+  /// The scored features' bed-to-bed correlation, from the recorded passes and the base beds,
+  /// each about its own side's median. Always estimated; the ranking counts it only with
+  /// RankSettings::correlated, the located channels' χ² (channel_mismatches) always.
   FeatureCorrelation correlation;
   Located located;
   Ranking ranking;
 };
 
-/// Locates the residuals and ranks the probes' mechanisms on the realisations, less the one
-/// left out; with rank.correlated, with the features' correlation estimated from them.
+/// Locates the residuals, estimates the features' correlation and ranks the probes'
+/// mechanisms on the realisations, less the one left out (with rank.correlated, counting the
+/// correlation).
 /// std::invalid_argument if a probe (or its far level) has another number of seeds than the base,
 /// or nothing is left to compare.
 Evidence assess(const Realisations& r, const FeatureSettings& features, double threshold_sigma,

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace furrow::diagnosis {
 
@@ -22,6 +23,37 @@ double FeatureCorrelation::at(const std::string& a, const std::string& b) const 
   if (ia == names.end() || ib == names.end()) return 0.0;
   return matrix[static_cast<std::size_t>(ia - names.begin()) * names.size() +
                 static_cast<std::size_t>(ib - names.begin())];
+}
+
+std::vector<double> correlation_block(const FeatureCorrelation& c,
+                                      const std::vector<std::string>& names,
+                                      const std::string& who) {
+  const std::size_t m = c.names.size();
+  if (c.matrix.size() != m * m)
+    throw std::invalid_argument(who + ": a correlation of " + std::to_string(m) + " features has " +
+                                std::to_string(c.matrix.size()) + " entries, not " +
+                                std::to_string(m * m));
+  for (std::size_t i = 0; i < m; ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (std::abs(c.matrix[i * m + j] - c.matrix[j * m + i]) > 1e-12)
+        throw std::invalid_argument(who + ": the correlation of " + c.names[i] + " and " +
+                                    c.names[j] + " is not symmetric");
+  std::map<std::string, std::size_t> row;
+  for (std::size_t i = 0; i < m; ++i) row[c.names[i]] = i;
+  std::vector<std::ptrdiff_t> at(names.size(), -1);
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (const auto it = row.find(names[i]); it != row.end())
+      at[i] = static_cast<std::ptrdiff_t>(it->second);
+  const std::size_t n = names.size();
+  std::vector<double> out(n * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      out[i * n + j] =
+          i == j ? 1.0
+          : at[i] >= 0 && at[j] >= 0
+              ? c.matrix[static_cast<std::size_t>(at[i]) * m + static_cast<std::size_t>(at[j])]
+              : 0.0;
+  return out;
 }
 
 FeatureCorrelation estimate_correlation(const std::vector<std::vector<Realisation>>& groups,

@@ -48,6 +48,15 @@ struct FeatureCorrelation {
   [[nodiscard]] double at(const std::string& a, const std::string& b) const;
 };
 
+/// The correlation of `names` among themselves, names.size()² entries, row-major: the held
+/// entries, 1 on the diagonal, 0 off it for a name not held (taken as uncorrelated). Built
+/// once per set of features, so a hot loop indexes it instead of searching names per pair.
+/// std::invalid_argument, naming `who`, if `c`'s matrix is not its names.size()² entries or
+/// not symmetric (to 1e-12).
+std::vector<double> correlation_block(const FeatureCorrelation& c,
+                                      const std::vector<std::string>& names,
+                                      const std::string& who);
+
 /// Estimates the correlation of `names` from `groups`, each the realisations of one
 /// configuration on independent beds (a group's realisations differ only by their bed and
 /// noise; two groups must not share beds, or one bed's deviation is counted twice). Per group

@@ -128,6 +128,51 @@ Located locate(const FeatureSet& recorded, const FeatureSet& simulated, double t
   return L;
 }
 
+std::vector<ChannelMismatch> channel_mismatches(const std::vector<Residual>& res,
+                                                const FeatureCorrelation& correlation) {
+  std::vector<ChannelMismatch> out;
+  std::vector<std::vector<const Residual*>> members;
+  for (const Residual& r : res) {
+    if (!r.scored) continue;
+    auto it = std::find_if(out.begin(), out.end(), [&](const ChannelMismatch& c) {
+      return c.condition == r.condition && c.channel == r.channel;
+    });
+    if (it == out.end()) {
+      out.push_back({r.condition, r.channel});
+      members.emplace_back();
+      it = out.end() - 1;
+    }
+    members[static_cast<std::size_t>(it - out.begin())].push_back(&r);
+  }
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const std::vector<const Residual*>& m = members[k];
+    const auto n = static_cast<Eigen::Index>(m.size());
+    Eigen::VectorXd z(n);
+    std::vector<std::string> names;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      z(i) = m[static_cast<std::size_t>(i)]->z();
+      names.push_back(m[static_cast<std::size_t>(i)]->name);
+    }
+    ChannelMismatch& c = out[k];
+    c.features = static_cast<int>(n);
+    c.chi2 = z.squaredNorm();
+    c.p = chi2_sf(c.chi2, c.features);
+    c.chi2_correlated = c.chi2;
+    if (!correlation.empty()) {
+      const std::vector<double> block = correlation_block(correlation, names, "channel_mismatches");
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+          C(block.data(), n, n);
+      const Eigen::LLT<Eigen::MatrixXd> llt(C);
+      if (llt.info() != Eigen::Success)
+        throw std::invalid_argument("channel_mismatches: the correlation of " + c.condition + " " +
+                                    c.channel + "'s features is not positive definite");
+      c.chi2_correlated = llt.matrixL().solve(z).squaredNorm();
+    }
+    c.p_correlated = chi2_sf(c.chi2_correlated, c.features);
+  }
+  return out;
+}
+
 Signature signature(const std::string& mechanism, double step, const FeatureSet& base,
                     const FeatureSet& probe) {
   Signature s;
@@ -347,36 +392,15 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
   Eigen::VectorXd r_vec(dim), white_r;
   double logdet_r = 0.0;
   if (correlated) {
-    std::map<std::string, std::size_t> row;
-    for (std::size_t i = 0; i < correlation.names.size(); ++i) row[correlation.names[i]] = i;
-    std::vector<std::ptrdiff_t> at(scored.size(), -1);
-    for (std::size_t i = 0; i < scored.size(); ++i)
-      if (const auto it = row.find(scored[i]->name); it != row.end())
-        at[i] = static_cast<std::ptrdiff_t>(it->second);
+    std::vector<std::string> names;
+    for (const Residual* r : scored) names.push_back(r->name);
+    const std::vector<double> c = correlation_block(correlation, names, "rank_mechanisms");
     cov_r.resize(dim, dim);
-    const std::size_t m = correlation.names.size();
-    if (correlation.matrix.size() != m * m)
-      throw std::invalid_argument("rank_mechanisms: a correlation of " + std::to_string(m) +
-                                  " features has " + std::to_string(correlation.matrix.size()) +
-                                  " entries, not " + std::to_string(m * m));
-    for (std::size_t i = 0; i < m; ++i)
-      for (std::size_t j = 0; j < i; ++j)
-        if (std::abs(correlation.matrix[i * m + j] - correlation.matrix[j * m + i]) > 1e-12)
-          throw std::invalid_argument("rank_mechanisms: the correlation of " +
-                                      correlation.names[i] + " and " + correlation.names[j] +
-                                      " is not symmetric");
     for (Eigen::Index i = 0; i < dim; ++i)
-      for (Eigen::Index j = 0; j < dim; ++j) {
-        const auto ai = at[static_cast<std::size_t>(i)], aj = at[static_cast<std::size_t>(j)];
-        const double c =
-            i == j ? 1.0
-            : ai >= 0 && aj >= 0
-                ? correlation
-                      .matrix[static_cast<std::size_t>(ai) * m + static_cast<std::size_t>(aj)]
-                : 0.0;
-        cov_r(i, j) = c * scored[static_cast<std::size_t>(i)]->sigma() *
+      for (Eigen::Index j = 0; j < dim; ++j)
+        cov_r(i, j) = c[static_cast<std::size_t>(i * dim + j)] *
+                      scored[static_cast<std::size_t>(i)]->sigma() *
                       scored[static_cast<std::size_t>(j)]->sigma();
-      }
     chol_r.compute(cov_r);
     if (chol_r.info() != Eigen::Success)
       throw std::invalid_argument(

@@ -42,6 +42,27 @@ struct Located {
 Located locate(const FeatureSet& recorded, const FeatureSet& simulated,
                double threshold_sigma = 3.0);
 
+/// One condition's channel: how improbable its scored features' mismatch is together. Why:
+/// a mismatch spread over a channel's windows at 2σ each is as real as one feature at 3σ,
+/// but its windows go together from bed to bed (a bed that runs deep moves them all), so
+/// Σ z² over them overstates it (docs/diagnosis.md, the fourteenth look).
+struct ChannelMismatch {
+  std::string condition, channel;
+  int features = 0;   ///< scored features of the channel in the condition
+  double chi2 = 0.0;  ///< Σ z²: the features taken as independent
+  double p = 1.0;     ///< P(χ²_features ≥ chi2)
+  /// zᵀ C⁻¹ z, C the correlation's block of these features (correlation_block): the features'
+  /// bed-to-bed correlation counted; chi2 for an empty correlation.
+  double chi2_correlated = 0.0;
+  double p_correlated = 1.0;  ///< P(χ²_features ≥ chi2_correlated)
+};
+
+/// Per condition and channel, in the residuals' order of first appearance, those with a
+/// scored feature. std::invalid_argument as correlation_block, or if a channel's block is not
+/// positive definite.
+std::vector<ChannelMismatch> channel_mismatches(const std::vector<Residual>& res,
+                                                const FeatureCorrelation& correlation = {});
+
 /// A mechanism's simulated signature: features at its probe value minus the base run's
 /// (the same bed: common random numbers), per unit of (probe − base).
 ///

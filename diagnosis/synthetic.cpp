@@ -301,11 +301,16 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
               "leading '" + leading + "', concealed '" + truth + "'");
     // Key channels: per held-out condition, those where the base model's mismatch there is
     // significant (a channel already within noise cannot halve its error): one scored feature
-    // at |z| ≥ the threshold, or its scored features' Σ z² as improbable under noise as that
-    // (P(χ²_n ≥ Σ z²) ≤ P(|N(0,1)| ≥ threshold), 0.0027 at 3σ; for one feature the same rule).
-    // The second half since 2026-12-22: with one feature's rule alone, a mismatch spread over
-    // four windows at 2.2σ each (χ² 19 on 4, p 0.0008) was not key, and whether a channel was
-    // key depended on how many windows it was cut into (docs/diagnosis.md, the thirteenth look).
+    // at |z| ≥ the threshold, or its scored features together as improbable under noise as
+    // that (P(χ²_n ≥ zᵀC⁻¹z) ≤ P(|N(0,1)| ≥ threshold), 0.0027 at 3σ; for one feature the same
+    // rule). C is the features' bed-to-bed correlation the diagnosis estimated
+    // (located.channels' chi2_correlated): a bed that runs deep moves every depth window, and
+    // Σ z² would count that one offset once per window. The second half since 2026-12-22
+    // (with Σ z², the features independent; the correlation since 2026-12-24): with one
+    // feature's rule alone, a mismatch spread over four windows at 2.2σ each was not key, and
+    // whether a channel was key depended on how many windows it was cut into
+    // (docs/diagnosis.md, the thirteenth and fourteenth looks). A diagnosis.json without
+    // located.channels (before 2026-12-24) is read with Σ z².
     const double thr = d.at("located").at("threshold_sigma").get<double>();
     std::vector<std::string> key;                                // "condition/channel"
     std::map<std::string, std::pair<double, int>> channel_chi2;  // Σ z², features
@@ -320,11 +325,18 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
       if (std::abs(z) >= thr && std::find(key.begin(), key.end(), k) == key.end()) key.push_back(k);
     }
     const double tail = std::erfc(thr / std::sqrt(2.0));
-    for (const auto& [k, c] : channel_chi2)
-      if (std::find(key.begin(), key.end(), k) == key.end() &&
-          boost::math::cdf(boost::math::complement(boost::math::chi_squared(c.second), c.first)) <=
-              tail)
-        key.push_back(k);
+    std::map<std::string, double> channel_p;  // "condition/channel" → its χ²'s tail
+    if (d.at("located").contains("channels")) {
+      for (const auto& c : d.at("located").at("channels"))
+        channel_p[c.at("condition").get<std::string>() + "/" + c.at("channel").get<std::string>()] =
+            c.at("p_correlated").get<double>();
+    } else {
+      for (const auto& [k, c] : channel_chi2)
+        channel_p[k] =
+            boost::math::cdf(boost::math::complement(boost::math::chi_squared(c.second), c.first));
+    }
+    for (const auto& [k, p] : channel_p)
+      if (std::find(key.begin(), key.end(), k) == key.end() && p <= tail) key.push_back(k);
     const auto& imp = d.at("errors").at("improvement");
     int evaluated = 0;
     int held_out = 0;

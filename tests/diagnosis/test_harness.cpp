@@ -1,10 +1,11 @@
 // The harness, reduced for CI (docs/diagnosis.md#the-blinded-harness): recordings
 // synthesized by a separate process from a truth with an effect on the diagnosis' own bed
 // (the machinery check), and blinded from one with nothing concealed on other beds,
-// diagnosed from the base scenario alone, scored by diagnose-check. One
-// repeat, two seeds, four of the eight candidates and the smallest budget (26 runs, 4 truth
-// runs): about ten minutes on 2 cores. The full harness (twelve passes, twelve beds, all eight
-// candidates, every case): scripts/diagnosis_harness.sh.
+// diagnosed from the base scenario alone, scored by diagnose-check. One repeat, two seeds,
+// four of the eight candidates and the smallest budget (26 runs, 4 truth runs): about ten
+// minutes on 2 cores; the machinery case with two probe levels is [validation]. The full
+// harness (twelve passes, twelve beds, all eight candidates, every case):
+// scripts/diagnosis_harness.sh.
 #include "scenarios/child_process.h"
 #include "support/read_text.h"
 #include "support/temp_dir.h"
@@ -48,6 +49,26 @@ std::string generator(const std::string& set_lines, const std::string& truth, in
          nuisance + "\n";
 }
 
+// The reduced harness' diagnose command line, its runs in `runs`: two seeds, two fit levels,
+// four candidates (4 base + 16 signature, every seed, + 2 fit + 4 final runs).
+std::vector<std::string> reduced_diagnose(const fs::path& runs) {
+  const std::string base =
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
+  std::vector<std::string> diagnose = {FURROW_CLI_PATH, "diagnose", "--scenario", base,
+                                       "--fit-on",      "uphill"};
+  diagnose.insert(diagnose.end(), {"--jobs", "2", "--runs", runs.string(), "--budget", "26"});
+  diagnose.insert(diagnose.end(), {"--mechanisms", "linkage_friction", "surface_undulation",
+                                   "rolling_resistance", "clay_steel_adhesion"});
+  return diagnose;
+}
+
+// The machinery case's generator, on the diagnosis' own bed (seed 11): the base model with the
+// clay's rolling friction at 0.35 and measurement noise.
+std::string machinery_generator() {
+  return generator("'materials_set[1]=interactions[0].rolling_friction=0.35'",
+                   "{mechanism: rolling_resistance, value: 0.35}", 11, "{}");
+}
+
 }  // namespace
 
 TEST_CASE(
@@ -56,23 +77,15 @@ TEST_CASE(
     "[harness][diagnosis]") {
   test::TempDir dir;
   const std::string cli = FURROW_CLI_PATH;
-  const std::string base =
-      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
   const fs::path runs = dir.path() / "runs";  // shared: the null case reuses the base runs
-  // Two seeds, two fit levels, four candidates: 4 base + 16 signature (every seed) + 2 fit +
-  // 4 final runs.
-  std::vector<std::string> diagnose = {cli, "diagnose", "--scenario", base, "--fit-on", "uphill"};
-  diagnose.insert(diagnose.end(), {"--jobs", "2", "--runs", runs.string(), "--budget", "26"});
-  diagnose.insert(diagnose.end(), {"--mechanisms", "linkage_friction", "surface_undulation",
-                                   "rolling_resistance", "clay_steel_adhesion"});
+  const std::vector<std::string> diagnose = reduced_diagnose(runs);
 
   // The machinery, on the diagnosis' own bed (seed 11): recordings from the base model with
   // the clay's rolling friction at 0.35 and measurement noise. Not blinded — the bed is
   // shared, so the bed-to-bed noise that hides every concealed effect at this particle scale
   // (docs/diagnosis.md#what-the-harness-measured) is absent — but every stage must work for
   // it to pass: locate, rank, fit, rerun, held-out improvement, interval.
-  dir.write("positive.yaml", generator("'materials_set[1]=interactions[0].rolling_friction=0.35'",
-                                       "{mechanism: rolling_resistance, value: 0.35}", 11, "{}"));
+  dir.write("positive.yaml", machinery_generator());
   // Blinded null: nothing concealed, other beds, noise and both nuisances; nothing may be named.
   dir.write("null.yaml",
             generator("", "{mechanism: none}", 101,
@@ -148,6 +161,17 @@ TEST_CASE(
     CHECK(corr.at("degrees_of_freedom") == 1);
     CHECK(corr.at("shrinkage") == 1.0);
     CHECK(i.at("ranking").at("correlation").is_null());
+    // The located channels' χ² (what diagnose-check reads) with that identity is Σ z², with
+    // or without the flag: the correlation is estimated either way.
+    for (const auto* d : {&n, &i}) {
+      REQUIRE_FALSE(d->at("located").at("channels").empty());
+      CHECK(d->at("located").at("correlation").at("degrees_of_freedom") == 1);
+      for (const auto& ch : d->at("located").at("channels")) {
+        INFO(ch.dump());
+        CHECK(ch.at("chi2_correlated").get<double>() ==
+              Approx(ch.at("chi2").get<double>()).epsilon(1e-9));
+      }
+    }
     // By mechanism, not by rank: candidates tied to rounding may swap places.
     std::map<std::string, double> indep;
     for (const auto& c : i.at("ranking").at("candidates"))
@@ -171,6 +195,26 @@ TEST_CASE(
   CHECK(a["budget"]["runs_executed_now"] == 0);
   CHECK(a["ranking"] == p["ranking"]);
   CHECK(a["fit"] == p["fit"]);
+
+  // The same case with two probe levels: the next test case, [validation] (five minutes).
+}
+
+TEST_CASE("the reduced harness with two probe levels: the far runs are a point of the fit",
+          "[harness][diagnosis][validation]") {
+  // The machinery case again (its one-level diagnosis first, whose runs the two-level one
+  // reuses): in the default suite until 2026-12-24, moved here to keep CI's suite under its
+  // ~25 minutes (it was 1,488 s with this block, which took about 2.5 min).
+  test::TempDir dir;
+  const std::string cli = FURROW_CLI_PATH;
+  const std::vector<std::string> diagnose = reduced_diagnose(dir.path() / "runs");
+  dir.write("positive.yaml", machinery_generator());
+  REQUIRE(run_program({cli, "synthesize", dir.file("positive.yaml"), "--out", dir.file("positive"),
+                       "--jobs", "2"},
+                      dir.path() / "positive_synth.txt") == 0);
+  std::vector<std::string> one = diagnose;
+  one.insert(one.end(), {"--recordings", dir.file("positive") + "/recordings", "--out",
+                         dir.file("positive") + "/diagnosis"});
+  REQUIRE(run_program(one, dir.path() / "positive_diagnose.txt") == 0);
 
   // Two probe levels (--probe-levels 2): the same base and near runs, a far probe per
   // mechanism on both beds, and the far runs a point of the fit. The plan at 42 runs: 4 base +

@@ -84,12 +84,17 @@ TEST_CASE("each truth run is kept by its identity: resolved configuration, condi
 namespace {
 
 // A diagnosis.json with what the checker reads: the leading mechanism, one located residual
-// per (condition, channel, z), the held-out improvements, and the fit (or none).
+// per (condition, channel, z), the held-out improvements, and the fit (or none); and the
+// located channels' χ² (`channels`, a JSON array, written since 2026-12-24; "": absent, as
+// in a diagnosis.json from before).
 std::string diagnosis_json(const std::string& leading, const std::string& residuals,
-                           const std::string& improvement, const std::string& fit) {
+                           const std::string& improvement, const std::string& fit,
+                           const std::string& channels = "") {
+  std::string located = R"("located": {"threshold_sigma": 3, "residuals": [)" + residuals + "]";
+  if (!channels.empty()) located += R"(, "channels": )" + channels;
   return R"({"ranking": {"leading": ")" + leading + R"(", "supported": true, "verdict": "v"},
- "located": {"threshold_sigma": 3, "residuals": [)" +
-         residuals + R"(]},
+ )" + located +
+         R"(},
  "errors": {"improvement": [)" +
          improvement + R"(]}, "fit": )" + fit + "}";
 }
@@ -143,6 +148,24 @@ TEST_CASE("the checker says why the held-out criterion was not met", "[diagnosis
                              four(0.5) + R"(, {"scored": true, "z": 3.1, "condition": "down", )"
                                          R"("channel": "draft"})",
                              down_draft, fit))
+            .passed);
+  // With the located channels' correlated χ² (what diagnose writes now) that tail decides,
+  // not Σ z²: four at 2.2σ whose windows go together (P 0.02 with the correlation counted)
+  // are not key; four at 1.5σ that go against their correlation (P 0.001) are.
+  auto channel = [](double p) {
+    return R"([{"condition": "down", "channel": "draft", "features": 4, "chi2": 0, "p": 1,)"
+           R"( "chi2_correlated": 0, "p_correlated": )" +
+           std::to_string(p) + "}]";
+  };
+  const auto together = check(diagnosis_json("m", four(2.2), down_draft, fit, channel(0.02)));
+  CHECK_FALSE(together.passed);
+  CHECK_THAT(together.text, Catch::Contains("FAIL held-out error halved: not testable"));
+  CHECK(check(diagnosis_json("m", four(1.5), down_draft, fit, channel(0.001))).passed);
+  // The one-feature rule does not depend on the channel's χ².
+  CHECK(check(diagnosis_json("m",
+                             four(0.5) + R"(, {"scored": true, "z": 3.1, "condition": "down", )"
+                                         R"("channel": "draft"})",
+                             down_draft, fit, channel(0.5)))
             .passed);
   // No fit at all: no held-out errors, no interval.
   const auto none = check(diagnosis_json("none", "", "", "null"));
