@@ -51,8 +51,8 @@ struct FeatureCorrelation {
 /// The correlation of `names` among themselves, names.size()² entries, row-major: the held
 /// entries, 1 on the diagonal, 0 off it for a name not held (taken as uncorrelated). Built
 /// once per set of features, so a hot loop indexes it instead of searching names per pair.
-/// std::invalid_argument, naming `who`, if `c`'s matrix is not its names.size()² entries or
-/// not symmetric (to 1e-12).
+/// std::invalid_argument, naming `who`, if c.matrix is not c.names.size()² entries or not
+/// symmetric (to 1e-12).
 std::vector<double> correlation_block(const FeatureCorrelation& c,
                                       const std::vector<std::string>& names,
                                       const std::string& who);

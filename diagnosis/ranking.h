@@ -45,7 +45,8 @@ Located locate(const FeatureSet& recorded, const FeatureSet& simulated,
 /// One condition's channel: how improbable its scored features' mismatch is together. Why:
 /// a mismatch spread over a channel's windows at 2σ each is as real as one feature at 3σ,
 /// but its windows go together from bed to bed (a bed that runs deep moves them all), so
-/// Σ z² over them overstates it (docs/diagnosis.md, the fourteenth look).
+/// Σ z² over them misstates it: it overstates a shared offset and understates features that
+/// go against their correlation (docs/diagnosis.md, the fourteenth look).
 struct ChannelMismatch {
   std::string condition, channel;
   int features = 0;   ///< scored features of the channel in the condition
@@ -156,9 +157,9 @@ struct RankSettings {
   /// Below this p the mismatch is called significant in the verdict's words (the decision is
   /// the BIC margin's alone).
   double max_null_p = 0.01;
-  /// Whether the likelihood counts how the features go together: assess estimates their
-  /// bed-to-bed correlation (estimate_correlation) and the ranking uses it (`--correlated-noise`).
-  /// false: independent features, as before 2026-12-22.
+  /// Whether the likelihood counts how the features go together: the ranking counts the
+  /// bed-to-bed correlation that assess always estimates (estimate_correlation;
+  /// `--correlated-noise`). false: independent features, as before 2026-12-22.
   bool correlated = false;
 };
 

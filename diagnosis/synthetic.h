@@ -66,9 +66,10 @@ struct CheckOutcome {
 /// Scores diagnosis.json against truth.json: the concealed mechanism ranked first (or, for
 /// "none", no missing physics supported); the held-out error (RMS z) of every key channel
 /// (one whose base-model mismatch in that held-out condition is significant: a scored feature
-/// at |z| ≥ located.threshold_sigma, or its scored features' Σ z² with a χ²_n tail no larger
-/// than that threshold's two-sided normal one) at most half of the base model's; the truth
-/// within the fitted interval.
+/// at |z| ≥ located.threshold_sigma, or its scored features' zᵀC⁻¹z, with their bed-to-bed
+/// correlation, with a χ²_n tail no larger than that threshold's two-sided normal one:
+/// located.channels[].p_correlated, or Σ z²'s tail for a diagnosis.json without it) at most
+/// half of the base model's; the truth within the fitted interval.
 CheckOutcome check_diagnosis(const std::filesystem::path& truth_json,
                              const std::filesystem::path& diagnosis_json);
 

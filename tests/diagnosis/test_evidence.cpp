@@ -420,10 +420,32 @@ TEST_CASE("with the features' correlation counted, features that move together a
   RankSettings corr;
   corr.correlated = true;
   double shrinkage = 0.0, first_mode = 0.0;
+  int channels = 0, key_indep = 0, key_corr = 0;  // located channels at P ≤ 0.0027
   for (int k = 0; k < datasets; ++k) {
     const Realisations r = shared_offset_data(k);
-    if (assess(r, settings(), 3.0, {}).ranking.supported) ++named_indep;
+    const Evidence off = assess(r, settings(), 3.0, {});
+    if (off.ranking.supported) ++named_indep;
     const Evidence e = assess(r, settings(), 3.0, corr);
+    // Without the flag the correlation is estimated all the same, and the ranking does not
+    // count it: exactly the independent ranking.
+    REQUIRE(off.correlation.matrix == e.correlation.matrix);
+    if (k == 0) {
+      std::vector<std::pair<double, double>> spans;
+      for (const auto& p : r.probes) spans.push_back(p.span);
+      const Ranking plain = rank_mechanisms(off.located.residuals, off.signatures, spans);
+      REQUIRE(plain.candidates.size() == off.ranking.candidates.size());
+      for (std::size_t c = 0; c < plain.candidates.size(); ++c) {
+        CHECK(off.ranking.candidates[c].mechanism == plain.candidates[c].mechanism);
+        CHECK(off.ranking.candidates[c].delta_bic == plain.candidates[c].delta_bic);
+      }
+    }
+    // Each condition's depth channel, whose features share the offset: Σ z² counts it once
+    // per feature, zᵀC⁻¹z about once.
+    for (const ChannelMismatch& c : channel_mismatches(e.located.residuals, e.correlation)) {
+      ++channels;
+      if (c.p <= 0.0027) ++key_indep;
+      if (c.p_correlated <= 0.0027) ++key_corr;
+    }
     REQUIRE(e.correlation.names.size() == 8);
     shrinkage += e.correlation.shrinkage / datasets;
     first_mode += e.correlation.first_mode_share / datasets;
@@ -437,7 +459,12 @@ TEST_CASE("with the features' correlation counted, features that move together a
   }
   INFO("ΔBIC ≥ 10: " << named_indep << " independent, " << named_corr << " correlated of "
                      << datasets << "; relabelled p ≤ 0.1 in " << rejected << "; mean shrinkage "
-                     << shrinkage << ", first mode " << first_mode);
+                     << shrinkage << ", first mode " << first_mode << "; channels at P ≤ 0.0027 "
+                     << key_indep << " by Σ z², " << key_corr << " by zᵀC⁻¹z, of " << channels);
+  // The located channels: under noise P ≤ 0.0027 should be ~1 of the 400. Σ z² gives 23,
+  // zᵀC⁻¹z 11 (measured): the correlation halves what counting the offset per feature adds,
+  // and σ from 6 degrees of freedom keeps the rest (as for the ΔBIC above).
+  CHECK(key_corr < key_indep);
   const double n = datasets;
   CHECK(named_indep / n > 0.16 - 3 * std::sqrt(0.16 * 0.84 / n));  // as the test above
   CHECK(2 * named_corr <= named_indep);

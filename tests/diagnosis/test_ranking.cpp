@@ -677,53 +677,70 @@ TEST_CASE("the correlated likelihood is the dense one, on both sides of a near p
 }
 
 TEST_CASE("a channel's features together: Σ z², and zᵀC⁻¹z with their correlation", "[diagnosis]") {
-  // Four depth windows, each 2σ shallower than recorded, correlated by ρ = 0.3 with each
-  // other and with a draft feature; a second draft feature the correlation does not hold; an
-  // unscored depth feature. Depth: Σ z² = 16, zᵀC⁻¹z = 4 · 4/(1 + 3ρ) = 8.42 (the block of the
-  // four, whatever they share with the draft); draft: 1 + 9 = 10 either way (its two features
-  // uncorrelated in the block: one is not held).
-  auto f = [](const std::string& name, const std::string& channel, double v, double se,
-              bool scored = true) {
-    return Feature{name, "c", channel, name, "mm", v, se, 1, scored};
+  // Condition c: four depth windows, each 2σ shallower than recorded, correlated by ρ = 0.3
+  // with each other and with a draft feature; a second draft feature the correlation does not
+  // hold; an unscored depth feature. Depth: Σ z² = 16, zᵀC⁻¹z = 4 · 4/(1 + 3ρ) = 8.42 (the
+  // block of the four, whatever they share with the draft); draft: 1 + 9 = 10 either way (one
+  // of its two is not held). Condition e: the same channel name, two depth features at z = −2
+  // and +1 correlated by 0.6: (z₁² − 2ρz₁z₂ + z₂²)/(1 − ρ²) = 7.4/0.64 = 11.5625. The
+  // correlation's names are in another order than the residuals'.
+  auto f = [](const std::string& cond, const std::string& name, const std::string& channel,
+              double v, double se, bool scored = true) {
+    return Feature{name, cond, channel, name, "mm", v, se, 1, scored};
   };
   FeatureSet rec, sim;
   for (int k = 0; k < 4; ++k) {
-    rec.push_back(f(fname(k, "d"), "depth", 2.0, 1.0));
-    sim.push_back(f(fname(k, "d"), "depth", 0.0, 0.0));
+    rec.push_back(f("c", fname(k, "d"), "depth", 2.0, 1.0));
+    sim.push_back(f("c", fname(k, "d"), "depth", 0.0, 0.0));
   }
-  rec.push_back(f("d_unscored", "depth", 9.0, 1.0, false));
-  sim.push_back(f("d_unscored", "depth", 0.0, 0.0, false));
-  rec.push_back(f("t0", "draft", 1.0, 1.0));
-  sim.push_back(f("t0", "draft", 0.0, 0.0));
-  rec.push_back(f("t1", "draft", 0.0, 1.0));
-  sim.push_back(f("t1", "draft", 3.0, 0.0));
+  rec.push_back(f("c", "d_unscored", "depth", 9.0, 1.0, false));
+  sim.push_back(f("c", "d_unscored", "depth", 0.0, 0.0, false));
+  rec.push_back(f("c", "t0", "draft", 1.0, 1.0));
+  sim.push_back(f("c", "t0", "draft", 0.0, 0.0));
+  rec.push_back(f("c", "t1", "draft", 0.0, 1.0));
+  sim.push_back(f("c", "t1", "draft", 3.0, 0.0));
+  rec.push_back(f("e", "e0", "depth", 2.0, 1.0));
+  sim.push_back(f("e", "e0", "depth", 0.0, 0.0));
+  rec.push_back(f("e", "e1", "depth", 0.0, 1.0));
+  sim.push_back(f("e", "e1", "depth", 1.0, 0.0));
   const auto res = residuals(rec, sim);
   FeatureCorrelation c;
-  c.names = {"d0", "d1", "d2", "d3", "t0"};
-  c.matrix.assign(25, 0.3);
-  for (int i = 0; i < 5; ++i) c.matrix[static_cast<std::size_t>(i * 6)] = 1.0;
+  c.names = {"e1", "t0", "d2", "d0", "e0", "d3", "d1"};
+  const std::size_t n = c.names.size();
+  c.matrix.assign(n * n, 0.0);
+  auto is_d = [&](std::size_t i) { return c.names[i][0] == 'd' || c.names[i] == "t0"; };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      c.matrix[i * n + j] = i == j ? 1.0 : is_d(i) && is_d(j) ? 0.3 : 0.0;
+  c.matrix[0 * n + 4] = c.matrix[4 * n + 0] = 0.6;  // e1, e0
   const std::vector<ChannelMismatch> m = channel_mismatches(res, c);
-  REQUIRE(m.size() == 2);
+  REQUIRE(m.size() == 3);
+  CHECK(m[0].condition == "c");
   CHECK(m[0].channel == "depth");
   CHECK(m[0].features == 4);
   CHECK(m[0].chi2 == Approx(16.0));
-  CHECK(m[0].p == Approx(0.003019).epsilon(1e-3));  // P(χ²_4 ≥ 16)
+  CHECK(m[0].p == Approx(0.003019).epsilon(1e-3));  // P(χ²_4 ≥ 16) = 9e⁻⁸
   CHECK(m[0].chi2_correlated == Approx(16.0 / 1.9));
   CHECK(m[0].p_correlated == Approx(0.07732).epsilon(1e-3));  // P(χ²_4 ≥ 8.42)
   CHECK(m[1].channel == "draft");
   CHECK(m[1].features == 2);
   CHECK(m[1].chi2 == Approx(10.0));
   CHECK(m[1].chi2_correlated == Approx(10.0));
+  CHECK(m[2].condition == "e");
+  CHECK(m[2].channel == "depth");
+  CHECK(m[2].chi2 == Approx(5.0));
+  CHECK(m[2].chi2_correlated == Approx(7.4 / 0.64));
   // Without a correlation the two χ² are one.
   for (const ChannelMismatch& x : channel_mismatches(res)) {
     CHECK(x.chi2_correlated == x.chi2);
     CHECK(x.p_correlated == x.p);
   }
-  // A block that is no correlation (ρ = −0.5 among four: an eigenvalue 1 − 1.5 < 0) is refused.
+  // A block that is no correlation (ρ = −0.5 among c's four windows: an eigenvalue
+  // 1 + 3ρ < 0) is refused.
   FeatureCorrelation bad = c;
-  for (int i = 0; i < 5; ++i)
-    for (int j = 0; j < 5; ++j)
-      if (i != j) bad.matrix[static_cast<std::size_t>(i * 5 + j)] = -0.5;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j)
+      if (i != j && is_d(i) && is_d(j)) bad.matrix[i * n + j] = -0.5;
   CHECK_THROWS_WITH(channel_mismatches(res, bad),
                     Catch::Contains("c depth's features is not positive definite"));
 }

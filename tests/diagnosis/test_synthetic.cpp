@@ -149,23 +149,29 @@ TEST_CASE("the checker says why the held-out criterion was not met", "[diagnosis
                                          R"("channel": "draft"})",
                              down_draft, fit))
             .passed);
-  // With the located channels' correlated χ² (what diagnose writes now) that tail decides,
-  // not Σ z²: four at 2.2σ whose windows go together (P 0.02 with the correlation counted)
-  // are not key; four at 1.5σ that go against their correlation (P 0.001) are.
-  auto channel = [](double p) {
-    return R"([{"condition": "down", "channel": "draft", "features": 4, "chi2": 0, "p": 1,)"
-           R"( "chi2_correlated": 0, "p_correlated": )" +
-           std::to_string(p) + "}]";
+  // With the located channels' χ² (what diagnose writes now) the correlated tail decides,
+  // not Σ z². The four at 2.2σ (Σ z² 19.36) with zᵀC⁻¹z = 11.67 (P 0.02), as windows that
+  // share one bed offset give: not key. The four at 1.5σ (Σ z² 9, P 0.061) with zᵀC⁻¹z =
+  // 18.47 (P 0.001): their alternating signs go against a positive correlation: key.
+  auto channel = [](int n, double chi2, double p, double chi2_c, double p_c) {
+    std::ostringstream os;
+    os << R"([{"condition": "down", "channel": "draft", "features": )" << n << R"(, "chi2": )"
+       << chi2 << R"(, "p": )" << p << R"(, "chi2_correlated": )" << chi2_c
+       << R"(, "p_correlated": )" << p_c << "}]";
+    return os.str();
   };
-  const auto together = check(diagnosis_json("m", four(2.2), down_draft, fit, channel(0.02)));
+  const auto together = check(
+      diagnosis_json("m", four(2.2), down_draft, fit, channel(4, 19.36, 0.00067, 11.67, 0.02)));
   CHECK_FALSE(together.passed);
   CHECK_THAT(together.text, Catch::Contains("FAIL held-out error halved: not testable"));
-  CHECK(check(diagnosis_json("m", four(1.5), down_draft, fit, channel(0.001))).passed);
-  // The one-feature rule does not depend on the channel's χ².
+  CHECK(check(diagnosis_json("m", four(1.5), down_draft, fit, channel(4, 9.0, 0.061, 18.47, 0.001)))
+            .passed);
+  // The one-feature rule does not depend on the channel's χ² (3.1 beside four at 0.5:
+  // Σ z² 10.6 on 5, P 0.060; correlated, say, 3.0, P 0.70).
   CHECK(check(diagnosis_json("m",
                              four(0.5) + R"(, {"scored": true, "z": 3.1, "condition": "down", )"
                                          R"("channel": "draft"})",
-                             down_draft, fit, channel(0.5)))
+                             down_draft, fit, channel(5, 10.61, 0.060, 3.0, 0.70)))
             .passed);
   // No fit at all: no held-out errors, no interval.
   const auto none = check(diagnosis_json("none", "", "", "null"));
