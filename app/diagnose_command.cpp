@@ -29,6 +29,7 @@ struct DiagnoseOptionsCli {
   int threads = 1;
   bool force = false;
   bool no_leave_one_out = false;
+  bool no_held_out_check = false;
   double max_permutation_p = 0.01;
   double entry_mm = -1.0;
   double steady_end_mm = -1.0;
@@ -90,6 +91,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
   d->add_flag("--no-leave-one-out", o->no_leave_one_out,
               "Name the leading mechanism even if leaving one recorded pass or simulated bed "
               "out puts another first (the check is still reported)");
+  d->add_flag("--no-held-out-check", o->no_held_out_check,
+              "Name the leading mechanism even if the reruns at its fitted value bring the "
+              "held-out conditions no closer (the check is still reported)");
   d->add_option("--max-permutation-p", o->max_permutation_p,
                 "Name a mechanism only if relabelling the recorded passes and simulated beds "
                 "matches its ΔBIC in at most this share of the splits (1: report only)")
@@ -168,6 +172,7 @@ int DiagnoseCommands::run() const {
       d.rank.min_delta_bic = o.min_delta_bic;
       d.rank.correlated = o.correlated_noise;
       d.leave_one_out = !o.no_leave_one_out;
+      d.held_out_check = !o.no_held_out_check;
       d.max_permutation_p = o.max_permutation_p;
       d.entry_mm = o.entry_mm;
       d.steady_end_mm = o.steady_end_mm;

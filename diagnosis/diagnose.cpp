@@ -575,8 +575,13 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   require_calibration(ranking, perm, o.max_permutation_p);
   progress << "diagnose: " << ranking.verdict << "\n";
 
+  // The correlation as the ranking counted it (ev.correlation is estimated either way).
+  const FeatureCorrelation ranked_correlation =
+      o.rank.correlated ? ev.correlation : FeatureCorrelation{};
+
   // --- fit the leading mechanism on the fitted conditions, then rerun everything there
   ordered_json fit_json = nullptr;
+  HeldOutCheck held_check;
   std::vector<ChannelError> before = channel_errors(located.residuals), after;
   std::vector<Residual> after_res;
   std::vector<RunSpec> final_runs;
@@ -655,6 +660,23 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     pool_bed_noise(recorded_after, sim_after);
     after_res = residuals(recorded_after, sim_after);
     after = channel_errors(after_res);
+    // The name must survive its fit: the held-out conditions, predicted at θ̂, measured with
+    // the likelihood that named it.
+    held_check = check_held_out(located.residuals, after_res, held, ranked_correlation);
+    if (o.held_out_check)
+      require_held_out(ranking, held_check,
+                       L.parameter + " " + num(pfit.theta, 4) + " [" + num(pfit.lo, 4) + ", " +
+                           num(pfit.hi, 4) + "]" + (L.unit == "1" ? "" : " " + L.unit));
+    if (held_check.tested())
+      progress << "diagnose: held out (" << held_check.features << " features): mismatch "
+               << fixed(held_check.chi2_before, 1) << " with the base model, "
+               << fixed(held_check.chi2_after, 1) << " with the fit"
+               << (held_check.contradicts()
+                       ? (o.held_out_check ? ": the name is withdrawn" : ": reported only")
+                       : "")
+               << "\n";
+    if (held_check.contradicts() && o.held_out_check)
+      progress << "diagnose: " << ranking.verdict << "\n";
     ordered_json prof = ordered_json::array();
     for (std::size_t k = 0; k < pfit.grid_theta.size(); k += 8)
       prof.push_back({pfit.grid_theta[k], pfit.grid_chi2[k]});
@@ -830,9 +852,6 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       std::max(o.rank.min_delta_bic,
                perm.can_reach(o.max_permutation_p) ? perm.needed(o.max_permutation_p) : 0.0);
   std::map<std::string, std::pair<double, double>> limits;  // id → (below, above); NaN: none
-  // The correlation as the ranking counted it (ev.correlation is estimated either way).
-  const FeatureCorrelation ranked_correlation =
-      o.rank.correlated ? ev.correlation : FeatureCorrelation{};
   for (const Mechanism& m : mech)
     if (const Signature* sg = signature_of(m.id)) {
       const std::pair<double, double> span{m.lo - m.base, m.hi - m.base};
@@ -942,6 +961,15 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     j["ranking"]["permutation"]["by_recorded_kept"] = kept;
   }
   j["fit"] = fit_json;
+  // Whether the name survived its fit (null: nothing was fitted).
+  j["held_out_check"] =
+      lead < 0
+          ? ordered_json(nullptr)
+          : ordered_json{
+                {"required", o.held_out_check},          {"conditions", held_check.conditions},
+                {"features", held_check.features},       {"correlated", held_check.correlated},
+                {"chi2_before", held_check.chi2_before}, {"chi2_after", held_check.chi2_after},
+                {"tested", held_check.tested()},         {"contradicts", held_check.contradicts()}};
   j["errors"] = {{"before", errors_json(before)},
                  {"after", after.empty() ? ordered_json(nullptr) : errors_json(after)},
                  {"improvement", improvement}};
@@ -1100,7 +1128,23 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     md << " " << mech[lead].unit << " on the fitted conditions; χ²_min = " << fixed(pfit.chi2, 1)
        << " on " << pfit.n << " features; interval where Δχ² ≤ " << num(pfit.scale)
        << (pfit.at_bound ? " (the best fit is at the range's bound)" : "")
-       << ".\n\n![fit](plots/fit_profile.png)\n\n## Before and after\n\n"
+       << ".\n\n![fit](plots/fit_profile.png)\n\n";
+    if (held_check.tested()) {
+      md << "**Held out** (";
+      for (std::size_t k = 0; k < held_check.conditions.size(); ++k)
+        md << (k > 0 ? ", " : "") << held_check.conditions[k];
+      md << "): the mismatch over " << held_check.features << " features ("
+         << (held_check.correlated ? "zᵀC⁻¹z, the features' correlation counted" : "Σ z²")
+         << ") is " << fixed(held_check.chi2_before, 1) << " with the base model and "
+         << fixed(held_check.chi2_after, 1) << " at the fitted value";
+      if (held_check.contradicts())
+        md << (o.held_out_check
+                   ? ": the fit does not bring them closer, so the mechanism is not named"
+                   : ": the fit does not bring them closer (`--no-held-out-check`: reported "
+                     "only)");
+      md << ".\n\n";
+    }
+    md << "## Before and after\n\n"
        << "| condition | set | channel | RMS z before | after | ratio | steady-mean error before "
           "| after |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& e : improvement)

@@ -9,6 +9,7 @@
 
 #include "diagnosis/evidence.h"
 #include "diagnosis/features.h"
+#include "diagnosis/held_out_check.h"
 #include "diagnosis/mechanism.h"
 #include "diagnosis/ranking.h"
 
@@ -54,6 +55,9 @@ struct DiagnoseOptions {
   /// ΔBIC in at most this share of the splits (diagnosis/evidence.h); 1: reported only.
   /// Applied where the realisations can reach it (1 / splits ≤ this).
   double max_permutation_p = 0.01;
+  /// Keep a name only if the reruns at its fitted value bring the held-out conditions closer
+  /// (diagnosis/held_out_check.h); false: reported only.
+  bool held_out_check = true;
   /// mm of travel before the steady region scored as the entry segment; 0: none; < 0: the
   /// default, min(60, half the travel from the start to the steady region).
   double entry_mm = -1.0;

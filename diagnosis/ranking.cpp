@@ -146,31 +146,36 @@ std::vector<ChannelMismatch> channel_mismatches(const std::vector<Residual>& res
   }
   for (std::size_t k = 0; k < out.size(); ++k) {
     const std::vector<const Residual*>& m = members[k];
-    const auto n = static_cast<Eigen::Index>(m.size());
-    Eigen::VectorXd z(n);
-    std::vector<std::string> names;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      z(i) = m[static_cast<std::size_t>(i)]->z();
-      names.push_back(m[static_cast<std::size_t>(i)]->name);
-    }
     ChannelMismatch& c = out[k];
-    c.features = static_cast<int>(n);
-    c.chi2 = z.squaredNorm();
+    c.features = static_cast<int>(m.size());
+    c.chi2 = mismatch_chi2(m);
     c.p = chi2_sf(c.chi2, c.features);
-    c.chi2_correlated = c.chi2;
-    if (!correlation.empty()) {
-      const std::vector<double> block = correlation_block(correlation, names, "channel_mismatches");
-      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-          C(block.data(), n, n);
-      const Eigen::LLT<Eigen::MatrixXd> llt(C);
-      if (llt.info() != Eigen::Success)
-        throw std::invalid_argument("channel_mismatches: the correlation of " + c.condition + " " +
-                                    c.channel + "'s features is not positive definite");
-      c.chi2_correlated = llt.matrixL().solve(z).squaredNorm();
-    }
+    c.chi2_correlated = correlation.empty()
+                            ? c.chi2
+                            : mismatch_chi2(m, correlation, "channel_mismatches",
+                                            c.condition + " " + c.channel + "'s features");
     c.p_correlated = chi2_sf(c.chi2_correlated, c.features);
   }
   return out;
+}
+
+double mismatch_chi2(const std::vector<const Residual*>& res, const FeatureCorrelation& correlation,
+                     const std::string& who, const std::string& what) {
+  const auto n = static_cast<Eigen::Index>(res.size());
+  Eigen::VectorXd z(n);
+  std::vector<std::string> names;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    z(i) = res[static_cast<std::size_t>(i)]->z();
+    names.push_back(res[static_cast<std::size_t>(i)]->name);
+  }
+  if (correlation.empty()) return z.squaredNorm();
+  const std::vector<double> block = correlation_block(correlation, names, who);
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> C(
+      block.data(), n, n);
+  const Eigen::LLT<Eigen::MatrixXd> llt(C);
+  if (llt.info() != Eigen::Success)
+    throw std::invalid_argument(who + ": the correlation of " + what + " is not positive definite");
+  return llt.matrixL().solve(z).squaredNorm();
 }
 
 Signature signature(const std::string& mechanism, double step, const FeatureSet& base,

@@ -64,6 +64,14 @@ struct ChannelMismatch {
 std::vector<ChannelMismatch> channel_mismatches(const std::vector<Residual>& res,
                                                 const FeatureCorrelation& correlation = {});
 
+/// The mismatch of the residuals `res` together (each counted: pass the scored ones),
+/// dimensionless: zᵀ C⁻¹ z, C their block of `correlation` (correlation_block); Σ z² for an
+/// empty correlation. std::invalid_argument naming `who` as correlation_block, or saying that
+/// the correlation of `what` (the residuals in words) is not positive definite.
+double mismatch_chi2(const std::vector<const Residual*>& res,
+                     const FeatureCorrelation& correlation = {}, const std::string& who = "",
+                     const std::string& what = "");
+
 /// A mechanism's simulated signature: features at its probe value minus the base run's
 /// (the same bed: common random numbers), per unit of (probe − base).
 ///

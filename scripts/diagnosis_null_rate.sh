@@ -12,7 +12,9 @@
 # Environment: FURROWSIM (default build/app/furrowsim), OUT (default out/null_rate), RUNS (the
 # store of diagnosis runs, default $OUT/runs: point it at a harness' store to reuse its base
 # and signature runs), COUNT (default 8), FIRST (default 1001), STEP (between sets' first
-# beds, default 100), CASE (default null), JOBS, BUDGET (default 363: twelve beds), DIAGNOSE_ARGS.
+# beds, default 100), CASE (default null), JOBS, BUDGET (default 363: twelve beds), DIAGNOSE_ARGS,
+# REPEATS (passes per condition instead of the case file's; 16 with BUDGET=483 as in
+# scripts/diagnosis_harness.sh).
 # Resumable: finished truth and diagnosis runs are kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,8 +28,11 @@ CASE=${CASE:-null}
 GEN=scenarios/diagnosis/case_$CASE.yaml
 [ -f "$GEN" ] || { echo "no such case: $GEN" >&2; exit 2; }
 # Each set uses as many beds as the case has repeats: a smaller step would share beds between sets.
-REPEATS=$(sed -n 's/^repeats: *\([0-9]*\).*/\1/p' "$GEN")
-: "${REPEATS:?$GEN has no repeats: line}"
+FILE_REPEATS=$(sed -n 's/^repeats: *\([0-9]*\).*/\1/p' "$GEN")
+: "${FILE_REPEATS:?$GEN has no repeats: line}"
+[[ -z "${REPEATS:-}" || "$REPEATS" =~ ^[1-9][0-9]*$ ]] ||
+  { echo "REPEATS=$REPEATS: passes per condition, a whole number from 1" >&2; exit 2; }
+REPEATS=${REPEATS:-$FILE_REPEATS}
 [ "$STEP" -ge "$REPEATS" ] || { echo "STEP=$STEP: the sets' first beds must be at least $REPEATS apart (the repeats of $GEN)" >&2; exit 2; }
 JOBS=${JOBS:-$(nproc)}
 BUDGET=${BUDGET:-363}
@@ -44,6 +49,7 @@ for k in $(seq 1 "$COUNT"); do
   sed -e "s|^scenario: .*|scenario: $scenario|" \
     -e "s|^seed: .*|seed: $seed|" \
     -e "s|^  seed: .*|  seed: $((seed + 7))|" \
+    -e "s|^repeats: *[0-9]*|repeats: $REPEATS|" \
     "$GEN" >"$dir/generator.yaml"
   echo "=== $CASE set $k: beds $seed-$((seed + REPEATS - 1))"
   "$FURROWSIM" synthesize "$dir/generator.yaml" --out "$dir/truth" --jobs "$JOBS"

@@ -1,0 +1,47 @@
+// A named mechanism must survive its own fit. The ranking names a mechanism from every
+// condition's residual; the fit sets its parameter on the fitted conditions alone; the reruns
+// at the fitted value then predict the held-out conditions. A mechanism that is really what the
+// recordings lack brings those predictions closer; one that only resembles it (a signature
+// that fits the residual's direction for the wrong reason) does not. In the fourteenth look
+// tractor speed fluctuation passed every rule of the ranking in the linkage friction case,
+// and its fit made the held-out mismatch larger (docs/diagnosis.md, the fifteenth look).
+#pragma once
+
+#include "diagnosis/feature_correlation.h"
+#include "diagnosis/ranking.h"
+
+#include <string>
+#include <vector>
+
+namespace furrow::diagnosis {
+
+/// The held-out conditions' mismatch before the fit (the base model) and after it (the reruns
+/// at the fitted θ̂), over the scored features both have there.
+struct HeldOutCheck {
+  std::vector<std::string> conditions;  ///< the held-out conditions asked for
+  int features = 0;                     ///< scored features compared; 0: nothing to compare
+  /// The base model's mismatch over them, dimensionless: Σ z², or zᵀ C⁻¹ z when `correlated`.
+  double chi2_before = 0.0;
+  double chi2_after = 0.0;  ///< the fitted model's, the same way
+  bool correlated = false;  ///< the features' correlation counted (mismatch_chi2)
+  [[nodiscard]] bool tested() const { return features > 0; }
+  /// Tested, and the fitted model's held-out mismatch is not below the base model's. Untested
+  /// (nothing held out, or no feature both sets have) is no evidence either way.
+  [[nodiscard]] bool contradicts() const { return tested() && !(chi2_after < chi2_before); }
+};
+
+/// Compares `before` (the base model's residuals) with `after` (the fitted model's) over the
+/// scored features of the `held_out` conditions that both have, matched by name, in `before`'s
+/// order. `correlation`: the one the ranking counted (empty: the features independent).
+/// std::invalid_argument as mismatch_chi2.
+HeldOutCheck check_held_out(const std::vector<Residual>& before, const std::vector<Residual>& after,
+                            const std::vector<std::string>& held_out,
+                            const FeatureCorrelation& correlation = {});
+
+/// A mechanism is named only if its fit does not make the held-out conditions worse: when
+/// `ranking` names one and `check` contradicts it, the ranking no longer names it
+/// (supported = false) and its verdict says so with both mismatches. `fit`: the fitted value
+/// and its interval in words, for the verdict.
+void require_held_out(Ranking& ranking, const HeldOutCheck& check, const std::string& fit);
+
+}  // namespace furrow::diagnosis

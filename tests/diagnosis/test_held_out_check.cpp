@@ -1,0 +1,111 @@
+// The check that a named mechanism survives its fit (diagnosis/held_out_check.h), on
+// constructed residuals whose mismatches have closed forms.
+#include "diagnosis/held_out_check.h"
+
+#include <catch2/catch.hpp>
+
+using namespace furrow::diagnosis;
+using Approx = Catch::Detail::Approx;
+
+namespace {
+
+// A residual with z = simulated − recorded (σ = 1: se_recorded 1, se_simulated 0).
+Residual res(const std::string& name, const std::string& condition, double z, bool scored = true) {
+  return {name, condition, "depth", "steady", "mm", 0.0, z, 1.0, 0.0, scored};
+}
+
+Ranking named(const std::string& mechanism) {
+  Ranking r;
+  Candidate c;
+  c.mechanism = mechanism;
+  c.delta_bic = 30.1;
+  r.candidates = {c, Candidate{}};
+  r.supported = true;
+  r.verdict = mechanism + " explains the mismatch";
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("the held-out check compares the held-out scored features both sets have",
+          "[diagnosis]") {
+  const std::vector<Residual> before = {
+      res("u0", "uphill", 5.0), res("d0", "downhill", 3.0), res("d1", "downhill", -2.0),
+      res("d2", "downhill", 10.0, false), res("d3", "downhill", 2.0)};
+  // Another order; d3 lost (a failed final run), d9 the reruns' only.
+  const std::vector<Residual> after = {res("d1", "downhill", 0.5), res("u0", "uphill", 9.0),
+                                       res("d9", "downhill", 7.0), res("d0", "downhill", 1.0),
+                                       res("d2", "downhill", 10.0, false)};
+  const HeldOutCheck c = check_held_out(before, after, {"downhill"});
+  CHECK(c.conditions == std::vector<std::string>{"downhill"});
+  CHECK(c.features == 2);
+  CHECK_FALSE(c.correlated);
+  CHECK(c.chi2_before == Approx(9.0 + 4.0));
+  CHECK(c.chi2_after == Approx(0.25 + 1.0));
+  CHECK(c.tested());
+  CHECK_FALSE(c.contradicts());
+
+  SECTION("with the features' correlation: zᵀC⁻¹z, the 2×2 closed form") {
+    FeatureCorrelation corr;
+    corr.names = {"d1", "u0", "d0"};
+    corr.matrix = {1.0, 0.0, 0.5, 0.0, 1.0, 0.0, 0.5, 0.0, 1.0};
+    const HeldOutCheck k = check_held_out(before, after, {"downhill"}, corr);
+    CHECK(k.correlated);
+    CHECK(k.features == 2);
+    // (z₀² − 2ρz₀z₁ + z₁²)/(1 − ρ²), ρ = 0.5
+    CHECK(k.chi2_before == Approx((9.0 + 6.0 + 4.0) / 0.75));
+    CHECK(k.chi2_after == Approx((1.0 - 0.5 + 0.25) / 0.75));
+    // A block that is no correlation (|ρ| > 1) is refused.
+    corr.matrix[2] = corr.matrix[6] = 1.5;
+    CHECK_THROWS_WITH(check_held_out(before, after, {"downhill"}, corr),
+                      Catch::Contains("held-out features is not positive definite"));
+  }
+  SECTION("the fitted conditions do not count") {
+    const HeldOutCheck u = check_held_out(before, after, {"uphill"});
+    CHECK(u.features == 1);
+    CHECK(u.contradicts());  // 25 → 81
+  }
+  SECTION("nothing held out, or nothing both have: untested, no evidence either way") {
+    for (const HeldOutCheck& n :
+         {check_held_out(before, after, {}), check_held_out(before, after, {"level"}),
+          check_held_out(before, {}, {"downhill"})}) {
+      CHECK(n.features == 0);
+      CHECK_FALSE(n.tested());
+      CHECK_FALSE(n.contradicts());
+    }
+  }
+}
+
+TEST_CASE("a name whose fit brings the held-out conditions no closer is withdrawn", "[diagnosis]") {
+  const std::vector<Residual> before = {res("d0", "downhill", 1.0), res("d1", "downhill", 2.0)};
+  const std::vector<Residual> worse = {res("d0", "downhill", -2.0), res("d1", "downhill", 1.5)};
+  const std::vector<Residual> same = {res("d0", "downhill", 2.0), res("d1", "downhill", -1.0)};
+  const std::vector<Residual> better = {res("d0", "downhill", 0.5), res("d1", "downhill", 2.0)};
+
+  const HeldOutCheck w = check_held_out(before, worse, {"downhill"});
+  REQUIRE(w.contradicts());  // 5 → 6.25
+  Ranking r = named("speed_fluctuation");
+  require_held_out(r, w, "amplitude 0.355 [0.00936, 1.72] km/h");
+  CHECK_FALSE(r.supported);
+  CHECK_THAT(r.verdict, Catch::StartsWith("no missing physics is named: speed_fluctuation leads"));
+  CHECK_THAT(r.verdict, Catch::Contains("ΔBIC = 30.1"));
+  CHECK_THAT(r.verdict, Catch::Contains("amplitude 0.355 [0.00936, 1.72] km/h"));
+  CHECK_THAT(r.verdict, Catch::Contains("Σ z² over 2 features is 5 with the base model and 6.25 "
+                                        "with the fit"));
+  CHECK(check_held_out(before, same, {"downhill"}).contradicts());  // 5 → 5: not closer
+
+  // A check that does not contradict, and an untested one, leave the name.
+  for (const HeldOutCheck& c :
+       {check_held_out(before, better, {"downhill"}), check_held_out(before, worse, {})}) {
+    Ranking k = named("rolling_resistance");
+    require_held_out(k, c, "0.3");
+    CHECK(k.supported);
+    CHECK(k.verdict == "rolling_resistance explains the mismatch");
+  }
+  // A ranking that names nothing is left as it is.
+  Ranking none = named("bond_strength");
+  none.supported = false;
+  none.verdict = "no missing physics is supported";
+  require_held_out(none, w, "x");
+  CHECK(none.verdict == "no missing physics is supported");
+}
