@@ -30,6 +30,7 @@ struct DiagnoseOptionsCli {
   bool force = false;
   bool no_leave_one_out = false;
   bool no_held_out_check = false;
+  int attempts = 1;
   double max_permutation_p = 0.01;
   double entry_mm = -1.0;
   double steady_end_mm = -1.0;
@@ -94,6 +95,11 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
   d->add_flag("--no-held-out-check", o->no_held_out_check,
               "Name the leading mechanism even if the reruns at its fitted value bring the "
               "held-out conditions no closer (the check is still reported)");
+  d->add_option("--attempts", o->attempts,
+                "Leaders fitted at most: after one is withdrawn by the held-out check, rank "
+                "again without it and fit the next (each attempt's fit and final runs are in "
+                "the budget)")
+      ->check(CLI::Range(1, 100));
   d->add_option("--max-permutation-p", o->max_permutation_p,
                 "Name a mechanism only if relabelling the recorded passes and simulated beds "
                 "matches its ΔBIC in at most this share of the splits (1: report only)")
@@ -173,6 +179,7 @@ int DiagnoseCommands::run() const {
       d.rank.correlated = o.correlated_noise;
       d.leave_one_out = !o.no_leave_one_out;
       d.held_out_check = !o.no_held_out_check;
+      d.attempts = o.attempts;
       d.max_permutation_p = o.max_permutation_p;
       d.entry_mm = o.entry_mm;
       d.steady_end_mm = o.steady_end_mm;

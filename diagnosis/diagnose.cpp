@@ -1,6 +1,7 @@
 #include "diagnosis/diagnose.h"
 
 #include "diagnosis/features_document.h"
+#include "diagnosis/held_out_check.h"
 #include "diagnosis/run_store.h"
 
 #include "furrow_version.h"
@@ -28,9 +29,14 @@ namespace furrow::diagnosis {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F) {
+BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F, int attempts) {
+  if (attempts < 1 || attempts > std::max(M, 1))
+    throw std::invalid_argument("--attempts " + std::to_string(attempts) +
+                                ": allowed 1 (the first leader only) to " + std::to_string(M) +
+                                " (the candidates)");
+  // Base runs, then per attempt a fit and its final runs, and the signatures.
   auto cost = [&](int seeds, int levels) {
-    return 2 * seeds * C + (M + F) * C * seeds + levels * Cf;
+    return (1 + attempts) * seeds * C + (M + F) * C * seeds + attempts * levels * Cf;
   };
   BudgetPlan p;
   p.minimum = cost(2, 2);
@@ -45,8 +51,10 @@ BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F) {
           std::to_string(2 * (M + F) * C) + " signature (" + std::to_string(M) + " mechanisms" +
           (F > 0 ? " + " + std::to_string(F) + " far probes" : std::string()) + " × " +
           std::to_string(C) + " conditions × 2 seeds) + 2 fit (× " + std::to_string(Cf) +
-          " fitted conditions) + " + std::to_string(2 * C) +
-          " final runs; allowed: >= the minimum, or fewer mechanisms (--mechanisms)");
+          " fitted conditions) + " + std::to_string(2 * C) + " final runs" +
+          (attempts > 1 ? ", the fit and final runs × " + std::to_string(attempts) + " attempts"
+                        : std::string()) +
+          "; allowed: >= the minimum, or fewer mechanisms (--mechanisms)");
     // A third level first (a quadratic through two points and the base has no misfit to
     // measure), then beds: at the harness' fidelity the passes scatter between beds by as much
     // as a mechanism moves them (docs/diagnosis.md#signal-and-bed-noise), so beds are what
@@ -439,7 +447,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         far[static_cast<std::size_t>(m)] = f;
   const int F = static_cast<int>(
       std::count_if(far.begin(), far.end(), [](double f) { return !std::isnan(f); }));
-  const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M, F);
+  const BudgetPlan plan =
+      plan_budget(o.budget, C, static_cast<int>(fitted.size()), M, F, o.attempts);
   // Where each mechanism is probed, in words (progress and report).
   auto unit_of = [&](int m) { return mech[m].unit == "1" ? std::string() : " " + mech[m].unit; };
   auto probed_at = [&](int m) {
@@ -579,7 +588,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   const FeatureCorrelation ranked_correlation =
       o.rank.correlated ? ev.correlation : FeatureCorrelation{};
 
-  // --- fit the leading mechanism on the fitted conditions, then rerun everything there
+  // --- fit a leading mechanism on the fitted conditions, then rerun everything there
   ordered_json fit_json = nullptr;
   HeldOutCheck held_check;
   std::vector<ChannelError> before = channel_errors(located.residuals), after;
@@ -588,12 +597,16 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   PhaseResult pf, pfinal;
   int lead = -1;
   ParameterFit pfit;
-  if (ranking.supported) {
-    const std::string& id = ranking.candidates.front().mechanism;
+  // Fits `top` (a ranking's first candidate) and reruns every condition at θ̂: sets lead, pf,
+  // pfit, final_runs, pfinal, after_res, after, held_check and fit_json.
+  auto fit_leader = [&](const Candidate& top) {
+    const std::string& id = top.mechanism;
+    lead = -1;
+    final_runs.clear();
     for (int m = 0; m < M; ++m)
       if (mech[m].id == id) lead = m;
     const Mechanism& L = mech[lead];
-    const double est = L.base + ranking.candidates.front().delta_theta;
+    const double est = L.base + top.delta_theta;
     std::vector<double> levels;
     const double spread = std::max(std::abs(est - L.base), 0.1 * (L.hi - L.lo));
     for (int k = 0; k < plan.fit_levels; ++k) {
@@ -663,20 +676,6 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     // The name must survive its fit: the held-out conditions, predicted at θ̂, measured with
     // the likelihood that named it.
     held_check = check_held_out(located.residuals, after_res, held, ranked_correlation);
-    if (o.held_out_check)
-      require_held_out(ranking, held_check,
-                       L.parameter + " " + num(pfit.theta, 4) + " [" + num(pfit.lo, 4) + ", " +
-                           num(pfit.hi, 4) + "]" + (L.unit == "1" ? "" : " " + L.unit));
-    if (held_check.tested())
-      progress << "diagnose: held out (" << held_check.features << " features): mismatch "
-               << fixed(held_check.chi2_before, 1) << " with the base model, "
-               << fixed(held_check.chi2_after, 1) << " with the fit"
-               << (held_check.contradicts()
-                       ? (o.held_out_check ? ": the name is withdrawn" : ": reported only")
-                       : "")
-               << "\n";
-    if (held_check.contradicts() && o.held_out_check)
-      progress << "diagnose: " << ranking.verdict << "\n";
     ordered_json prof = ordered_json::array();
     for (std::size_t k = 0; k < pfit.grid_theta.size(); k += 8)
       prof.push_back({pfit.grid_theta[k], pfit.grid_chi2[k]});
@@ -704,7 +703,92 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     panel.reference_lines = {pfit.chi2 + pfit.scale};
     plot.panels.push_back(panel);
     io::write_plot(plot, o.out_dir / "plots" / "fit_profile");
+  };
+  auto held_json = [&](const HeldOutCheck& h) -> ordered_json {
+    return {{"required", o.held_out_check}, {"conditions", h.conditions},
+            {"features", h.features},       {"correlated", h.correlated},
+            {"chi2_before", h.chi2_before}, {"chi2_after", h.chi2_after},
+            {"tested", h.tested()},         {"contradicts", h.contradicts()}};
+  };
+
+  // The first ranking's leader is fitted; a leader whose fit brings the held-out conditions
+  // no closer is withdrawn (held_out_check.h), and with --attempts the ranking is made again
+  // without it: its new leader must pass every rule the first did (ΔBIC, leave one out, the
+  // relabelling) among the candidates left, and then its own fit's held-out check.
+  Ranking current = ranking;           // the ranking whose leader is fitted
+  std::vector<std::string> withdrawn;  // mechanism ids, in the order withdrawn
+  std::string history;                 // the withdrawals, in words, for the verdict
+  ordered_json withdrawals = ordered_json::array();
+  int earlier_ran = 0, earlier_skipped = 0, earlier_failed = 0;  // withdrawn leaders' runs
+  for (int attempt = 1; current.supported; ++attempt) {
+    if (lead >= 0) {
+      earlier_ran += pf.ran + pfinal.ran;
+      earlier_skipped += pf.skipped + pfinal.skipped;
+      earlier_failed += pf.failed + pfinal.failed;
+    }
+    const Candidate top = current.candidates.front();
+    fit_leader(top);
+    const Mechanism& L = mech[lead];
+    if (held_check.tested())
+      progress << "diagnose: held out (" << held_check.features << " features): mismatch "
+               << fixed(held_check.chi2_before, 1) << " with the base model, "
+               << fixed(held_check.chi2_after, 1) << " with " << L.id << " fitted"
+               << (held_check.contradicts()
+                       ? (o.held_out_check ? ": the name is withdrawn" : ": reported only")
+                       : "")
+               << "\n";
+    else
+      progress << "diagnose: held out: not tested, " << held_check.untested_reason() << "\n";
+    if (!o.held_out_check || !held_check.contradicts()) break;
+    require_held_out(current, held_check,
+                     L.parameter + " " + num(pfit.theta, 4) + " [" + num(pfit.lo, 4) + ", " +
+                         num(pfit.hi, 4) + "]" + (L.unit == "1" ? "" : " " + L.unit));
+    progress << "diagnose: " << current.verdict << "\n";
+    withdrawn.push_back(top.mechanism);
+    ordered_json w = {{"mechanism", top.mechanism},
+                      {"delta_bic", top.delta_bic},
+                      {"fit", fit_json},
+                      {"held_out_check", held_json(held_check)},
+                      {"verdict", current.verdict},
+                      {"then", nullptr}};
+    Realisations rest = real;
+    rest.probes.erase(std::remove_if(rest.probes.begin(), rest.probes.end(),
+                                     [&](const Realisations::Probe& p) {
+                                       return std::find(withdrawn.begin(), withdrawn.end(),
+                                                        p.mechanism) != withdrawn.end();
+                                     }),
+                      rest.probes.end());
+    if (attempt >= o.attempts || rest.probes.empty()) {
+      withdrawals.push_back(w);
+      break;
+    }
+    const Evidence next_ev = assess(rest, fset, o.threshold_sigma, o.rank);
+    Ranking next = next_ev.ranking;
+    const std::string first = next.candidates.front().mechanism;
+    const Stability st = leave_one_out(rest, fset, o.threshold_sigma, o.rank, first);
+    if (o.leave_one_out) require_stability(next, st);
+    const Permutation pn = permutation_null(rest, next_ev, fset, o.rank);
+    require_calibration(next, pn, o.max_permutation_p);
+    progress << "diagnose: ranked again without " << scenarios::join(withdrawn, ", ") << ": "
+             << next.verdict << "\n";
+    w["then"] = {{"first", first.empty() ? "none" : first},
+                 {"delta_bic", next.candidates.front().delta_bic},
+                 {"supported", next.supported},
+                 {"verdict", next.verdict},
+                 {"leave_one_out_stable", st.stable},
+                 {"permutation_p", pn.p}};
+    withdrawals.push_back(w);
+    if (!next.supported) {
+      // The withdrawal's verdict stands, with what the ranking without it says.
+      history += "; ranked again without " + scenarios::join(withdrawn, ", ") + ": " + next.verdict;
+      break;
+    }
+    history += "; " + top.mechanism + " led before it and was withdrawn (ΔBIC " +
+               fixed(top.delta_bic, 1) + "; its fit took the held-out mismatch from " +
+               fixed(held_check.chi2_before, 1) + " to " + fixed(held_check.chi2_after, 1) + ")";
+    current = next;
   }
+  const std::string verdict = current.verdict + history;
 
   // --- improvement per channel, fitted and held out
   ordered_json improvement = ordered_json::array();
@@ -741,10 +825,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     plot.title = "Residuals of the base model, z = (simulated − recorded) / σ";
     plot.x_label = "feature index (diagnosis.json located.residuals order)";
     std::vector<double> x, z, za;
+    // By name: a failed final run leaves its features out of after_res.
+    std::map<std::string, double> z_after;
+    for (const Residual& r : after_res) z_after[r.name] = r.z();
     for (std::size_t k = 0; k < located.residuals.size(); ++k) {
       x.push_back(static_cast<double>(k));
       z.push_back(located.residuals[k].z());
-      za.push_back(k < after_res.size() ? after_res[k].z() : std::nan(""));
+      const auto it = z_after.find(located.residuals[k].name);
+      za.push_back(it == z_after.end() ? std::nan("") : it->second);
     }
     plot.x = x;
     io::SvgSeries sb{"base model", z, "#1f77b4"};
@@ -763,6 +851,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   }
 
   // --- diagnosis.json
+  const int runs_ran = pb.ran + ps.ran + pf.ran + pfinal.ran + earlier_ran;
+  const int runs_reused = pb.skipped + ps.skipped + pf.skipped + pfinal.skipped + earlier_skipped;
+  const int runs_failed = pb.failed + ps.failed + pf.failed + pfinal.failed + earlier_failed;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ordered_json j;
   j["furrowsim_version"] = std::string(kVersionText);
@@ -786,15 +877,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   j["conditions"] = order;
   j["fitted_conditions"] = fitted;
   j["held_out_conditions"] = held;
-  j["budget"] = {{"requested", o.budget},
-                 {"minimum", plan.minimum},
-                 {"plan_runs", plan.runs},
-                 {"seeds", plan.seeds},
-                 {"fit_levels", plan.fit_levels},
-                 {"probe_levels", o.probe_levels},
-                 {"runs_executed_now", pb.ran + ps.ran + pf.ran + pfinal.ran},
-                 {"runs_reused", pb.skipped + ps.skipped + pf.skipped + pfinal.skipped},
-                 {"runs_failed", pb.failed + ps.failed + pf.failed + pfinal.failed},
+  j["budget"] = {{"requested", o.budget},         {"minimum", plan.minimum},
+                 {"plan_runs", plan.runs},        {"seeds", plan.seeds},
+                 {"fit_levels", plan.fit_levels}, {"probe_levels", o.probe_levels},
+                 {"attempts", o.attempts},        {"runs_executed_now", runs_ran},
+                 {"runs_reused", runs_reused},    {"runs_failed", runs_failed},
                  {"wall_seconds", wall}};
   j["features"] = feature_settings_json(fset);
   j["located"] = {{"statements", located.statements},
@@ -917,14 +1004,19 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         }
       }
     }
-    j["ranking"] = {{"supported", ranking.supported},
-                    {"leading", ranking.supported ? ranking.candidates.front().mechanism : "none"},
-                    {"verdict", ranking.verdict},
+    // What is named in the end (a withdrawn leader's successor, or none); the candidates
+    // and the checks below are the first ranking's, on every candidate.
+    j["ranking"] = {{"supported", current.supported},
+                    {"leading", current.supported ? current.candidates.front().mechanism : "none"},
+                    {"verdict", verdict},
                     {"min_delta_bic", o.rank.min_delta_bic},
                     {"named_threshold", named_threshold},
                     {"max_null_p", o.rank.max_null_p},
                     {"candidates", a},
                     {"notes", notes}};
+    // Leaders withdrawn by the held-out check, each with its fit, and what the ranking
+    // without it said ("then": null when no further attempt was made).
+    j["ranking"]["withdrawn"] = withdrawals;
     if (!twin.empty())
       j["ranking"]["most_similar_to_first"] = {{"mechanism", twin}, {"cosine", twin_cos}};
     // --correlated-noise: how the features were taken to go together (null: independent).
@@ -986,7 +1078,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (const std::string& s : o.set) md << " `" << s << "`";
   }
   md << "; " << recs.size() << " recordings; furrowsim " << kVersionText << ".\n\n**Verdict:** "
-     << ranking.verdict << ".\n\n";
+     << verdict << ".\n\n";
   if (lead >= 0)
     md << "**Fitted:** " << mech[lead].title << ": " << mech[lead].parameter << " = "
        << num(pfit.theta, 4) << " " << mech[lead].unit << " (interval " << num(pfit.lo, 4) << " – "
@@ -1143,6 +1235,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                    : ": the fit does not bring them closer (`--no-held-out-check`: reported "
                      "only)");
       md << ".\n\n";
+    } else {
+      md << "**Held out:** not tested: " << held_check.untested_reason() << ".\n\n";
     }
     md << "## Before and after\n\n"
        << "| condition | set | channel | RMS z before | after | ratio | steady-mean error before "
@@ -1163,20 +1257,18 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   md << "\n## Along travel\n\n";
   for (const std::string& c : order) md << "![" << c << "](plots/travel_" << c << ".png)\n";
   md << "\n## Cost\n\n"
-     << (pb.ran + ps.ran + pf.ran + pfinal.ran) << " runs now, "
-     << (pb.skipped + ps.skipped + pf.skipped + pfinal.skipped)
-     << " reused from an earlier attempt, " << (pb.failed + ps.failed + pf.failed + pfinal.failed)
-     << " failed; " << fixed(wall / 60, 1) << " min wall with " << o.jobs
+     << runs_ran << " runs now, " << runs_reused << " reused from the store (earlier diagnoses), "
+     << runs_failed << " failed; " << fixed(wall / 60, 1) << " min wall with " << o.jobs
      << " at once. Plan: " << plan.seeds << " seed(s) per condition, " << plan.fit_levels
      << " fit levels (" << plan.runs << " runs; minimum " << plan.minimum << ").\n";
   result.report_path = o.out_dir / "report.md";
   scenarios::write_text_atomic(result.report_path, md.str());
 
-  result.supported = ranking.supported;
-  result.leading = ranking.supported ? ranking.candidates.front().mechanism : "";
-  result.verdict = ranking.verdict;
+  result.supported = current.supported;
+  result.leading = current.supported ? current.candidates.front().mechanism : "";
+  result.verdict = verdict;
   std::ostringstream sum;
-  sum << "diagnosis: " << ranking.verdict << "\n";
+  sum << "diagnosis: " << verdict << "\n";
   if (lead >= 0) {
     sum << "  fitted " << mech[lead].parameter << " = " << num(pfit.theta, 4) << " ["
         << num(pfit.lo, 4) << ", " << num(pfit.hi, 4) << "]"

@@ -9,7 +9,6 @@
 
 #include "diagnosis/evidence.h"
 #include "diagnosis/features.h"
-#include "diagnosis/held_out_check.h"
 #include "diagnosis/mechanism.h"
 #include "diagnosis/ranking.h"
 
@@ -58,6 +57,10 @@ struct DiagnoseOptions {
   /// Keep a name only if the reruns at its fitted value bring the held-out conditions closer
   /// (diagnosis/held_out_check.h); false: reported only.
   bool held_out_check = true;
+  /// Leaders fitted at most: after a withdrawal by the held-out check, the ranking again
+  /// without the withdrawn, and its leader fitted, up to this many in all (1 to the
+  /// mechanisms). Each attempt's fit and final runs are in the budget (plan_budget).
+  int attempts = 1;
   /// mm of travel before the steady region scored as the entry segment; 0: none; < 0: the
   /// default, min(60, half the travel from the start to the steady region).
   double entry_mm = -1.0;
@@ -72,7 +75,7 @@ struct DiagnoseOptions {
 struct BudgetPlan {
   int seeds = 2;
   int fit_levels = 3;
-  int runs = 0;     ///< the plan's total, if a mechanism is fitted
+  int runs = 0;     ///< the plan's total, if every attempt fits a mechanism
   int minimum = 0;  ///< the smallest budget that can run at all
 };
 /// The most seeds (bed realisations) a budget buys: 16 since 2026-12-22 (8 before), for the
@@ -82,10 +85,13 @@ inline constexpr int kMaxSeeds = 16;
 /// budget 0: seeds 2, levels 3. Otherwise the
 /// largest plan within it: a third level, then seeds (2 at least, to kMaxSeeds), then levels
 /// (to 5);
-/// std::invalid_argument below the minimum (2 seeds, 2 levels), saying what it is. Two seeds
+/// std::invalid_argument below the minimum (2 seeds, 2 levels), saying what it is, or for
+/// `attempts` (leaders that may be fitted, DiagnoseOptions::attempts: each a fit and its final
+/// runs) outside 1 … M. Two seeds
 /// at least: one bed cannot tell the diagnosis how much another bed differs, and without that
 /// every mismatch looks significant (with one, the blinded null case named a mechanism).
-BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms, int far_probes = 0);
+BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms, int far_probes = 0,
+                       int attempts = 1);
 
 /// A signature run that failed: its condition, its bed's seed (bin.seed) and where its log is.
 struct FailedRun {

@@ -31,6 +31,13 @@ HeldOutCheck check_held_out(const std::vector<Residual>& before, const std::vect
   return out;
 }
 
+std::string HeldOutCheck::untested_reason() const {
+  if (tested()) return "";
+  if (conditions.empty()) return "nothing is held out: every condition is fitted";
+  if (features == 0) return "no held-out scored feature that the fitted model's runs have";
+  return "a mismatch is not finite (a feature without noise to measure)";
+}
+
 void require_held_out(Ranking& ranking, const HeldOutCheck& check, const std::string& fit) {
   if (!ranking.supported || !check.contradicts()) return;
   const Candidate& top = ranking.candidates.front();

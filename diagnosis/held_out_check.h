@@ -10,6 +10,7 @@
 #include "diagnosis/feature_correlation.h"
 #include "diagnosis/ranking.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -24,10 +25,16 @@ struct HeldOutCheck {
   double chi2_before = 0.0;
   double chi2_after = 0.0;  ///< the fitted model's, the same way
   bool correlated = false;  ///< the features' correlation counted (mismatch_chi2)
-  [[nodiscard]] bool tested() const { return features > 0; }
+  /// Something was compared, and both mismatches are finite (a feature without noise to
+  /// measure, σ = 0, gives an infinite z: no measure of closer or not).
+  [[nodiscard]] bool tested() const {
+    return features > 0 && std::isfinite(chi2_before) && std::isfinite(chi2_after);
+  }
   /// Tested, and the fitted model's held-out mismatch is not below the base model's. Untested
-  /// (nothing held out, or no feature both sets have) is no evidence either way.
+  /// (nothing held out, no feature both sets have, or not finite) is no evidence either way.
   [[nodiscard]] bool contradicts() const { return tested() && !(chi2_after < chi2_before); }
+  /// Why it is untested, in words ("" when tested).
+  [[nodiscard]] std::string untested_reason() const;
 };
 
 /// Compares `before` (the base model's residuals) with `after` (the fitted model's) over the

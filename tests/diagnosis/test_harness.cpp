@@ -120,7 +120,7 @@ TEST_CASE(
       // The base and signature runs were the positive case's.
       CHECK(d["budget"]["runs_executed_now"] == 0);
       CHECK(d["budget"]["runs_reused"].get<int>() == 20);  // 4 base + 16 signature
-      CHECK(d["held_out_check"].is_null());                // nothing fitted
+      CHECK(d.at("held_out_check").is_null());             // nothing fitted
     } else {
       // The machinery case is held to what it reaches (docs/diagnosis.md#what-the-harness-
       // measured): rolling first, every held-out channel's error reduced, and the checker's
@@ -139,11 +139,12 @@ TEST_CASE(
       CHECK(held_out == 4);  // depth, draft, vertical, spring deflection
       // The name survived its fit: the reruns at θ̂ bring downhill's scored features closer
       // together, not only channel by channel (diagnosis/held_out_check.h).
-      const auto& h = d["held_out_check"];
-      CHECK(h["conditions"] == nlohmann::json::array({"downhill"}));
-      CHECK(h["tested"] == true);
-      CHECK(h["contradicts"] == false);
-      CHECK(h["chi2_after"].get<double>() < h["chi2_before"].get<double>());
+      const auto& h = d.at("held_out_check");
+      CHECK(h.at("conditions") == nlohmann::json::array({"downhill"}));
+      CHECK(h.at("tested") == true);
+      CHECK(h.at("contradicts") == false);
+      CHECK(h.at("chi2_after").get<double>() < h.at("chi2_before").get<double>());
+      CHECK(d.at("ranking").at("withdrawn").empty());
     }
   }
   // The null case again with the features' correlation counted (--correlated-noise), from

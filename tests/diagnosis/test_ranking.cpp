@@ -247,6 +247,22 @@ TEST_CASE("the budget buys a third level, then seeds, then levels, and refuses t
   CHECK(plan_budget(123, 2, 1, 8).seeds == 6);  // the full harness' plan
   CHECK(plan_budget(123, 2, 1, 8).fit_levels == 3);
   CHECK_THROWS_WITH(plan_budget(37, 2, 1, 7), Catch::Contains("below the minimum 38 runs"));
+  // A second attempt (--attempts 2) costs another fit and its final runs: with the
+  // harness' three conditions (one fitted) and eight mechanisms, 16 seeds and 3 levels are
+  // 2·48 base and final + 384 signature + 3 fit = 483 runs for one attempt, and 48 + 3 more
+  // for two; one run fewer buys 15 seeds, and the levels then to 5 (501 + 2·2 = 505).
+  CHECK(plan_budget(483, 3, 1, 8).seeds == 16);
+  const BudgetPlan two = plan_budget(534, 3, 1, 8, 0, 2);
+  CHECK(two.seeds == 16);
+  CHECK(two.fit_levels == 3);
+  CHECK(two.runs == 534);
+  const BudgetPlan less = plan_budget(533, 3, 1, 8, 0, 2);
+  CHECK(less.seeds == 15);
+  CHECK(less.fit_levels == 5);
+  CHECK(less.runs == 505);
+  CHECK(plan_budget(0, 3, 1, 8, 0, 2).runs == 2 * 3 * 2 + 3 * 2 + 8 * 3 * 2 + 2 * 3);
+  CHECK_THROWS_WITH(plan_budget(534, 3, 1, 8, 0, 0), Catch::Contains("--attempts 0"));
+  CHECK_THROWS_WITH(plan_budget(534, 3, 1, 8, 0, 9), Catch::Contains("allowed 1"));
 }
 
 TEST_CASE("signatures on several beds average, and their scatter widens the error", "[diagnosis]") {
