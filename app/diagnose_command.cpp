@@ -96,9 +96,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
               "Name the leading mechanism even if the reruns at its fitted value bring the "
               "held-out conditions no closer (the check is still reported)");
   d->add_option("--attempts", o->attempts,
-                "Leaders fitted at most: after one is withdrawn by the held-out check, rank "
-                "again without it and fit the next (each attempt's fit and final runs are in "
-                "the budget)")
+                "Leaders fitted at most, 1 to the number of mechanisms: after one is withdrawn "
+                "by the held-out check, rank again without it and fit the next (each attempt's "
+                "fit and final runs are in the budget)")
       ->check(CLI::Range(1, 100));
   d->add_option("--max-permutation-p", o->max_permutation_p,
                 "Name a mechanism only if relabelling the recorded passes and simulated beds "

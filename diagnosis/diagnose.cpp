@@ -447,8 +447,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         far[static_cast<std::size_t>(m)] = f;
   const int F = static_cast<int>(
       std::count_if(far.begin(), far.end(), [](double f) { return !std::isnan(f); }));
-  const BudgetPlan plan =
-      plan_budget(o.budget, C, static_cast<int>(fitted.size()), M, F, o.attempts);
+  // Attempts past the first are paid for only where the check can withdraw a name.
+  const int attempts = o.held_out_check && !held.empty() ? o.attempts : 1;
+  const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M, F, attempts);
   // Where each mechanism is probed, in words (progress and report).
   auto unit_of = [&](int m) { return mech[m].unit == "1" ? std::string() : " " + mech[m].unit; };
   auto probed_at = [&](int m) {
@@ -703,6 +704,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     panel.reference_lines = {pfit.chi2 + pfit.scale};
     plot.panels.push_back(panel);
     io::write_plot(plot, o.out_dir / "plots" / "fit_profile");
+    // Each attempt's under its own name too: a later attempt's replaces fit_profile.
+    io::write_plot(plot, o.out_dir / "plots" / ("fit_profile_" + L.id));
   };
   auto held_json = [&](const HeldOutCheck& h) -> ordered_json {
     return {{"required", o.held_out_check}, {"conditions", h.conditions},
@@ -758,7 +761,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                                         p.mechanism) != withdrawn.end();
                                      }),
                       rest.probes.end());
-    if (attempt >= o.attempts || rest.probes.empty()) {
+    if (attempt >= attempts || rest.probes.empty()) {
       withdrawals.push_back(w);
       break;
     }
@@ -880,7 +883,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   j["budget"] = {{"requested", o.budget},         {"minimum", plan.minimum},
                  {"plan_runs", plan.runs},        {"seeds", plan.seeds},
                  {"fit_levels", plan.fit_levels}, {"probe_levels", o.probe_levels},
-                 {"attempts", o.attempts},        {"runs_executed_now", runs_ran},
+                 {"attempts", attempts},          {"runs_executed_now", runs_ran},
                  {"runs_reused", runs_reused},    {"runs_failed", runs_failed},
                  {"wall_seconds", wall}};
   j["features"] = feature_settings_json(fset);
@@ -1054,14 +1057,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   }
   j["fit"] = fit_json;
   // Whether the name survived its fit (null: nothing was fitted).
-  j["held_out_check"] =
-      lead < 0
-          ? ordered_json(nullptr)
-          : ordered_json{
-                {"required", o.held_out_check},          {"conditions", held_check.conditions},
-                {"features", held_check.features},       {"correlated", held_check.correlated},
-                {"chi2_before", held_check.chi2_before}, {"chi2_after", held_check.chi2_after},
-                {"tested", held_check.tested()},         {"contradicts", held_check.contradicts()}};
+  j["held_out_check"] = lead < 0 ? ordered_json(nullptr) : held_json(held_check);
   j["errors"] = {{"before", errors_json(before)},
                  {"after", after.empty() ? ordered_json(nullptr) : errors_json(after)},
                  {"improvement", improvement}};
@@ -1079,11 +1075,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   }
   md << "; " << recs.size() << " recordings; furrowsim " << kVersionText << ".\n\n**Verdict:** "
      << verdict << ".\n\n";
+  // After a withdrawal with nothing named, the fit shown is the withdrawn leader's.
+  const bool fit_withdrawn = lead >= 0 && !current.supported;
   if (lead >= 0)
-    md << "**Fitted:** " << mech[lead].title << ": " << mech[lead].parameter << " = "
-       << num(pfit.theta, 4) << " " << mech[lead].unit << " (interval " << num(pfit.lo, 4) << " – "
-       << num(pfit.hi, 4) << ", base model " << num(mech[lead].base, 4) << "), fitted on "
-       << fitted.front() << (fitted.size() > 1 ? " and others" : "") << ".\n\n";
+    md << (fit_withdrawn ? "**Fitted, and withdrawn by the held-out check:** " : "**Fitted:** ")
+       << mech[lead].title << ": " << mech[lead].parameter << " = " << num(pfit.theta, 4) << " "
+       << mech[lead].unit << " (interval " << num(pfit.lo, 4) << " – " << num(pfit.hi, 4)
+       << ", base model " << num(mech[lead].base, 4) << "), fitted on " << fitted.front()
+       << (fitted.size() > 1 ? " and others" : "") << ".\n\n";
   md << "## Recordings\n\n| id | kind | condition | slope (°) | speed (km/h) | pre-compression "
         "(mm) "
         "| repeat | rows |\n|---|---|---|---|---|---|---|---|\n";
@@ -1214,6 +1213,31 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
           "recorded passes or seeds (`--budget`) make it testable.\n";
   else
     md << "A mechanism is named only if p ≤ " << num(o.max_permutation_p) << ".\n";
+  if (!withdrawals.empty()) {
+    // The first ranking's tables above; what each withdrawal and the ranking after it said.
+    md << "\n### Withdrawn by the held-out check\n\n| withdrawn | ΔBIC | fitted | held-out "
+          "mismatch, base → fit | then ranked first | ΔBIC | leave one out | relabelled p | "
+          "named |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& w : withdrawals) {
+      const auto& f = w.at("fit");
+      const auto& h = w.at("held_out_check");
+      md << "| " << w.at("mechanism").get<std::string>() << " | "
+         << fixed(w.at("delta_bic").get<double>(), 1) << " | "
+         << num(f.at("theta").get<double>(), 4) << " [" << num(f.at("interval")[0].get<double>(), 4)
+         << ", " << num(f.at("interval")[1].get<double>(), 4) << "] | "
+         << fixed(h.at("chi2_before").get<double>(), 1) << " → "
+         << fixed(h.at("chi2_after").get<double>(), 1) << " | ";
+      if (const auto& t = w.at("then"); t.is_null())
+        md << "— (no further attempt: `--attempts`) | | | | |\n";
+      else
+        md << t.at("first").get<std::string>() << " | " << fixed(t.at("delta_bic").get<double>(), 1)
+           << " | " << (t.at("leave_one_out_stable").get<bool>() ? "stable" : "not stable") << " | "
+           << num(t.at("permutation_p").get<double>()) << " | "
+           << (t.at("supported").get<bool>() ? "yes" : "no") << " |\n";
+    }
+    md << "\nThe candidates, leave-one-out and relabelling tables above are the first "
+          "ranking's; each ranking after a withdrawal is of the candidates left.\n";
+  }
   if (lead >= 0) {
     md << "\n## Fit\n\n" << mech[lead].parameter << " from runs at θ =";
     for (const auto& t : fit_json["run_thetas"]) md << " " << num(t.get<double>(), 4);
@@ -1270,8 +1294,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   std::ostringstream sum;
   sum << "diagnosis: " << verdict << "\n";
   if (lead >= 0) {
-    sum << "  fitted " << mech[lead].parameter << " = " << num(pfit.theta, 4) << " ["
-        << num(pfit.lo, 4) << ", " << num(pfit.hi, 4) << "]"
+    sum << "  fitted" << (fit_withdrawn ? " (withdrawn) " : " ") << mech[lead].parameter << " = "
+        << num(pfit.theta, 4) << " [" << num(pfit.lo, 4) << ", " << num(pfit.hi, 4) << "]"
         << (mech[lead].unit == "1" ? "" : " " + mech[lead].unit) << "\n";
     for (const auto& e : improvement)
       sum << "  " << e["condition"].get<std::string>() << " (" << e["set"].get<std::string>()

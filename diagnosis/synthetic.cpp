@@ -337,6 +337,12 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
     }
     for (const auto& [k, p] : channel_p)
       if (std::find(key.begin(), key.end(), k) == key.end() && p <= tail) key.push_back(k);
+    // The fit and its errors count only for the named mechanism: a leader withdrawn by the
+    // held-out check (ranking.leading "none", diagnosis/held_out_check.h) leaves its fit in
+    // diagnosis.json, which says why, but nothing named was fitted.
+    const bool fitted = !d.at("fit").is_null();
+    const std::string fit_of = fitted ? d.at("fit").at("mechanism").get<std::string>() : "";
+    const bool named_fit = fitted && fit_of == leading;
     const auto& imp = d.at("errors").at("improvement");
     int evaluated = 0;
     int held_out = 0;
@@ -362,7 +368,10 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
     // With a fit but no key channel the criterion cannot be tested on this case: still not a
     // pass (nothing was shown to halve), but said apart from "no fit", with the numbers.
     std::string halved_detail = det.str();
-    if (evaluated == 0)
+    if (fitted && !named_fit)
+      halved_detail = "the fitted " + fit_of + " is not named (withdrawn: diagnosis.json " +
+                      "ranking.withdrawn), so no held-out errors of a named mechanism";
+    else if (evaluated == 0)
       halved_detail = held_out == 0
                           ? std::string("no fit, so no held-out errors")
                           : "not testable: no held-out channel's base-model mismatch "
@@ -370,10 +379,11 @@ CheckOutcome check_diagnosis(const fs::path& truth_json, const fs::path& diagnos
                                 scenarios::format_number(thr) +
                                 "σ, in one feature or over its features (held-out RMS z " +
                                 all.str() + ")";
-    criterion("held-out error halved", evaluated > 0 && halved, halved_detail);
+    criterion("held-out error halved", named_fit && evaluated > 0 && halved, halved_detail);
     bool within = false;
-    std::string fit_detail = "no fit";
-    if (!d.at("fit").is_null() && d.at("fit").at("mechanism").get<std::string>() == truth) {
+    std::string fit_detail =
+        fitted && !named_fit ? "the fitted " + fit_of + " is not named" : std::string("no fit");
+    if (named_fit && fit_of == truth) {
       const double lo = d.at("fit").at("interval")[0].get<double>();
       const double hi = d.at("fit").at("interval")[1].get<double>();
       within = lo <= value && value <= hi;

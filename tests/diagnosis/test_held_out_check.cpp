@@ -73,6 +73,21 @@ TEST_CASE("the held-out check compares the held-out scored features both sets ha
       CHECK_FALSE(n.tested());
       CHECK_FALSE(n.contradicts());
     }
+    CHECK(check_held_out(before, after, {}).untested_reason() ==
+          "nothing is held out: every condition is fitted");
+    CHECK_THAT(check_held_out(before, {}, {"downhill"}).untested_reason(),
+               Catch::StartsWith("no held-out scored feature"));
+    CHECK(c.untested_reason().empty());
+  }
+  SECTION("a mismatch that is not finite is untested, not a withdrawal") {
+    // σ = 0 (no noise measured on either side) makes z infinite.
+    std::vector<Residual> flat = after;
+    flat[0].se_recorded = 0.0;  // d1
+    const HeldOutCheck f = check_held_out(before, flat, {"downhill"});
+    CHECK(f.features == 2);
+    CHECK_FALSE(f.tested());
+    CHECK_FALSE(f.contradicts());
+    CHECK_THAT(f.untested_reason(), Catch::Contains("not finite"));
   }
 }
 

@@ -179,6 +179,17 @@ TEST_CASE("the checker says why the held-out criterion was not met", "[diagnosis
   CHECK_THAT(none.text,
              Catch::Contains("FAIL held-out error halved: no fit, so no held-out errors"));
   CHECK_THAT(none.text, Catch::Contains("FAIL truth within interval: no fit"));
+  // A fit whose name was withdrawn (ranking.leading "none", diagnosis/held_out_check.h):
+  // its errors and interval are not a named mechanism's, so neither criterion is met, though
+  // the same fit and residuals pass when named.
+  const auto withdrawn = check(diagnosis_json(
+      "none", R"({"scored": true, "z": -4.1, "condition": "down", "channel": "draft"})", down_draft,
+      fit));
+  CHECK_FALSE(withdrawn.passed);
+  CHECK_THAT(withdrawn.text, Catch::Contains("FAIL held-out error halved: the fitted m is not "
+                                             "named (withdrawn"));
+  CHECK_THAT(withdrawn.text, Catch::Contains("FAIL truth within interval: the fitted m is not "
+                                             "named"));
   // A key channel the fit does not halve fails with its ratio.
   const std::string worse = R"({"set": "held_out", "condition": "down", "channel": "draft",
       "rms_z_before": 3.8, "rms_z_after": 2.5, "ratio": 0.6579})";
