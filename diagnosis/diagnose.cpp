@@ -29,11 +29,20 @@ namespace furrow::diagnosis {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F, int attempts) {
+namespace {
+
+// --attempts: 1 (the first leader only) to the candidates.
+void check_attempts(int attempts, int M) {
   if (attempts < 1 || attempts > std::max(M, 1))
     throw std::invalid_argument("--attempts " + std::to_string(attempts) +
-                                ": allowed 1 (the first leader only) to " + std::to_string(M) +
-                                " (the candidates)");
+                                ": allowed 1 (the first leader only) to " +
+                                std::to_string(std::max(M, 1)) + " (the candidates)");
+}
+
+}  // namespace
+
+BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F, int attempts) {
+  check_attempts(attempts, M);
   // Base runs, then per attempt a fit and its final runs, and the signatures.
   auto cost = [&](int seeds, int levels) {
     return (1 + attempts) * seeds * C + (M + F) * C * seeds + attempts * levels * Cf;
@@ -448,6 +457,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   const int F = static_cast<int>(
       std::count_if(far.begin(), far.end(), [](double f) { return !std::isnan(f); }));
   // Attempts past the first are paid for only where the check can withdraw a name.
+  check_attempts(o.attempts, M);
   const int attempts = o.held_out_check && !held.empty() ? o.attempts : 1;
   const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M, F, attempts);
   // Where each mechanism is probed, in words (progress and report).
@@ -753,7 +763,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                       {"fit", fit_json},
                       {"held_out_check", held_json(held_check)},
                       {"verdict", current.verdict},
-                      {"then", nullptr}};
+                      {"then", nullptr},
+                      {"stopped", nullptr}};
     Realisations rest = real;
     rest.probes.erase(std::remove_if(rest.probes.begin(), rest.probes.end(),
                                      [&](const Realisations::Probe& p) {
@@ -762,6 +773,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                      }),
                       rest.probes.end());
     if (attempt >= attempts || rest.probes.empty()) {
+      // Why no ranking follows (null "then").
+      w["stopped"] = attempt >= attempts ? "attempts used (--attempts)" : "no candidate left";
       withdrawals.push_back(w);
       break;
     }
@@ -1018,7 +1031,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                     {"candidates", a},
                     {"notes", notes}};
     // Leaders withdrawn by the held-out check, each with its fit, and what the ranking
-    // without it said ("then": null when no further attempt was made).
+    // without it said ("then": null when no ranking followed, "stopped" saying why).
     j["ranking"]["withdrawn"] = withdrawals;
     if (!twin.empty())
       j["ranking"]["most_similar_to_first"] = {{"mechanism", twin}, {"cosine", twin_cos}};
@@ -1228,7 +1241,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
          << fixed(h.at("chi2_before").get<double>(), 1) << " → "
          << fixed(h.at("chi2_after").get<double>(), 1) << " | ";
       if (const auto& t = w.at("then"); t.is_null())
-        md << "— (no further attempt: `--attempts`) | | | | |\n";
+        md << "— (no further ranking: " << w.at("stopped").get<std::string>() << ") | | | | |\n";
       else
         md << t.at("first").get<std::string>() << " | " << fixed(t.at("delta_bic").get<double>(), 1)
            << " | " << (t.at("leave_one_out_stable").get<bool>() ? "stable" : "not stable") << " | "

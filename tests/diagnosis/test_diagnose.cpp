@@ -71,6 +71,15 @@ TEST_CASE("a bad steady end or an unreadable recording is refused before any run
   o.probe_levels = 3;
   CHECK_THROWS_WITH(diagnosis::run_diagnosis(o, progress),
                     Catch::Contains("--probe-levels 3: allowed 1") && Catch::Contains("or 2"));
+  o.probe_levels = 1;
+  // More attempts than the eight candidates, refused even where they would not be used (with
+  // the check off, or, as here, nothing held out: the one condition is fitted).
+  o.attempts = 9;
+  for (const bool check : {true, false}) {
+    o.held_out_check = check;
+    CHECK_THROWS_WITH(diagnosis::run_diagnosis(o, progress),
+                      Catch::Contains("--attempts 9: allowed 1") && Catch::Contains("to 8"));
+  }
   CHECK_FALSE(fs::exists(dir.path() / "out" / "runs"));
 }
 
