@@ -596,8 +596,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   progress << "diagnose: " << ranking.verdict << "\n";
 
   // The correlation as the ranking counted it (ev.correlation is estimated either way).
-  const FeatureCorrelation ranked_correlation =
-      o.rank.correlated ? ev.correlation : FeatureCorrelation{};
+  const FeatureCorrelation independent;  // empty: the features taken as independent
+  const FeatureCorrelation& ranked_correlation = o.rank.correlated ? ev.correlation : independent;
 
   // --- fit a leading mechanism on the fitted conditions, then rerun everything there
   ordered_json fit_json = nullptr;
