@@ -1,5 +1,6 @@
 #include "diagnosis/diagnose.h"
 
+#include "diagnosis/attempts.h"
 #include "diagnosis/features_document.h"
 #include "diagnosis/held_out_check.h"
 #include "diagnosis/run_store.h"
@@ -564,7 +565,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       far_used[static_cast<std::size_t>(m)] = 1;
     }
   }
-  const Evidence ev = assess(real, fset, o.threshold_sigma, o.rank);
+  const NamingGates gates{o.threshold_sigma, o.rank, o.leave_one_out, o.max_permutation_p};
+  const GatedRanking gated = rank_gated(real, fset, gates);
+  const Evidence& ev = gated.evidence;
   if (o.rank.correlated)
     progress << "diagnose: correlated noise: " << ev.correlation.names.size() << " features, "
              << ev.correlation.degrees_of_freedom << " degrees of freedom, shrinkage "
@@ -575,29 +578,21 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   const FeatureSet& recorded_own = ev.recorded_own;
   const FeatureSet& sim_base = ev.simulated;
   const auto sim_by_name = by_name(sim_base);
-  Ranking ranking = ev.ranking;
-  // Always measured, required unless switched off (then only reported).
-  const Stability stability =
-      leave_one_out(real, fset, o.threshold_sigma, o.rank, ranking.candidates.front().mechanism);
+  const Ranking& ranking = gated.ranking;  // the first ranking, its gates applied
+  const Stability& stability = gated.stability;
   {
-    const std::string& top = ranking.candidates.front().mechanism;
+    const std::string& top = ev.ranking.candidates.front().mechanism;
     progress << "diagnose: leave one out: " << (top.empty() ? "none" : top) << " first in "
              << std::count_if(stability.subsets.begin(), stability.subsets.end(),
                               [&](const LeaveOneOut& l) { return l.leading == top; })
              << " of " << stability.subsets.size() << " subsets\n";
   }
-  if (o.leave_one_out) require_stability(ranking, stability);
-  // Always measured, required where the realisations can reach the asked p.
-  const Permutation perm = permutation_null(real, ev, fset, o.rank);
+  const Permutation& perm = gated.permutation;
   progress << "diagnose: relabelled: ΔBIC " << fixed(perm.observed, 1)
            << " reached in p = " << num(perm.p) << " of " << perm.splits
            << " splits (99th percentile " << fixed(perm.quantile(0.99), 1) << ")\n";
-  require_calibration(ranking, perm, o.max_permutation_p);
   progress << "diagnose: " << ranking.verdict << "\n";
-
-  // The correlation as the ranking counted it (ev.correlation is estimated either way).
-  const FeatureCorrelation independent;  // empty: the features taken as independent
-  const FeatureCorrelation& ranked_correlation = o.rank.correlated ? ev.correlation : independent;
+  const FeatureCorrelation& ranked_correlation = ev.ranked_correlation();
 
   // --- fit a leading mechanism on the fitted conditions, then rerun everything there
   ordered_json fit_json = nullptr;
@@ -610,7 +605,13 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   ParameterFit pfit;
   // Fits `top` (a ranking's first candidate) and reruns every condition at θ̂: sets lead, pf,
   // pfit, final_runs, pfinal, after_res, after, held_check and fit_json.
+  int earlier_ran = 0, earlier_skipped = 0, earlier_failed = 0;  // withdrawn leaders' runs
   auto fit_leader = [&](const Candidate& top) {
+    if (lead >= 0) {  // a withdrawn leader's fit and final runs, counted before they are reset
+      earlier_ran += pf.ran + pfinal.ran;
+      earlier_skipped += pf.skipped + pfinal.skipped;
+      earlier_failed += pf.failed + pfinal.failed;
+    }
     const std::string& id = top.mechanism;
     lead = -1;
     final_runs.clear();
@@ -686,7 +687,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     after = channel_errors(after_res);
     // The name must survive its fit: the held-out conditions, predicted at θ̂, measured with
     // the likelihood that named it.
-    held_check = check_held_out(located.residuals, after_res, held, ranked_correlation);
+    held_check =
+        check_held_out(located.residuals, after_res, held, ranked_correlation, ev.correlation);
     ordered_json prof = ordered_json::array();
     for (std::size_t k = 0; k < pfit.grid_theta.size(); k += 8)
       prof.push_back({pfit.grid_theta[k], pfit.grid_chi2[k]});
@@ -718,93 +720,66 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     io::write_plot(plot, o.out_dir / "plots" / ("fit_profile_" + L.id));
   };
   auto held_json = [&](const HeldOutCheck& h) -> ordered_json {
-    return {{"required", o.held_out_check}, {"conditions", h.conditions},
-            {"features", h.features},       {"correlated", h.correlated},
-            {"chi2_before", h.chi2_before}, {"chi2_after", h.chi2_after},
-            {"tested", h.tested()},         {"contradicts", h.contradicts()}};
+    return {{"required", o.held_out_check},  {"conditions", h.conditions},
+            {"features", h.features},        {"correlated", h.correlated},
+            {"chi2_before", h.chi2_before},  {"chi2_after", h.chi2_after},
+            {"chi2_chance", h.chi2_chance},  {"tested", h.tested()},
+            {"contradicts", h.contradicts()}};
   };
 
   // The first ranking's leader is fitted; a leader whose fit brings the held-out conditions
-  // no closer is withdrawn (held_out_check.h), and with --attempts the ranking is made again
-  // without it: its new leader must pass every rule the first did (ΔBIC, leave one out, the
-  // relabelling) among the candidates left, and then its own fit's held-out check.
-  Ranking current = ranking;           // the ranking whose leader is fitted
-  std::vector<std::string> withdrawn;  // mechanism ids, in the order withdrawn
-  std::string history;                 // the withdrawals, in words, for the verdict
+  // no closer is withdrawn, and with --attempts the candidates left are ranked again
+  // (attempts.h).
+  std::vector<ordered_json> fit_jsons;  // each fitted leader's fit_json, in order
+  const Attempts tried = attempt_names(
+      ranking, {attempts, o.held_out_check},
+      [&](const Candidate& top) {
+        fit_leader(top);
+        fit_jsons.push_back(fit_json);
+        const Mechanism& L = mech[lead];
+        if (held_check.tested())
+          progress << "diagnose: held out (" << held_check.features << " features): mismatch "
+                   << fixed(held_check.chi2_before, 1) << " with the base model, "
+                   << fixed(held_check.chi2_after, 1) << " with " << L.id << " fitted, "
+                   << fixed(held_check.chi2_chance, 1) << " with what the beds carry over"
+                   << (held_check.contradicts()
+                           ? (o.held_out_check ? ": the name is withdrawn" : ": reported only")
+                           : "")
+                   << "\n";
+        else
+          progress << "diagnose: held out: not tested, " << held_check.untested_reason() << "\n";
+        return LeaderFit{held_check, L.parameter + " " + num(pfit.theta, 4) + " [" +
+                                         num(pfit.lo, 4) + ", " + num(pfit.hi, 4) + "]" +
+                                         (L.unit == "1" ? "" : " " + L.unit)};
+      },
+      [&](const std::vector<std::string>& withdrawn) {
+        return rank_gated(real, fset, gates, withdrawn);
+      },
+      progress);
+  const Ranking& current = tried.ranking;
+  const std::string& verdict = tried.verdict;
   ordered_json withdrawals = ordered_json::array();
-  int earlier_ran = 0, earlier_skipped = 0, earlier_failed = 0;  // withdrawn leaders' runs
-  for (int attempt = 1; current.supported; ++attempt) {
-    if (lead >= 0) {
-      earlier_ran += pf.ran + pfinal.ran;
-      earlier_skipped += pf.skipped + pfinal.skipped;
-      earlier_failed += pf.failed + pfinal.failed;
+  for (std::size_t k = 0; k < tried.withdrawals.size(); ++k) {
+    const Withdrawal& wd = tried.withdrawals[k];
+    ordered_json w = {
+        {"mechanism", wd.leader.mechanism},
+        {"delta_bic", wd.leader.delta_bic},
+        {"fit", fit_jsons.at(k)},
+        {"held_out_check", held_json(wd.check)},
+        {"verdict", wd.verdict},
+        {"then", nullptr},
+        {"stopped", wd.ranked_again ? ordered_json(nullptr) : ordered_json(wd.stopped)}};
+    if (wd.ranked_again) {
+      const std::string& first = wd.then.evidence.ranking.candidates.front().mechanism;
+      w["then"] = {{"first", first.empty() ? "none" : first},
+                   {"delta_bic", wd.then.evidence.ranking.candidates.front().delta_bic},
+                   {"supported", wd.then.ranking.supported},
+                   {"verdict", wd.then.ranking.verdict},
+                   {"leave_one_out_stable", wd.then.stability.stable},
+                   {"permutation_p", wd.then.permutation.p}};
     }
-    const Candidate top = current.candidates.front();
-    fit_leader(top);
-    const Mechanism& L = mech[lead];
-    if (held_check.tested())
-      progress << "diagnose: held out (" << held_check.features << " features): mismatch "
-               << fixed(held_check.chi2_before, 1) << " with the base model, "
-               << fixed(held_check.chi2_after, 1) << " with " << L.id << " fitted"
-               << (held_check.contradicts()
-                       ? (o.held_out_check ? ": the name is withdrawn" : ": reported only")
-                       : "")
-               << "\n";
-    else
-      progress << "diagnose: held out: not tested, " << held_check.untested_reason() << "\n";
-    if (!o.held_out_check || !held_check.contradicts()) break;
-    require_held_out(current, held_check,
-                     L.parameter + " " + num(pfit.theta, 4) + " [" + num(pfit.lo, 4) + ", " +
-                         num(pfit.hi, 4) + "]" + (L.unit == "1" ? "" : " " + L.unit));
-    progress << "diagnose: " << current.verdict << "\n";
-    withdrawn.push_back(top.mechanism);
-    ordered_json w = {{"mechanism", top.mechanism},
-                      {"delta_bic", top.delta_bic},
-                      {"fit", fit_json},
-                      {"held_out_check", held_json(held_check)},
-                      {"verdict", current.verdict},
-                      {"then", nullptr},
-                      {"stopped", nullptr}};
-    Realisations rest = real;
-    rest.probes.erase(std::remove_if(rest.probes.begin(), rest.probes.end(),
-                                     [&](const Realisations::Probe& p) {
-                                       return std::find(withdrawn.begin(), withdrawn.end(),
-                                                        p.mechanism) != withdrawn.end();
-                                     }),
-                      rest.probes.end());
-    if (attempt >= attempts || rest.probes.empty()) {
-      // Why no ranking follows (null "then").
-      w["stopped"] = attempt >= attempts ? "attempts used (--attempts)" : "no candidate left";
-      withdrawals.push_back(w);
-      break;
-    }
-    const Evidence next_ev = assess(rest, fset, o.threshold_sigma, o.rank);
-    Ranking next = next_ev.ranking;
-    const std::string first = next.candidates.front().mechanism;
-    const Stability st = leave_one_out(rest, fset, o.threshold_sigma, o.rank, first);
-    if (o.leave_one_out) require_stability(next, st);
-    const Permutation pn = permutation_null(rest, next_ev, fset, o.rank);
-    require_calibration(next, pn, o.max_permutation_p);
-    progress << "diagnose: ranked again without " << scenarios::join(withdrawn, ", ") << ": "
-             << next.verdict << "\n";
-    w["then"] = {{"first", first.empty() ? "none" : first},
-                 {"delta_bic", next.candidates.front().delta_bic},
-                 {"supported", next.supported},
-                 {"verdict", next.verdict},
-                 {"leave_one_out_stable", st.stable},
-                 {"permutation_p", pn.p}};
     withdrawals.push_back(w);
-    if (!next.supported) {
-      // The withdrawal's verdict stands, with what the ranking without it says.
-      history += "; ranked again without " + scenarios::join(withdrawn, ", ") + ": " + next.verdict;
-      break;
-    }
-    history += "; " + top.mechanism + " led before it and was withdrawn (ΔBIC " +
-               fixed(top.delta_bic, 1) + "; its fit took the held-out mismatch from " +
-               fixed(held_check.chi2_before, 1) + " to " + fixed(held_check.chi2_after, 1) + ")";
-    current = next;
   }
-  const std::string verdict = current.verdict + history;
 
   // --- improvement per channel, fitted and held out
   ordered_json improvement = ordered_json::array();
@@ -1268,10 +1243,15 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
          << fixed(held_check.chi2_after, 1) << " at the fitted value";
       if (held_check.contradicts())
         md << (o.held_out_check
-                   ? ": the fit does not bring them closer, so the mechanism is not named"
-                   : ": the fit does not bring them closer (`--no-held-out-check`: reported "
-                     "only)");
-      md << ".\n\n";
+                   ? ": the fit does not bring them closer by at least " + num(kHeldOutMinDrop) +
+                         ", so the mechanism is not named"
+                   : ": the fit does not bring them closer by at least " + num(kHeldOutMinDrop) +
+                         " (`--no-held-out-check`: reported only)");
+      md << ". Chance alone, carried from the fitted conditions to the held-out ones by the "
+            "beds they share (each pass, and each simulated seed, is one bed in every "
+            "condition), would leave "
+         << fixed(held_check.chi2_chance, 1)
+         << " (reported, not a rule: docs/diagnosis.md, the sixteenth look).\n\n";
     } else {
       md << "**Held out:** not tested: " << held_check.untested_reason() << ".\n\n";
     }

@@ -1,5 +1,7 @@
 #include "diagnosis/evidence.h"
 
+#include "scenarios/config_reader.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -136,9 +138,15 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
     groups[1] = seed_realisations(base, skip);
     e.correlation = estimate_correlation(groups, scored_names(e.located.residuals));
   }
-  e.ranking = rank_mechanisms(e.located.residuals, e.signatures, spans, rank,
-                              rank.correlated ? e.correlation : FeatureCorrelation{});
+  e.correlation_ranked = rank.correlated;
+  e.ranking =
+      rank_mechanisms(e.located.residuals, e.signatures, spans, rank, e.ranked_correlation());
   return e;
+}
+
+const FeatureCorrelation& Evidence::ranked_correlation() const {
+  static const FeatureCorrelation independent;  // empty: immutable, so shared safely
+  return correlation_ranked ? correlation : independent;
 }
 
 Stability leave_one_out(const Realisations& r, const FeatureSettings& features,
@@ -167,9 +175,8 @@ void require_stability(Ranking& ranking, const Stability& stability) {
   const Candidate& top = ranking.candidates.front();
   std::ostringstream v;
   v.precision(3);
-  v << "no missing physics is named: " << top.mechanism
-    << " leads on all the data (ΔBIC = " << top.delta_bic
-    << ") but not with every realisation in turn left out (";
+  v << "no missing physics is named: " << top.mechanism << " leads " << ranking.scope
+    << " (ΔBIC = " << top.delta_bic << ") but not with every realisation in turn left out (";
   int shown = 0, other = 0;
   for (const LeaveOneOut& l : stability.subsets)
     if (l.leading != top.mechanism) {
@@ -316,14 +323,45 @@ void require_calibration(Ranking& ranking, const Permutation& perm, double max_p
   const Candidate& top = ranking.candidates.front();
   std::ostringstream v;
   v.precision(3);
-  v << "no missing physics is named: " << top.mechanism
-    << " leads on all the data (ΔBIC = " << top.delta_bic << "), but with the " << perm.recorded
+  v << "no missing physics is named: " << top.mechanism << " leads " << ranking.scope
+    << " (ΔBIC = " << top.delta_bic << "), but with the " << perm.recorded
     << " recorded passes and " << perm.simulated
     << " simulated beds relabelled (nothing concealed by construction) a ΔBIC as large comes "
        "in p = "
     << perm.p << " of " << perm.splits << " splits (at most " << max_p << " required)";
   ranking.supported = false;
   ranking.verdict = v.str();
+}
+
+namespace {
+
+Realisations without_probes(const Realisations& r, const std::vector<std::string>& mechanisms) {
+  Realisations out = r;
+  std::erase_if(out.probes, [&](const Realisations::Probe& p) {
+    return std::find(mechanisms.begin(), mechanisms.end(), p.mechanism) != mechanisms.end();
+  });
+  return out;
+}
+
+}  // namespace
+
+GatedRanking rank_gated(const Realisations& r, const FeatureSettings& features,
+                        const NamingGates& gates, const std::vector<std::string>& withdrawn) {
+  const Realisations left = withdrawn.empty() ? Realisations{} : without_probes(r, withdrawn);
+  const Realisations& use = withdrawn.empty() ? r : left;
+  GatedRanking g;
+  g.evidence = assess(use, features, gates.threshold_sigma, gates.rank);
+  g.ranking = g.evidence.ranking;
+  if (!withdrawn.empty())
+    g.ranking.scope = "on all the data without " + scenarios::join(withdrawn, ", ");
+  // Always measured, required unless switched off (then only reported).
+  g.stability = leave_one_out(use, features, gates.threshold_sigma, gates.rank,
+                              g.ranking.candidates.front().mechanism);
+  if (gates.leave_one_out) require_stability(g.ranking, g.stability);
+  // Always measured, required where the realisations can reach the asked p.
+  g.permutation = permutation_null(use, g.evidence, features, gates.rank);
+  require_calibration(g.ranking, g.permutation, gates.max_permutation_p);
+  return g;
 }
 
 }  // namespace furrow::diagnosis

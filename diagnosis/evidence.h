@@ -57,8 +57,14 @@ struct Evidence {
   /// each about its own side's median. Always estimated; the ranking counts it only with
   /// RankSettings::correlated, the located channels' χ² (channel_mismatches) always.
   FeatureCorrelation correlation;
+  /// RankSettings::correlated, as assess was given it: whether `ranking` counted `correlation`.
+  bool correlation_ranked = false;
   Located located;
   Ranking ranking;
+  /// The correlation as the ranking counted it: `correlation`, or an empty one (the features
+  /// independent) without RankSettings::correlated. What everything judged by the ranking's
+  /// likelihood (detection limits, the held-out check) must use.
+  [[nodiscard]] const FeatureCorrelation& ranked_correlation() const;
 };
 
 /// Locates the residuals, estimates the features' correlation and ranks the probes'
@@ -160,5 +166,30 @@ Permutation permutation_null(const Realisations& r, const Evidence& full,
 /// and its verdict says how often the relabellings did as well. With too few realisations
 /// for the test (min_p > max_p) the ranking is left as it is (the report says so).
 void require_calibration(Ranking& ranking, const Permutation& perm, double max_p);
+
+/// What names a ranking's leader besides its own margin (RankSettings::min_delta_bic): the
+/// located residuals' threshold and the two tests against chance.
+struct NamingGates {
+  double threshold_sigma = 3.0;     ///< σ of a located residual (assess)
+  RankSettings rank;                ///< the ranking's likelihood and margin
+  bool leave_one_out = true;        ///< require_stability (false: measured, reported only)
+  double max_permutation_p = 0.01;  ///< require_calibration's max_p (1: reported only)
+};
+
+/// A ranking with its tests against chance measured and applied.
+struct GatedRanking {
+  Evidence evidence;        ///< assess(r, …): evidence.ranking is the ranking before the tests
+  Stability stability;      ///< leave_one_out against evidence.ranking's leader
+  Permutation permutation;  ///< permutation_null of the same data
+  /// evidence.ranking with require_stability (where asked) and require_calibration applied.
+  Ranking ranking;
+};
+
+/// assess, leave_one_out and permutation_null on `r` less the probes of `withdrawn` (registry
+/// ids), and the ranking with the gates applied: the diagnosis' first ranking, and each one
+/// after a withdrawal (attempts.h), whose verdicts then say it is of the candidates left
+/// (Ranking::scope). std::invalid_argument as assess and permutation_null.
+GatedRanking rank_gated(const Realisations& r, const FeatureSettings& features,
+                        const NamingGates& gates, const std::vector<std::string>& withdrawn = {});
 
 }  // namespace furrow::diagnosis

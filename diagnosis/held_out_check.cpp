@@ -1,14 +1,19 @@
 #include "diagnosis/held_out_check.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <map>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace furrow::diagnosis {
 
 HeldOutCheck check_held_out(const std::vector<Residual>& before, const std::vector<Residual>& after,
                             const std::vector<std::string>& held_out,
-                            const FeatureCorrelation& correlation) {
+                            const FeatureCorrelation& correlation,
+                            const FeatureCorrelation& bed_correlation) {
   HeldOutCheck out;
   out.conditions = held_out;
   out.correlated = !correlation.empty();
@@ -28,6 +33,47 @@ HeldOutCheck check_held_out(const std::vector<Residual>& before, const std::vect
   if (b.empty()) return out;
   out.chi2_before = mismatch_chi2(b, correlation, "check_held_out", "the held-out features");
   out.chi2_after = mismatch_chi2(a, correlation, "check_held_out", "the held-out features");
+  out.chi2_chance = out.chi2_before;
+  // The fitted conditions' scored features the bed correlation holds, and their z.
+  std::vector<std::string> f_names;
+  std::vector<double> f_z;
+  if (!bed_correlation.empty()) {
+    const std::set<std::string> held(bed_correlation.names.begin(), bed_correlation.names.end());
+    for (const Residual& r : before)
+      if (r.scored && held.count(r.name) &&
+          std::find(held_out.begin(), held_out.end(), r.condition) == held_out.end()) {
+        f_names.push_back(r.name);
+        f_z.push_back(r.z());
+      }
+  }
+  if (!f_names.empty()) {
+    const auto nf = static_cast<Eigen::Index>(f_names.size());
+    const auto nh = static_cast<Eigen::Index>(b.size());
+    const std::vector<double> ff = correlation_block(bed_correlation, f_names, "check_held_out");
+    const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+        Cff(ff.data(), nf, nf);
+    Eigen::MatrixXd Chf(nh, nf);
+    for (Eigen::Index i = 0; i < nh; ++i)
+      for (Eigen::Index j = 0; j < nf; ++j)
+        Chf(i, j) = bed_correlation.at(b[static_cast<std::size_t>(i)]->name,
+                                       f_names[static_cast<std::size_t>(j)]);
+    const Eigen::LLT<Eigen::MatrixXd> llt(Cff);
+    if (llt.info() != Eigen::Success)
+      throw std::invalid_argument(
+          "check_held_out: the bed correlation of the fitted features is not positive definite");
+    const Eigen::VectorXd zf = Eigen::Map<const Eigen::VectorXd>(f_z.data(), nf);
+    const Eigen::VectorXd predicted = Chf * llt.solve(zf);
+    // The held-out residuals less what the beds carry over: simulated moved by ẑ σ.
+    std::vector<Residual> left;
+    left.reserve(b.size());
+    for (std::size_t i = 0; i < b.size(); ++i) {
+      left.push_back(*b[i]);
+      left.back().simulated -= predicted(static_cast<Eigen::Index>(i)) * b[i]->sigma();
+    }
+    std::vector<const Residual*> l;
+    for (const Residual& r : left) l.push_back(&r);
+    out.chi2_chance = mismatch_chi2(l, correlation, "check_held_out", "the held-out features");
+  }
   return out;
 }
 
@@ -43,11 +89,12 @@ void require_held_out(Ranking& ranking, const HeldOutCheck& check, const std::st
   const Candidate& top = ranking.candidates.front();
   std::ostringstream v;
   v.precision(3);
-  v << "no missing physics is named: " << top.mechanism
-    << " leads on all the data (ΔBIC = " << top.delta_bic << "), but its fit on the fitted "
-    << "conditions (" << fit << ") does not bring the held-out ones closer: their mismatch "
-    << (check.correlated ? "zᵀC⁻¹z" : "Σ z²") << " over " << check.features << " features is "
-    << check.chi2_before << " with the base model and " << check.chi2_after << " with the fit";
+  v << "no missing physics is named: " << top.mechanism << " leads " << ranking.scope
+    << " (ΔBIC = " << top.delta_bic << "), but its fit on the fitted "
+    << "conditions (" << fit << ") does not bring the held-out ones closer (by at least "
+    << kHeldOutMinDrop << "): their mismatch " << (check.correlated ? "zᵀC⁻¹z" : "Σ z²") << " over "
+    << check.features << " features is " << check.chi2_before << " with the base model and "
+    << check.chi2_after << " with the fit";
   ranking.supported = false;
   ranking.verdict = v.str();
 }

@@ -158,6 +158,9 @@ struct Ranking {
   std::vector<Candidate> candidates;  ///< most evidence (delta_bic) first; the null among them
   bool supported = false;             ///< a mechanism beats the null and its twin decisively
   std::string verdict;                ///< in words
+  /// What the ranking is of, for the verdicts that withdraw its leader ("X leads on all the
+  /// data"): a ranking after a withdrawal is of the candidates left (attempts.h).
+  std::string scope = "on all the data";
 };
 
 struct RankSettings {

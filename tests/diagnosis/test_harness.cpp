@@ -144,6 +144,13 @@ TEST_CASE(
       CHECK(h.at("tested") == true);
       CHECK(h.at("contradicts") == false);
       CHECK(h.at("chi2_after").get<double>() < h.at("chi2_before").get<double>());
+      // What the beds carry over: nothing where the bed correlation is the identity (too few
+      // realisations to estimate one), else a finite mismatch.
+      const double chance = h.at("chi2_chance").get<double>();
+      if (d.at("located").at("correlation").at("shrinkage").get<double>() == 1.0)
+        CHECK(chance == Approx(h.at("chi2_before").get<double>()));
+      else
+        CHECK(std::isfinite(chance));
       CHECK(d.at("ranking").at("withdrawn").empty());
     }
   }

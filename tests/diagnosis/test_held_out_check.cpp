@@ -95,7 +95,9 @@ TEST_CASE("a name whose fit brings the held-out conditions no closer is withdraw
   const std::vector<Residual> before = {res("d0", "downhill", 1.0), res("d1", "downhill", 2.0)};
   const std::vector<Residual> worse = {res("d0", "downhill", -2.0), res("d1", "downhill", 1.5)};
   const std::vector<Residual> same = {res("d0", "downhill", 2.0), res("d1", "downhill", -1.0)};
-  const std::vector<Residual> better = {res("d0", "downhill", 0.5), res("d1", "downhill", 2.0)};
+  const std::vector<Residual> better = {res("d0", "downhill", 0.5), res("d1", "downhill", 1.0)};
+  // Closer, but by less than positive evidence: 5 → 4.25.
+  const std::vector<Residual> hair = {res("d0", "downhill", 0.5), res("d1", "downhill", 2.0)};
 
   const HeldOutCheck w = check_held_out(before, worse, {"downhill"});
   REQUIRE(w.contradicts());  // 5 → 6.25
@@ -108,6 +110,11 @@ TEST_CASE("a name whose fit brings the held-out conditions no closer is withdraw
   CHECK_THAT(r.verdict, Catch::Contains("Σ z² over 2 features is 5 with the base model and 6.25 "
                                         "with the fit"));
   CHECK(check_held_out(before, same, {"downhill"}).contradicts());  // 5 → 5: not closer
+  CHECK(check_held_out(before, hair, {"downhill"}).contradicts());  // 5 → 4.25: by 0.75 < 2
+  CHECK_FALSE(check_held_out(before, better, {"downhill"}).contradicts());  // 5 → 1.25
+  Ranking h = named("clay_clay_cohesion");
+  require_held_out(h, check_held_out(before, hair, {"downhill"}), "11.5");
+  CHECK_THAT(h.verdict, Catch::Contains("does not bring the held-out ones closer (by at least 2)"));
 
   // A check that does not contradict, and an untested one, leave the name.
   for (const HeldOutCheck& c :
@@ -123,4 +130,50 @@ TEST_CASE("a name whose fit brings the held-out conditions no closer is withdraw
   none.verdict = "no missing physics is supported";
   require_held_out(none, w, "x");
   CHECK(none.verdict == "no missing physics is supported");
+}
+
+TEST_CASE("what the beds carry over is the held-out residual less its regression on the fitted",
+          "[diagnosis]") {
+  // Fitted: u0, u1 (uphill); held out: d0, d1 (downhill); x0 unscored.
+  const std::vector<Residual> before = {res("u0", "uphill", 2.0), res("u1", "uphill", -1.0),
+                                        res("x0", "uphill", 50.0, false),
+                                        res("d0", "downhill", 3.0), res("d1", "downhill", 1.0)};
+  const std::vector<Residual> after = {res("d0", "downhill", 1.0), res("d1", "downhill", 0.0)};
+  // Without a bed correlation nothing is carried over.
+  CHECK(check_held_out(before, after, {"downhill"}).chi2_chance == Approx(9.0 + 1.0));
+
+  FeatureCorrelation beds;
+  beds.names = {"u0", "u1", "d0", "d1"};
+  // u0 and u1 uncorrelated; d0 goes with u0 (0.6), d1 with u1 (−0.5); d0–d1 0.2.
+  beds.matrix = {1.0, 0.0,  0.6, 0.0,   //
+                 0.0, 1.0,  0.0, -0.5,  //
+                 0.6, 0.0,  1.0, 0.2,   //
+                 0.0, -0.5, 0.2, 1.0};
+  const HeldOutCheck c = check_held_out(before, after, {"downhill"}, {}, beds);
+  // C_FF = I: ẑ_d0 = 0.6 × 2 = 1.2, ẑ_d1 = −0.5 × −1 = 0.5.
+  CHECK(c.chi2_before == Approx(10.0));
+  CHECK(c.chi2_after == Approx(1.0));
+  CHECK(c.chi2_chance == Approx((3.0 - 1.2) * (3.0 - 1.2) + (1.0 - 0.5) * (1.0 - 0.5)));
+
+  SECTION("correlated fitted features: C_HF C_FF⁻¹ z_F") {
+    beds.matrix[1] = beds.matrix[4] = 0.5;  // u0–u1 0.5
+    const HeldOutCheck k = check_held_out(before, after, {"downhill"}, {}, beds);
+    // C_FF⁻¹ z_F = [[1, .5], [.5, 1]]⁻¹ (2, −1) = (2.5 / 0.75, −2 / 0.75)
+    const double a = 2.5 / 0.75, b = -2.0 / 0.75;
+    const double p0 = 0.6 * a, p1 = -0.5 * b;
+    CHECK(k.chi2_chance == Approx((3.0 - p0) * (3.0 - p0) + (1.0 - p1) * (1.0 - p1)));
+  }
+  SECTION("and measured with the ranked correlation, as the other two") {
+    FeatureCorrelation ranked;
+    ranked.names = {"d0", "d1"};
+    ranked.matrix = {1.0, 0.5, 0.5, 1.0};
+    const HeldOutCheck k = check_held_out(before, after, {"downhill"}, ranked, beds);
+    const double e0 = 3.0 - 1.2, e1 = 1.0 - 0.5;
+    CHECK(k.chi2_chance == Approx((e0 * e0 - e0 * e1 + e1 * e1) / 0.75));
+  }
+  SECTION("a fitted feature the bed correlation lacks carries nothing") {
+    beds.names = {"uX", "u1", "d0", "d1"};
+    const HeldOutCheck k = check_held_out(before, after, {"downhill"}, {}, beds);
+    CHECK(k.chi2_chance == Approx((3.0) * (3.0) + (1.0 - 0.5) * (1.0 - 0.5)));
+  }
 }
