@@ -94,7 +94,7 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
               "out puts another first (the check is still reported)");
   d->add_flag("--no-held-out-check", o->no_held_out_check,
               "Name the leading mechanism even if the reruns at its fitted value bring the "
-              "held-out conditions no closer (the check is still reported)");
+              "held-out conditions no closer, by Σ z² at least 2 (the check is still reported)");
   d->add_option("--attempts", o->attempts,
                 "Leaders fitted at most, 1 to the number of mechanisms: after one is withdrawn "
                 "by the held-out check, rank again without it and fit the next (each attempt's "
@@ -174,13 +174,13 @@ int DiagnoseCommands::run() const {
       d.mechanisms = o.mechanisms;
       d.probes = o.probes;
       d.probe_levels = o.probe_levels;
-      d.threshold_sigma = o.threshold;
-      d.rank.min_delta_bic = o.min_delta_bic;
-      d.rank.correlated = o.correlated_noise;
-      d.leave_one_out = !o.no_leave_one_out;
+      d.naming.threshold_sigma = o.threshold;
+      d.naming.rank.min_delta_bic = o.min_delta_bic;
+      d.naming.rank.correlated = o.correlated_noise;
+      d.naming.leave_one_out = !o.no_leave_one_out;
       d.held_out_check = !o.no_held_out_check;
       d.attempts = o.attempts;
-      d.max_permutation_p = o.max_permutation_p;
+      d.naming.max_permutation_p = o.max_permutation_p;
       d.entry_mm = o.entry_mm;
       d.steady_end_mm = o.steady_end_mm;
       const diagnosis::DiagnosisResult r = diagnosis::run_diagnosis(d, std::cout);

@@ -1,5 +1,6 @@
 #include "diagnosis/attempts.h"
 
+#include "diagnosis/number_text.h"
 #include "scenarios/config_reader.h"
 
 #include <algorithm>
@@ -8,18 +9,6 @@
 #include <stdexcept>
 
 namespace furrow::diagnosis {
-
-namespace {
-
-std::string one_decimal(double x) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(1);
-  os << x;
-  return os.str();
-}
-
-}  // namespace
 
 Attempts attempt_names(const Ranking& first, const AttemptSettings& settings, const FitLeader& fit,
                        const RankWithout& rank_without, std::ostream& progress) {
@@ -66,8 +55,8 @@ Attempts attempt_names(const Ranking& first, const AttemptSettings& settings, co
       break;
     }
     history += "; " + top.mechanism + " led before it and was withdrawn (ΔBIC " +
-               one_decimal(top.delta_bic) + "; its fit took the held-out mismatch from " +
-               one_decimal(f.check.chi2_before) + " to " + one_decimal(f.check.chi2_after) + ")";
+               fixed(top.delta_bic, 1) + "; its fit took the held-out mismatch from " +
+               fixed(f.check.chi2_before, 1) + " to " + fixed(f.check.chi2_after, 1) + ")";
     out.ranking = w.then.ranking;
   }
   out.verdict = out.ranking.verdict + history;

@@ -3,6 +3,7 @@
 #include "diagnosis/attempts.h"
 #include "diagnosis/features_document.h"
 #include "diagnosis/held_out_check.h"
+#include "diagnosis/number_text.h"
 #include "diagnosis/run_store.h"
 
 #include "furrow_version.h"
@@ -94,21 +95,6 @@ struct ConditionInfo {
   std::string name;
   io::RecordingConditions cond;
 };
-
-std::string num(double x, int digits = 3) {
-  std::ostringstream os;
-  os.precision(digits);
-  os << x;
-  return os.str();
-}
-
-std::string fixed(double x, int digits) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << x;
-  return os.str();
-}
 
 // The sweep of one phase: every run sets the same keys (conditions, seed, every
 // mechanism's settings at base or at its θ), so they differ only in values.
@@ -515,7 +501,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   real.base = per_seed(pb, base_runs, -1);
   {
     // Where the base model differs, said before the signature runs (the bulk of the cost).
-    const Located pre = assess(real, fset, o.threshold_sigma, o.rank).located;
+    const Located pre = assess(real, fset, o.naming.threshold_sigma, o.naming.rank).located;
     progress << "diagnose: located (χ² " << fixed(pre.chi2, 1) << " on " << pre.n
              << " features, p = " << num(pre.p) << "):\n";
     for (const std::string& s : pre.statements) progress << "  " << s << "\n";
@@ -565,10 +551,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       far_used[static_cast<std::size_t>(m)] = 1;
     }
   }
-  const NamingGates gates{o.threshold_sigma, o.rank, o.leave_one_out, o.max_permutation_p};
+  const NamingGates& gates = o.naming;
   const GatedRanking gated = rank_gated(real, fset, gates);
   const Evidence& ev = gated.evidence;
-  if (o.rank.correlated)
+  if (o.naming.rank.correlated)
     progress << "diagnose: correlated noise: " << ev.correlation.names.size() << " features, "
              << ev.correlation.degrees_of_freedom << " degrees of freedom, shrinkage "
              << fixed(ev.correlation.shrinkage, 2) << ", first mode "
@@ -728,8 +714,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   };
 
   // The first ranking's leader is fitted; a leader whose fit brings the held-out conditions
-  // no closer is withdrawn, and with --attempts the candidates left are ranked again
-  // (attempts.h).
+  // no closer (by kHeldOutMinDrop) is withdrawn, and with --attempts the candidates left are ranked
+  // again (attempts.h).
   std::vector<ordered_json> fit_jsons;  // each fitted leader's fit_json, in order
   const Attempts tried = attempt_names(
       ranking, {attempts, o.held_out_check},
@@ -836,7 +822,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       sa.markers = true;
       panel.series.push_back(sa);
     }
-    panel.bands = {{-o.threshold_sigma, o.threshold_sigma, "#2ca02c", "within noise"}};
+    panel.bands = {
+        {-o.naming.threshold_sigma, o.naming.threshold_sigma, "#2ca02c", "within noise"}};
     plot.panels.push_back(panel);
     if (!x.empty()) io::write_plot(plot, o.out_dir / "plots" / "residuals");
   }
@@ -880,7 +867,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                   {"features", located.n},
                   {"p", located.p},
                   {"significant", located.significant},
-                  {"threshold_sigma", o.threshold_sigma},
+                  {"threshold_sigma", o.naming.threshold_sigma},
                   {"residuals", residuals_json(located.residuals)}};
   {
     // Per condition and channel, its features' mismatch together, independent and with the
@@ -926,9 +913,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   // statistics, detection limits): the evidence the rule asks for is the larger of
   // --min-delta-bic and, where the relabelling can reach its p, the ΔBIC that beats all but
   // that share of the relabelled values.
-  const double named_threshold =
-      std::max(o.rank.min_delta_bic,
-               perm.can_reach(o.max_permutation_p) ? perm.needed(o.max_permutation_p) : 0.0);
+  const double named_threshold = std::max(
+      o.naming.rank.min_delta_bic,
+      perm.can_reach(o.naming.max_permutation_p) ? perm.needed(o.naming.max_permutation_p) : 0.0);
   std::map<std::string, std::pair<double, double>> limits;  // id → (below, above); NaN: none
   for (const Mechanism& m : mech)
     if (const Signature* sg = signature_of(m.id)) {
@@ -1000,9 +987,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     j["ranking"] = {{"supported", current.supported},
                     {"leading", current.supported ? current.candidates.front().mechanism : "none"},
                     {"verdict", verdict},
-                    {"min_delta_bic", o.rank.min_delta_bic},
+                    {"min_delta_bic", o.naming.rank.min_delta_bic},
                     {"named_threshold", named_threshold},
-                    {"max_null_p", o.rank.max_null_p},
+                    {"max_null_p", o.naming.rank.max_null_p},
                     {"candidates", a},
                     {"notes", notes}};
     // Leaders withdrawn by the held-out check, each with its fit, and what the ranking
@@ -1012,21 +999,21 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       j["ranking"]["most_similar_to_first"] = {{"mechanism", twin}, {"cosine", twin_cos}};
     // --correlated-noise: how the features were taken to go together (null: independent).
     j["ranking"]["correlation"] =
-        !o.rank.correlated ? ordered_json(nullptr) : correlation_json(ev.correlation);
+        !o.naming.rank.correlated ? ordered_json(nullptr) : correlation_json(ev.correlation);
     ordered_json subsets = ordered_json::array();
     for (const LeaveOneOut& l : stability.subsets)
       subsets.push_back({{"left_out", l.left_out},
                          {"leading", l.leading.empty() ? "none" : l.leading},
                          {"delta_bic", l.delta_bic}});
     j["ranking"]["leave_one_out"] = {
-        {"required", o.leave_one_out},
+        {"required", o.naming.leave_one_out},
         {"stable", stability.stable},
         {"full_data_leading", ev.ranking.candidates.front().mechanism.empty()
                                   ? "none"
                                   : ev.ranking.candidates.front().mechanism},
         {"subsets", subsets}};
-    j["ranking"]["permutation"] = {{"max_p", o.max_permutation_p},
-                                   {"applicable", perm.can_reach(o.max_permutation_p)},
+    j["ranking"]["permutation"] = {{"max_p", o.naming.max_permutation_p},
+                                   {"applicable", perm.can_reach(o.naming.max_permutation_p)},
                                    {"recorded_passes", perm.recorded},
                                    {"simulated_beds", perm.simulated},
                                    {"splits", perm.splits},
@@ -1103,7 +1090,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         "against the better of two explanations without them: the null (nothing missing) and "
         "the mechanism's noise-only twin (its signature's error loosening the noise, its "
         "slope set to 0). ΔBIC > "
-     << num(o.rank.min_delta_bic) << " is required to name one.\n\n"
+     << num(o.naming.rank.min_delta_bic) << " is required to name one.\n\n"
      << "| rank | mechanism | θ (fit to residual) | ΔBIC | vs none | vs noise only | explained "
         "| expected signature |\n|---|---|---|---|---|---|---|---|\n";
   {
@@ -1143,7 +1130,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                  : "");
     md << ".\n";
   }
-  if (o.rank.correlated)
+  if (o.naming.rank.correlated)
     md << "\nCorrelated noise (`--correlated-noise`): the likelihood counts how the "
        << ev.correlation.names.size()
        << " scored features go together from one bed to the next, estimated from the scatter "
@@ -1178,7 +1165,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   if (!stability.subsets.empty()) {
     md << "\n### Leave one out\n\nThe ranking again with each recorded pass, then each "
           "simulated bed, left out: a mechanism is named only if it is first in every subset"
-       << (o.leave_one_out ? "" : " (not required: `--no-leave-one-out`)")
+       << (o.naming.leave_one_out ? "" : " (not required: `--no-leave-one-out`)")
        << ".\n\n| left out | first | ΔBIC |\n|---|---|---|\n";
     for (const LeaveOneOut& l : stability.subsets)
       md << "| " << l.left_out << " | " << (l.leading.empty() ? "none" : l.leading) << " | "
@@ -1193,14 +1180,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
      << fixed(perm.observed, 1) << ", is reached in p = " << num(perm.p)
      << " of them (95th percentile " << fixed(perm.quantile(0.95), 1) << ", 99th "
      << fixed(perm.quantile(0.99), 1) << ", largest " << fixed(perm.quantile(1.0), 1) << "). ";
-  if (!perm.can_reach(o.max_permutation_p))
-    md << "So few realisations cannot reach p ≤ " << num(o.max_permutation_p)
+  if (!perm.can_reach(o.naming.max_permutation_p))
+    md << "So few realisations cannot reach p ≤ " << num(o.naming.max_permutation_p)
        << " (the smallest is " << num(perm.min_p)
        << "), so the test is reported, not required: the name rests on the ΔBIC alone, which "
           "counts correlated features as independent (docs/diagnosis.md#statistics). More "
           "recorded passes or seeds (`--budget`) make it testable.\n";
   else
-    md << "A mechanism is named only if p ≤ " << num(o.max_permutation_p) << ".\n";
+    md << "A mechanism is named only if p ≤ " << num(o.naming.max_permutation_p) << ".\n";
   if (!withdrawals.empty()) {
     // The first ranking's tables above; what each withdrawal and the ranking after it said.
     md << "\n### Withdrawn by the held-out check\n\n| withdrawn | ΔBIC | fitted | held-out "

@@ -45,17 +45,11 @@ struct DiagnoseOptions {
   /// acts only past a threshold above the first probe can show in its signature (F × C × seeds
   /// more runs, F the mechanisms with a far probe: those whose probe is not at the range's end).
   int probe_levels = 1;
-  double threshold_sigma = 3.0;
-  RankSettings rank;
-  /// Name a mechanism only if it is first with each recorded pass, and each simulated bed,
-  /// left out in turn (diagnosis/evidence.h).
-  bool leave_one_out = true;
-  /// Name a mechanism only if relabelling the recorded passes and simulated beds reaches its
-  /// ΔBIC in at most this share of the splits (diagnosis/evidence.h); 1: reported only.
-  /// Applied where the realisations can reach it (1 / splits ≤ this).
-  double max_permutation_p = 0.01;
+  /// The located residuals' threshold, the ranking's likelihood and margin, and the gates
+  /// against chance (leave one out, the relabelling): diagnosis/evidence.h.
+  NamingGates naming;
   /// Keep a name only if the reruns at its fitted value bring the held-out conditions closer
-  /// (diagnosis/held_out_check.h); false: reported only.
+  /// by at least kHeldOutMinDrop (diagnosis/held_out_check.h); false: reported only.
   bool held_out_check = true;
   /// Leaders fitted at most: after a withdrawal by the held-out check, the ranking again
   /// without the withdrawn, and its leader fitted, up to this many in all (1 to the

@@ -170,10 +170,15 @@ void require_calibration(Ranking& ranking, const Permutation& perm, double max_p
 /// What names a ranking's leader besides its own margin (RankSettings::min_delta_bic): the
 /// located residuals' threshold and the two tests against chance.
 struct NamingGates {
-  double threshold_sigma = 3.0;     ///< σ of a located residual (assess)
-  RankSettings rank;                ///< the ranking's likelihood and margin
-  bool leave_one_out = true;        ///< require_stability (false: measured, reported only)
-  double max_permutation_p = 0.01;  ///< require_calibration's max_p (1: reported only)
+  double threshold_sigma = 3.0;  ///< |z| of a located residual called significant (assess)
+  RankSettings rank;             ///< the ranking's likelihood and margin
+  /// Name a mechanism only if it is first with each recorded pass, and each simulated bed,
+  /// left out in turn (require_stability); false: measured, reported only.
+  bool leave_one_out = true;
+  /// Name a mechanism only if relabelling the recorded passes and simulated beds reaches its
+  /// ΔBIC in at most this share of the splits (require_calibration); 1: reported only.
+  /// Applied where the realisations can reach it (1 / splits ≤ this).
+  double max_permutation_p = 0.01;
 };
 
 /// A ranking with its tests against chance measured and applied.

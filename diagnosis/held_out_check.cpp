@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <sstream>
@@ -40,7 +41,8 @@ HeldOutCheck check_held_out(const std::vector<Residual>& before, const std::vect
   if (!bed_correlation.empty()) {
     const std::set<std::string> held(bed_correlation.names.begin(), bed_correlation.names.end());
     for (const Residual& r : before)
-      if (r.scored && held.count(r.name) &&
+      // A fitted feature without noise to measure (σ = 0: z not finite) carries nothing.
+      if (r.scored && held.count(r.name) && std::isfinite(r.z()) &&
           std::find(held_out.begin(), held_out.end(), r.condition) == held_out.end()) {
         f_names.push_back(r.name);
         f_z.push_back(r.z());

@@ -16,9 +16,10 @@
 
 namespace furrow::diagnosis {
 
-/// The drop in the held-out mismatch a fit must give, chi2_before − chi2_after: 2 ln B of the
-/// fitted model against the base on data the fit did not see (no parameter is free there, so
-/// the likelihood ratio is the Bayes factor), at Kass & Raftery's (1995) "positive" (2 ln B ≥ 2,
+/// The drop in the held-out mismatch a fit must give, chi2_before − chi2_after, dimensionless:
+/// about 2 ln B of the fitted model at θ̂ against the base on data the fit did not see (no
+/// parameter is fitted there; "about", because the after side's σ pools the final runs' noise
+/// and the ln det terms are left out), at Kass & Raftery's (1995) "positive" (2 ln B ≥ 2,
 /// B ≥ e). A drop of 0.1 over 31 features is no evidence either way (the sixteenth look: a
 /// wrong name, with the gates loosened, took 56.0 to 55.9).
 inline constexpr double kHeldOutMinDrop = 2.0;
@@ -66,7 +67,8 @@ HeldOutCheck check_held_out(const std::vector<Residual>& before, const std::vect
                             const FeatureCorrelation& correlation = {},
                             const FeatureCorrelation& bed_correlation = {});
 
-/// A mechanism is named only if its fit brings the held-out conditions closer: when
+/// A mechanism is named only if its fit brings the held-out conditions closer by at least
+/// kHeldOutMinDrop: when
 /// `ranking` names one and `check` contradicts it, the ranking no longer names it
 /// (supported = false) and its verdict says so with both mismatches. `fit`: the fitted value
 /// and its interval in words, for the verdict.

@@ -1,5 +1,7 @@
 #include "diagnosis/ranking.h"
 
+#include "diagnosis/number_text.h"
+
 #include <boost/math/distributions/chi_squared.hpp>
 
 #include <Eigen/Dense>
@@ -33,14 +35,6 @@ std::vector<Residual> residuals(const FeatureSet& recorded, const FeatureSet& si
 }
 
 namespace {
-
-std::string num(double x, int digits = 2) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(digits);
-  os << x;
-  return os.str();
-}
 
 std::string channel_words(const std::string& channel) {
   if (channel == "depth") return "depth";
@@ -109,10 +103,10 @@ Located locate(const FeatureSet& recorded, const FeatureSet& simulated, double t
       flagged_channel.insert(ch);
       auto say = [&](const Residual& r) {
         L.statements.push_back(c + " " + segment_words(r.segment) + " " + channel_words(ch) +
-                               ": simulated " + num(std::abs(r.simulated - r.recorded), 1) + " " +
+                               ": simulated " + fixed(std::abs(r.simulated - r.recorded), 1) + " " +
                                r.unit + " " + direction(r) + " than recorded (" +
-                               num(std::abs(r.z()), 1) + "σ; simulated " + num(r.simulated, 1) +
-                               ", recorded " + num(r.recorded, 1) + " " + r.unit + ")");
+                               fixed(std::abs(r.z()), 1) + "σ; simulated " + fixed(r.simulated, 1) +
+                               ", recorded " + fixed(r.recorded, 1) + " " + r.unit + ")");
       };
       if (steady != nullptr && std::abs(steady->z()) >= threshold) say(*steady);
       for (const Residual* r : hits)
@@ -201,8 +195,8 @@ Signature with_far_level(Signature near, const Signature& far) {
                                 ", the near of " + near.mechanism);
   if (!(far.step * near.step > 0.0 && std::abs(far.step) > std::abs(near.step)))
     throw std::invalid_argument("with_far_level: " + near.mechanism + "'s far step " +
-                                num(far.step, 4) + " is not beyond its near step " +
-                                num(near.step, 4) + " on the same side of the base");
+                                fixed(far.step, 4) + " is not beyond its near step " +
+                                fixed(near.step, 4) + " on the same side of the base");
   near.far_step = far.step;
   near.far_slope = far.slope;
   return near;
@@ -583,26 +577,26 @@ Ranking rank_mechanisms(const std::vector<Residual>& res, const std::vector<Sign
     if (p_null > settings.max_null_p)
       v << "no missing physics is supported: the mismatch as a whole is within noise "
            "(χ² = "
-        << num(null.chi2, 1) << " on " << scored.size() << " features"
-        << (correlated ? " with their correlation" : "") << ", p = " << num(p_null, 3) << ")";
+        << fixed(null.chi2, 1) << " on " << scored.size() << " features"
+        << (correlated ? " with their correlation" : "") << ", p = " << fixed(p_null, 3) << ")";
     else
-      v << "no missing physics is supported: the mismatch is significant (p = " << num(p_null, 4)
+      v << "no missing physics is supported: the mismatch is significant (p = " << fixed(p_null, 4)
         << (correlated ? ", the features' correlation counted" : "")
         << ") but no candidate explains it decisively";
     if (best_mech)
-      v << " (best: " << best_mech->mechanism << ", ΔBIC = " << num(best_mech->delta_bic, 1)
-        << " < " << num(settings.min_delta_bic, 0) << ")";
+      v << " (best: " << best_mech->mechanism << ", ΔBIC = " << fixed(best_mech->delta_bic, 1)
+        << " < " << fixed(settings.min_delta_bic, 0) << ")";
   } else {
     R.supported = true;
-    v << top.mechanism << " explains the mismatch (ΔBIC = " << num(top.delta_bic, 1)
+    v << top.mechanism << " explains the mismatch (ΔBIC = " << fixed(top.delta_bic, 1)
       << " against the null and its noise-only twin, Bayes factor ≈ "
-      << (top.delta_bic > 40 ? "10^" + num(top.delta_bic / 2 / std::log(10.0), 0)
-                             : num(top.bayes_factor, 0))
-      << ", " << num(100 * top.explained, 0) << " % of χ² explained)";
+      << (top.delta_bic > 40 ? "10^" + fixed(top.delta_bic / 2 / std::log(10.0), 0)
+                             : fixed(top.bayes_factor, 0))
+      << ", " << fixed(100 * top.explained, 0) << " % of χ² explained)";
     if (R.candidates.size() > 1) {
       const Candidate& second = R.candidates[1];
       v << "; next: " << (second.mechanism.empty() ? std::string("none") : second.mechanism)
-        << " (ΔBIC " << num(second.delta_bic, 1) << ")";
+        << " (ΔBIC " << fixed(second.delta_bic, 1) << ")";
     }
   }
   R.verdict = v.str();

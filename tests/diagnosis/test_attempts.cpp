@@ -206,9 +206,47 @@ TEST_CASE("the gated ranking is assess with its two tests applied", "[diagnosis]
   const Permutation p = permutation_null(r, e, settings(), {});
   CHECK(g.permutation.splits == p.splits);
   CHECK(g.permutation.p == Approx(p.p));
-  // Without the correlation counted, the ranked correlation is the independent one.
+  // Without the correlation counted, the ranked correlation is the independent one; with it,
+  // the estimated one.
   CHECK(g.evidence.ranked_correlation().names.empty());
   CHECK_FALSE(g.evidence.correlation.names.empty());
+  RankSettings correlated;
+  correlated.correlated = true;
+  const Evidence c = assess(r, settings(), 3.0, correlated);
+  CHECK(&c.ranked_correlation() == &c.correlation);
+}
+
+TEST_CASE("the gated ranking's gates withdraw a weak name, and switched off report only",
+          "[diagnosis]") {
+  SECTION("one realisation left out unseats it") {
+    // A shift of 0.1: ΔBIC 1.1, named only with the margin lowered to 1, and not first with
+    // every realisation left out.
+    const Realisations r = realisations(0.1);
+    RankSettings low;
+    low.min_delta_bic = 1.0;
+    const GatedRanking on = rank_gated(r, settings(), {3.0, low, true, 1.0});
+    const GatedRanking off = rank_gated(r, settings(), {3.0, low, false, 1.0});
+    REQUIRE(on.evidence.ranking.supported);
+    CHECK_FALSE(on.stability.stable);
+    CHECK_FALSE(on.ranking.supported);
+    CHECK_THAT(on.ranking.verdict, Catch::Contains("not with every realisation in turn left out"));
+    CHECK_FALSE(off.stability.stable);  // measured, not required
+    CHECK(off.ranking.supported);
+    CHECK(off.ranking.verdict == off.evidence.ranking.verdict);
+  }
+  SECTION("the relabellings match it too often") {
+    // A shift of 0.3: ΔBIC 13, stable, but reached in 5 of the 35 relabellings (p 0.14).
+    const Realisations r = realisations(0.3);
+    const GatedRanking strict = rank_gated(r, settings(), {3.0, {}, true, 0.05});
+    const GatedRanking off = rank_gated(r, settings(), {3.0, {}, true, 1.0});
+    REQUIRE(strict.evidence.ranking.supported);
+    CHECK(strict.stability.stable);
+    CHECK(strict.permutation.p > 0.05);
+    CHECK_FALSE(strict.ranking.supported);
+    CHECK_THAT(strict.ranking.verdict, Catch::Contains("relabelled"));
+    CHECK(off.permutation.p == Approx(strict.permutation.p));
+    CHECK(off.ranking.supported);
+  }
 }
 
 TEST_CASE("ranked again without the withdrawn, a ranking is of the candidates left",

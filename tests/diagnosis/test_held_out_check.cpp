@@ -112,6 +112,11 @@ TEST_CASE("a name whose fit brings the held-out conditions no closer is withdraw
   CHECK(check_held_out(before, same, {"downhill"}).contradicts());  // 5 → 5: not closer
   CHECK(check_held_out(before, hair, {"downhill"}).contradicts());  // 5 → 4.25: by 0.75 < 2
   CHECK_FALSE(check_held_out(before, better, {"downhill"}).contradicts());  // 5 → 1.25
+  // At the line: a drop of exactly kHeldOutMinDrop keeps the name (10 → 8).
+  const std::vector<Residual> ten = {res("d0", "downhill", 3.0), res("d1", "downhill", 1.0)};
+  const std::vector<Residual> eight = {res("d0", "downhill", 2.0), res("d1", "downhill", 2.0)};
+  CHECK_FALSE(check_held_out(ten, eight, {"downhill"}).contradicts());
+  CHECK(check_held_out(ten, ten, {"downhill"}).contradicts());
   Ranking h = named("clay_clay_cohesion");
   require_held_out(h, check_held_out(before, hair, {"downhill"}), "11.5");
   CHECK_THAT(h.verdict, Catch::Contains("does not bring the held-out ones closer (by at least 2)"));
@@ -143,12 +148,14 @@ TEST_CASE("what the beds carry over is the held-out residual less its regression
   CHECK(check_held_out(before, after, {"downhill"}).chi2_chance == Approx(9.0 + 1.0));
 
   FeatureCorrelation beds;
-  beds.names = {"u0", "u1", "d0", "d1"};
-  // u0 and u1 uncorrelated; d0 goes with u0 (0.6), d1 with u1 (−0.5); d0–d1 0.2.
-  beds.matrix = {1.0, 0.0,  0.6, 0.0,   //
-                 0.0, 1.0,  0.0, -0.5,  //
-                 0.6, 0.0,  1.0, 0.2,   //
-                 0.0, -0.5, 0.2, 1.0};
+  beds.names = {"u0", "u1", "d0", "d1", "x0"};
+  // u0 and u1 uncorrelated; d0 goes with u0 (0.6), d1 with u1 (−0.5); d0–d1 0.2. x0, unscored,
+  // would carry 0.5 × 50 to d0 if it counted.
+  beds.matrix = {1.0, 0.0,  0.6, 0.0,  0.0,  //
+                 0.0, 1.0,  0.0, -0.5, 0.0,  //
+                 0.6, 0.0,  1.0, 0.2,  0.5,  //
+                 0.0, -0.5, 0.2, 1.0,  0.0,  //
+                 0.0, 0.0,  0.5, 0.0,  1.0};
   const HeldOutCheck c = check_held_out(before, after, {"downhill"}, {}, beds);
   // C_FF = I: ẑ_d0 = 0.6 × 2 = 1.2, ẑ_d1 = −0.5 × −1 = 0.5.
   CHECK(c.chi2_before == Approx(10.0));
@@ -156,7 +163,7 @@ TEST_CASE("what the beds carry over is the held-out residual less its regression
   CHECK(c.chi2_chance == Approx((3.0 - 1.2) * (3.0 - 1.2) + (1.0 - 0.5) * (1.0 - 0.5)));
 
   SECTION("correlated fitted features: C_HF C_FF⁻¹ z_F") {
-    beds.matrix[1] = beds.matrix[4] = 0.5;  // u0–u1 0.5
+    beds.matrix[1] = beds.matrix[5] = 0.5;  // u0–u1 0.5
     const HeldOutCheck k = check_held_out(before, after, {"downhill"}, {}, beds);
     // C_FF⁻¹ z_F = [[1, .5], [.5, 1]]⁻¹ (2, −1) = (2.5 / 0.75, −2 / 0.75)
     const double a = 2.5 / 0.75, b = -2.0 / 0.75;
@@ -171,8 +178,14 @@ TEST_CASE("what the beds carry over is the held-out residual less its regression
     const double e0 = 3.0 - 1.2, e1 = 1.0 - 0.5;
     CHECK(k.chi2_chance == Approx((e0 * e0 - e0 * e1 + e1 * e1) / 0.75));
   }
+  SECTION("a fitted feature without noise to measure carries nothing") {
+    std::vector<Residual> flat = before;
+    flat[0].se_recorded = 0.0;  // u0: σ = 0, z infinite
+    const HeldOutCheck k = check_held_out(flat, after, {"downhill"}, {}, beds);
+    CHECK(k.chi2_chance == Approx(3.0 * 3.0 + (1.0 - 0.5) * (1.0 - 0.5)));
+  }
   SECTION("a fitted feature the bed correlation lacks carries nothing") {
-    beds.names = {"uX", "u1", "d0", "d1"};
+    beds.names = {"uX", "u1", "d0", "d1", "x0"};
     const HeldOutCheck k = check_held_out(before, after, {"downhill"}, {}, beds);
     CHECK(k.chi2_chance == Approx((3.0) * (3.0) + (1.0 - 0.5) * (1.0 - 0.5)));
   }
