@@ -31,14 +31,14 @@ struct DiagnoseOptionsCli {
   bool no_leave_one_out = false;
   bool no_held_out_check = false;
   int attempts = 1;
-  double max_permutation_p = 0.01;
+  double max_permutation_p = diagnosis::NamingGates{}.max_permutation_p;
   double entry_mm = -1.0;
   double steady_end_mm = -1.0;
   std::vector<std::string> fit_on, set, mechanisms, probes;
   int probe_levels = 1;
   bool correlated_noise = false;
-  double threshold = 3.0;
-  double min_delta_bic = 10.0;
+  double threshold = diagnosis::NamingGates{}.threshold_sigma;  // the library's defaults, once
+  double min_delta_bic = diagnosis::RankSettings{}.min_delta_bic;
   // synthesize
   std::string generator;
   // check
@@ -94,7 +94,8 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
               "out puts another first (the check is still reported)");
   d->add_flag("--no-held-out-check", o->no_held_out_check,
               "Name the leading mechanism even if the reruns at its fitted value bring the "
-              "held-out conditions no closer, by Σ z² at least 2 (the check is still reported)");
+              "held-out conditions no closer by at least 2 in their mismatch (Σ z², or zᵀC⁻¹z with "
+              "--correlated-noise; the check is still reported)");
   d->add_option("--attempts", o->attempts,
                 "Leaders fitted at most, 1 to the number of mechanisms: after one is withdrawn "
                 "by the held-out check, rank again without it and fit the next (each attempt's "

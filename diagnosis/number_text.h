@@ -1,5 +1,7 @@
-// Numbers in the diagnosis' words (verdicts, progress, the report): one formatting for all,
-// so a value reads the same in the verdict, the progress line and the report.
+// Numbers in the diagnosis' words: the progress lines, the report and the ranking's own
+// statements share these two forms. (The gates' and the held-out check's verdicts still write
+// three significant digits, num(x, 3), with their streams: "56" where the progress says
+// "56.0".)
 #pragma once
 
 #include <ios>
