@@ -2,6 +2,8 @@
 
 #include "diagnosis/diagnose.h"
 #include "diagnosis/features_document.h"
+#include "diagnosis/held_out_check.h"
+#include "diagnosis/number_text.h"
 #include "diagnosis/synthetic.h"
 #include "furrow_version.h"
 #include "io/recording.h"
@@ -94,8 +96,10 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
               "out puts another first (the check is still reported)");
   d->add_flag("--no-held-out-check", o->no_held_out_check,
               "Name the leading mechanism even if the reruns at its fitted value bring the "
-              "held-out conditions no closer by at least 2 in their mismatch (Σ z², or zᵀC⁻¹z with "
-              "--correlated-noise; the check is still reported)");
+              "held-out conditions no closer by at least " +
+                  diagnosis::num(diagnosis::kHeldOutMinDrop) +
+                  " in their mismatch (Σ z², or zᵀC⁻¹z with --correlated-noise; the check is "
+                  "still reported)");
   d->add_option("--attempts", o->attempts,
                 "Leaders fitted at most, 1 to the number of mechanisms: after one is withdrawn "
                 "by the held-out check, rank again without it and fit the next (each attempt's "

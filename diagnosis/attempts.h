@@ -1,11 +1,10 @@
 // The attempts at a name. The ranking's leader is fitted and its held-out check made
 // (held_out_check.h); a leader whose fit does not bring the held-out conditions closer by at
-// least kHeldOutMinDrop is withdrawn,
-// and with more than one attempt the candidates left are ranked again: the new leader must
-// pass every rule the first did (its ΔBIC margin, leave one out, the relabelling) and then its
-// own fit's held-out check. The fits are the caller's (they make runs); this owns the order
-// of fit, check, withdrawal and ranking again, and what the verdict says of each
-// (docs/diagnosis.md, the fifteenth look).
+// least kHeldOutMinDrop is withdrawn, and with more than one attempt the candidates left are
+// ranked again: the new leader must pass every rule the first did (its ΔBIC margin, leave one
+// out, the relabelling) and then its own fit's held-out check. The fits are the caller's (they make
+// runs); this owns the order of fit, check, withdrawal and ranking again, and what the verdict says
+// of each (docs/diagnosis.md, the fifteenth look).
 #pragma once
 
 #include "diagnosis/evidence.h"

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -35,30 +34,27 @@ HeldOutCheck check_held_out(const std::vector<Residual>& before, const std::vect
   out.chi2_before = mismatch_chi2(b, correlation, "check_held_out", "the held-out features");
   out.chi2_after = mismatch_chi2(a, correlation, "check_held_out", "the held-out features");
   out.chi2_chance = out.chi2_before;
-  // The fitted conditions' scored features the bed correlation holds, and their z.
-  std::vector<std::string> f_names;
+  // The fitted conditions' scored features and their z. One the bed correlation does not hold
+  // is uncorrelated with every other (correlation_block), so it carries nothing.
+  std::vector<std::string> names;  // the fitted features, then the held-out ones
   std::vector<double> f_z;
-  if (!bed_correlation.empty()) {
-    const std::set<std::string> held(bed_correlation.names.begin(), bed_correlation.names.end());
+  if (!bed_correlation.empty())
     for (const Residual& r : before)
       // A fitted feature without noise to measure (σ = 0: z not finite) carries nothing.
-      if (r.scored && held.count(r.name) && std::isfinite(r.z()) &&
+      if (r.scored && std::isfinite(r.z()) &&
           std::find(held_out.begin(), held_out.end(), r.condition) == held_out.end()) {
-        f_names.push_back(r.name);
+        names.push_back(r.name);
         f_z.push_back(r.z());
       }
-  }
-  if (!f_names.empty()) {
-    const auto nf = static_cast<Eigen::Index>(f_names.size());
+  if (!f_z.empty()) {
+    const auto nf = static_cast<Eigen::Index>(f_z.size());
     const auto nh = static_cast<Eigen::Index>(b.size());
-    const std::vector<double> ff = correlation_block(bed_correlation, f_names, "check_held_out");
+    for (const Residual* r : b) names.push_back(r->name);
+    const std::vector<double> block = correlation_block(bed_correlation, names, "check_held_out");
     const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
-        Cff(ff.data(), nf, nf);
-    Eigen::MatrixXd Chf(nh, nf);
-    for (Eigen::Index i = 0; i < nh; ++i)
-      for (Eigen::Index j = 0; j < nf; ++j)
-        Chf(i, j) = bed_correlation.at(b[static_cast<std::size_t>(i)]->name,
-                                       f_names[static_cast<std::size_t>(j)]);
+        C(block.data(), nf + nh, nf + nh);
+    const Eigen::MatrixXd Cff = C.topLeftCorner(nf, nf);
+    const Eigen::MatrixXd Chf = C.bottomLeftCorner(nh, nf);
     const Eigen::LLT<Eigen::MatrixXd> llt(Cff);
     if (llt.info() != Eigen::Success)
       throw std::invalid_argument(
