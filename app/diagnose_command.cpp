@@ -33,6 +33,7 @@ struct DiagnoseOptionsCli {
   bool no_leave_one_out = false;
   bool no_held_out_check = false;
   int attempts = 1;
+  std::string beds = "per_condition";
   double max_permutation_p = diagnosis::NamingGates{}.max_permutation_p;
   double entry_mm = -1.0;
   double steady_end_mm = -1.0;
@@ -83,6 +84,12 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
        "the range's end (piecewise-linear signatures; a far run per mechanism, condition and seed "
        "more runs)")
       ->check(CLI::Range(1, 2));
+  d->add_option("--beds", o->beds,
+                "The simulated beds: per_condition (each condition its own seeds, as a field "
+                "trial's passes run over other ground in each condition) or shared (bed s of "
+                "every condition on one seed: common random numbers across conditions, the "
+                "layout until 2026-12-25)")
+      ->check(CLI::IsMember({"per_condition", "shared"}));
   d->add_flag("--correlated-noise", o->correlated_noise,
               "Rank with the features' bed-to-bed correlation, estimated from the recorded "
               "passes and the simulated beds (default: the features independent)");
@@ -185,6 +192,8 @@ int DiagnoseCommands::run() const {
       d.naming.leave_one_out = !o.no_leave_one_out;
       d.held_out_check = !o.no_held_out_check;
       d.attempts = o.attempts;
+      d.beds =
+          o.beds == "shared" ? diagnosis::BedSharing::shared : diagnosis::BedSharing::per_condition;
       d.naming.max_permutation_p = o.max_permutation_p;
       d.entry_mm = o.entry_mm;
       d.steady_end_mm = o.steady_end_mm;

@@ -82,11 +82,12 @@ BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F, int attempts) {
 
 namespace {
 
-// One run of a phase: a condition, a seed, and at most one mechanism away from its base.
+// One run of a phase: a condition, a bed, and at most one mechanism away from its base.
 struct RunSpec {
   std::string condition;
-  std::uint64_t seed = 1;
-  int mechanism = -1;  ///< index into the registry, -1: the base model
+  int bed = 0;             ///< 0-based, below the plan's seeds
+  std::uint64_t seed = 1;  ///< the bed's seed: bed_seed(scenario seed, --beds, rank, bed)
+  int mechanism = -1;      ///< index into the registry, -1: the base model
   double theta = 0.0;
   bool far = false;  ///< a signature run at the far probe (--probe-levels 2)
 };
@@ -194,6 +195,10 @@ PhaseResult run_phase(const std::string& name, const DiagnoseOptions& o,
   so.threads = o.threads;
   so.force = o.force;
   so.prefix = "[" + name + "] ";
+  // A run's identity is its whole input: one that stopped unstable stops again (bed 25's
+  // linkage-friction probe did, 15 s per diagnosis, until 2026-12-25), unless the binary or
+  // its thread count changed.
+  so.keep_unstable = true;
   std::map<fs::path, std::size_t> first;  // directory -> the first run that has it
   std::vector<std::size_t> which, same(runs.size());
   for (const scenarios::SweepCase& c : cases) {
@@ -460,9 +465,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   RunReader reader;
   progress << "diagnose: " << recs.size() << " recordings, " << C << " conditions (fit on";
   for (const std::string& f : fitted) progress << " " << f;
-  progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s), "
-           << plan.fit_levels << " fit levels, " << o.probe_levels << " probe level(s), up to "
-           << plan.runs << " runs\n";
+  progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s)"
+           << " (" << bed_sharing_name(o.beds) << "), " << plan.fit_levels << " fit levels, "
+           << o.probe_levels << " probe level(s), up to " << plan.runs << " runs\n";
   if (o.probe_levels == 2)
     for (int m = 0; m < M; ++m)
       progress << "diagnose: " << mech[m].id << " probed at " << probed_at(m) << "\n";
@@ -472,11 +477,19 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
 
   Realisations real;
   real.recorded = recs;
+  // Bed s of condition c: its own seed per condition (--beds per_condition), or one seed in
+  // every condition (shared); diagnosis/bed_seeds.h.
+  for (const std::string& c : order)
+    (void)bed_seed(base.bin.seed, o.beds, condition_rank(order, c), plan.seeds - 1);
+  auto spec = [&](const std::string& c, int s, int m, double theta, bool at_far) {
+    return RunSpec{c, s,     bed_seed(base.bin.seed, o.beds, condition_rank(order, c), s),
+                   m, theta, at_far};
+  };
 
   // --- base runs: each condition at `seeds` bed realisations (the simulation's own noise)
   std::vector<RunSpec> base_runs;
   for (const std::string& c : order)
-    for (int s = 0; s < plan.seeds; ++s) base_runs.push_back({c, base.bin.seed + s, -1, 0.0});
+    for (int s = 0; s < plan.seeds; ++s) base_runs.push_back(spec(c, s, -1, 0.0, false));
   const PhaseResult pb =
       run_phase("base", o, base_runs, mech, conds, mbase, base.resolved_yaml, progress);
   for (std::size_t k = 0; k < base_runs.size(); ++k)
@@ -492,7 +505,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       // bed without that condition; signature_coverage decided that enough beds ran.
       if (runs[k].mechanism != m || runs[k].far != far_level || ph.dirs[k].empty()) continue;
       const RunRecordings& rr = reader.read(ph.dirs[k], runs[k].condition);
-      auto& v = out.at(static_cast<std::size_t>(runs[k].seed - base.bin.seed));
+      auto& v = out.at(static_cast<std::size_t>(runs[k].bed));
       v.push_back(rr.furrow);
       for (const io::Recording& p : rr.profile) v.push_back(p);
     }
@@ -518,7 +531,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       if (at_far && std::isnan(far[m])) continue;
       for (const std::string& c : order)
         for (int s = 0; s < plan.seeds; ++s)
-          sig_runs.push_back({c, base.bin.seed + s, m, at_far ? far[m] : mech[m].probe, at_far});
+          sig_runs.push_back(spec(c, s, m, at_far ? far[m] : mech[m].probe, at_far));
     }
   const PhaseResult ps =
       run_phase("signatures", o, sig_runs, mech, conds, mbase, base.resolved_yaml, progress);
@@ -619,7 +632,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     }
     std::vector<RunSpec> fit_runs;
     for (double t : levels)
-      for (const std::string& c : fitted) fit_runs.push_back({c, base.bin.seed, lead, t});
+      for (const std::string& c : fitted) fit_runs.push_back(spec(c, 0, lead, t, false));
     pf = run_phase("fit", o, fit_runs, mech, conds, mbase, base.resolved_yaml, progress);
     std::vector<FitPoint> pts;
     auto restrict = [&](const FeatureSet& f) {
@@ -659,7 +672,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
              << ", " << num(pfit.hi, 4) << "]" << (L.unit == "1" ? "" : " " + L.unit) << "\n";
     for (const std::string& c : order)
       for (int s = 0; s < plan.seeds; ++s)
-        final_runs.push_back({c, base.bin.seed + s, lead, pfit.theta});
+        final_runs.push_back(spec(c, s, lead, pfit.theta, false));
     pfinal = run_phase("final", o, final_runs, mech, conds, mbase, base.resolved_yaml, progress);
     std::vector<std::size_t> idx;
     for (std::size_t k = 0; k < final_runs.size(); ++k)
@@ -792,9 +805,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   for (const std::string& c : order) {
     fs::path b, f;
     for (std::size_t k = 0; k < base_runs.size(); ++k)
-      if (base_runs[k].condition == c && base_runs[k].seed == base.bin.seed) b = pb.dirs[k];
+      if (base_runs[k].condition == c && base_runs[k].bed == 0) b = pb.dirs[k];
     for (std::size_t k = 0; k < final_runs.size(); ++k)
-      if (final_runs[k].condition == c && final_runs[k].seed == base.bin.seed) f = pfinal.dirs[k];
+      if (final_runs[k].condition == c && final_runs[k].bed == 0) f = pfinal.dirs[k];
     depth_plot(reader, c, recs, b, f, o.out_dir / "plots" / ("travel_" + c));
   }
   {
@@ -855,11 +868,17 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   j["conditions"] = order;
   j["fitted_conditions"] = fitted;
   j["held_out_conditions"] = held;
-  j["budget"] = {{"requested", o.budget},         {"minimum", plan.minimum},
-                 {"plan_runs", plan.runs},        {"seeds", plan.seeds},
-                 {"fit_levels", plan.fit_levels}, {"probe_levels", o.probe_levels},
-                 {"attempts", attempts},          {"runs_executed_now", runs_ran},
-                 {"runs_reused", runs_reused},    {"runs_failed", runs_failed},
+  j["budget"] = {{"requested", o.budget},
+                 {"minimum", plan.minimum},
+                 {"plan_runs", plan.runs},
+                 {"seeds", plan.seeds},
+                 {"beds", bed_sharing_name(o.beds)},
+                 {"fit_levels", plan.fit_levels},
+                 {"probe_levels", o.probe_levels},
+                 {"attempts", attempts},
+                 {"runs_executed_now", runs_ran},
+                 {"runs_reused", runs_reused},
+                 {"runs_failed", runs_failed},
                  {"wall_seconds", wall}};
   j["features"] = feature_settings_json(fset);
   j["located"] = {{"statements", located.statements},
@@ -1071,8 +1090,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   md << "\nχ² = " << fixed(located.chi2, 1) << " on " << located.n
      << " scored features (p = " << num(located.p)
      << "); σ combines the recordings' noise (repeats or batch means) and the "
-     << "simulation's (" << plan.seeds << " bed realisation(s)). Features over "
-     << fixed(fset.steady_start_mm, 0) << "–" << fixed(fset.steady_end_mm, 0)
+     << "simulation's (" << plan.seeds << " bed realisation(s)"
+     << (o.beds == BedSharing::shared ? ", one seed each in every condition"
+                                      : " per condition, each condition its own")
+     << "). Features over " << fixed(fset.steady_start_mm, 0) << "–" << fixed(fset.steady_end_mm, 0)
      << " mm of tip travel (" << fset.windows << " windows), "
      << (fset.entry_mm > 0.0 ? "entry " + fixed(fset.entry_mm, 0) + " mm before it"
                              : std::string("no entry segment"))
@@ -1235,9 +1256,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                    : ": the fit does not bring them closer by at least " + num(kHeldOutMinDrop) +
                          " (`--no-held-out-check`: reported only)");
       md << ". Chance alone, carried from the fitted conditions to the held-out ones by the "
-            "beds they share (each pass, and each simulated seed, is one bed in every "
-            "condition), would leave "
-         << fixed(held_check.chi2_chance, 1)
+            "beds' correlation between conditions (the passes paired by number, "
+         << (o.beds == BedSharing::shared ? "each simulated seed one bed in every condition"
+                                          : "the simulated beds each condition's own")
+         << "), would leave " << fixed(held_check.chi2_chance, 1)
          << " (reported, not a rule: docs/diagnosis.md, the sixteenth look).\n\n";
     } else {
       md << "**Held out:** not tested: " << held_check.untested_reason() << ".\n\n";

@@ -7,6 +7,7 @@
 // OUT/diagnosis.json, OUT/report.md and OUT/plots/*.{svg,png}. docs/diagnosis.md.
 #pragma once
 
+#include "diagnosis/bed_seeds.h"
 #include "diagnosis/evidence.h"
 #include "diagnosis/features.h"
 #include "diagnosis/mechanism.h"
@@ -28,7 +29,10 @@ struct DiagnoseOptions {
   /// The store of runs (default OUT/runs): each run in run-<hash of its identity>/, so
   /// diagnoses on the same base sharing one store reuse each other's identical runs.
   std::filesystem::path runs_dir;
-  int budget = 0;          ///< runs allowed; 0: the default (2 seeds, 3 fit levels)
+  int budget = 0;  ///< runs allowed; 0: the default (2 seeds, 3 fit levels)
+  /// The simulated beds: each condition its own (per_condition), or bed s in every condition
+  /// on one seed (shared: the layout until 2026-12-25). diagnosis/bed_seeds.h.
+  BedSharing beds = BedSharing::per_condition;
   int jobs = 1;            ///< runs at once
   int threads = 1;         ///< OpenMP threads per run
   std::string executable;  ///< the furrowsim binary the runs use

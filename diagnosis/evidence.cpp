@@ -1,4 +1,5 @@
 #include "diagnosis/evidence.h"
+#include "diagnosis/number_text.h"
 
 #include "scenarios/config_reader.h"
 
@@ -174,9 +175,9 @@ void require_stability(Ranking& ranking, const Stability& stability) {
   if (!ranking.supported || stability.stable) return;
   const Candidate& top = ranking.candidates.front();
   std::ostringstream v;
-  v.precision(3);
   v << "no missing physics is named: " << top.mechanism << " leads " << ranking.scope
-    << " (ΔBIC = " << top.delta_bic << ") but not with every realisation in turn left out (";
+    << " (ΔBIC = " << fixed(top.delta_bic, 1)
+    << ") but not with every realisation in turn left out (";
   int shown = 0, other = 0;
   for (const LeaveOneOut& l : stability.subsets)
     if (l.leading != top.mechanism) {
@@ -322,13 +323,12 @@ void require_calibration(Ranking& ranking, const Permutation& perm, double max_p
   if (!ranking.supported || !perm.can_reach(max_p) || perm.p <= max_p) return;
   const Candidate& top = ranking.candidates.front();
   std::ostringstream v;
-  v.precision(3);
   v << "no missing physics is named: " << top.mechanism << " leads " << ranking.scope
-    << " (ΔBIC = " << top.delta_bic << "), but with the " << perm.recorded
+    << " (ΔBIC = " << fixed(top.delta_bic, 1) << "), but with the " << perm.recorded
     << " recorded passes and " << perm.simulated
     << " simulated beds relabelled (nothing concealed by construction) a ΔBIC as large comes "
        "in p = "
-    << perm.p << " of " << perm.splits << " splits (at most " << max_p << " required)";
+    << num(perm.p) << " of " << perm.splits << " splits (at most " << num(max_p) << " required)";
   ranking.supported = false;
   ranking.verdict = v.str();
 }

@@ -1,4 +1,5 @@
 #include "diagnosis/held_out_check.h"
+#include "diagnosis/number_text.h"
 
 #include <Eigen/Dense>
 
@@ -86,13 +87,12 @@ void require_held_out(Ranking& ranking, const HeldOutCheck& check, const std::st
   if (!ranking.supported || !check.contradicts()) return;
   const Candidate& top = ranking.candidates.front();
   std::ostringstream v;
-  v.precision(3);
   v << "no missing physics is named: " << top.mechanism << " leads " << ranking.scope
-    << " (ΔBIC = " << top.delta_bic << "), but its fit on the fitted "
+    << " (ΔBIC = " << fixed(top.delta_bic, 1) << "), but its fit on the fitted "
     << "conditions (" << fit << ") does not bring the held-out ones closer (by at least "
-    << kHeldOutMinDrop << "): their mismatch " << (check.correlated ? "zᵀC⁻¹z" : "Σ z²") << " over "
-    << check.features << " features is " << check.chi2_before << " with the base model and "
-    << check.chi2_after << " with the fit";
+    << num(kHeldOutMinDrop) << "): their mismatch " << (check.correlated ? "zᵀC⁻¹z" : "Σ z²")
+    << " over " << check.features << " features is " << fixed(check.chi2_before, 1)
+    << " with the base model and " << fixed(check.chi2_after, 1) << " with the fit";
   ranking.supported = false;
   ranking.verdict = v.str();
 }

@@ -1,7 +1,7 @@
-// Numbers in the diagnosis' words: the progress lines, the report and the ranking's own
-// statements share these two forms. (The gates' and the held-out check's verdicts still write
-// three significant digits, num(x, 3), with their streams: "56" where the progress says
-// "56.0".)
+// Numbers in the diagnosis' words: the progress lines, the report, the ranking's own
+// statements and the gates' and the held-out check's verdicts share these two forms (ΔBIC and
+// mismatches to one decimal, p to three significant digits; until 2026-12-25 the verdicts
+// wrote "56" where the progress said "56.0").
 #pragma once
 
 #include <ios>

@@ -31,8 +31,8 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
   SyntheticConfig c;
   c.source_path = path;
   const ConfigMap root =
-      reader.root({"kind", "scenario", "set", "truth", "conditions", "repeats", "seed", "noise",
-                   "nuisance", "format", "spacing_mm", "parallel"});
+      reader.root({"kind", "scenario", "set", "truth", "conditions", "repeats", "seed", "beds",
+                   "noise", "nuisance", "format", "spacing_mm", "parallel"});
   root.choice("kind", {"synthetic_recordings"});
   {
     const ConfigValue v = root.at("scenario", "the truth's furrow scenario file");
@@ -70,6 +70,17 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
   }
   c.repeats = static_cast<int>(root.integer("repeats", 1, 20, 2));
   c.seed = root.uint64("seed", 101);
+  c.beds = root.choice("beds", {"per_condition", "shared"}, "per_condition") == "shared"
+               ? BedSharing::shared
+               : BedSharing::per_condition;
+  try {
+    (void)bed_seed(c.seed, c.beds, c.conditions.size() - 1, c.repeats - 1);
+  } catch (const std::invalid_argument&) {
+    root.at("seed", "")
+        .fail("the last condition's last bed is past 2^64 - 1",
+              "a seed below 2^64 - 1 - " + std::to_string(kConditionBedStride) +
+                  " × (conditions − 1) − repeats");
+  }
   {
     const ConfigMap n = root.map("noise", {"depth_mm", "draft_N", "vertical_N",
                                            "spring_deflection_mm", "profile_mm", "seed"});
@@ -95,7 +106,19 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
 
 namespace {
 
-// One truth run: a condition of the generator and a repeat (its bed: seed + repeat − 1).
+std::vector<std::string> condition_names(const SyntheticConfig& cfg) {
+  std::vector<std::string> n;
+  for (const SyntheticCondition& c : cfg.conditions) n.push_back(c.name);
+  return n;
+}
+
+// The bed of repeat r (1-based) of condition c (generator order).
+std::uint64_t truth_bed(const SyntheticConfig& cfg, std::size_t c, int r) {
+  return bed_seed(cfg.seed, cfg.beds, condition_rank(condition_names(cfg), cfg.conditions[c].name),
+                  r - 1);
+}
+
+// One truth run: a condition of the generator and a repeat (its bed: truth_bed).
 struct TruthRun {
   std::size_t condition;
   int repeat;
@@ -137,7 +160,7 @@ scenarios::SweepConfig truth_sweep(const SyntheticConfig& cfg, std::vector<Truth
           {index_of(s.variables[0], scenarios::value_text(sc.slope_deg)),
            index_of(s.variables[1], scenarios::value_text(sc.speed_kmh)),
            index_of(s.variables[2], scenarios::value_text(sc.spring_precompression_mm)),
-           index_of(s.variables[3], std::to_string(cfg.seed + static_cast<std::uint64_t>(r) - 1))});
+           index_of(s.variables[3], std::to_string(truth_bed(cfg, c, r)))});
       runs.push_back({c, r});
     }
   return s;
@@ -171,6 +194,7 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
   so.jobs = cfg.jobs;
   so.threads = 1;
   so.prefix = "[truth] ";
+  so.keep_unstable = true;  // a lost pass stays lost for this binary (SweepRunOptions)
   std::vector<std::size_t> all(runs.size());
   for (std::size_t k = 0; k < all.size(); ++k) all[k] = k;
   const auto res = scenarios::run_sweep_cases(s, all, so, progress);
@@ -257,7 +281,13 @@ void generate_recordings(const SyntheticConfig& cfg, const fs::path& out_dir,
   t["value"] = cfg.truth_value;
   t["scenario"] = cfg.scenario;
   t["set"] = cfg.set;
-  t["seeds"] = {cfg.seed, cfg.seed + cfg.repeats - 1};
+  t["beds"] = bed_sharing_name(cfg.beds);
+  {
+    nlohmann::ordered_json seeds;  // condition: its first and last bed
+    for (std::size_t c = 0; c < cfg.conditions.size(); ++c)
+      seeds[cfg.conditions[c].name] = {truth_bed(cfg, c, 1), truth_bed(cfg, c, cfg.repeats)};
+    t["seeds"] = seeds;
+  }
   t["lost_passes"] = lost_json;
   t["noise"] = {{"depth_mm", cfg.noise_depth_mm},
                 {"draft_N", cfg.noise_draft_N},

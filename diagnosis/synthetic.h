@@ -5,6 +5,8 @@
 // truth. The diagnosis never reads the generator's file. docs/diagnosis.md#the-blinded-harness.
 #pragma once
 
+#include "diagnosis/bed_seeds.h"
+
 #include <filesystem>
 #include <iosfwd>
 #include <string>
@@ -26,7 +28,10 @@ struct SyntheticConfig {
   double truth_value = 0.0;      ///< its parameter, registry unit
   std::vector<SyntheticCondition> conditions;
   int repeats = 2;
-  std::uint64_t seed = 101;  ///< bed of repeat r: seed + r − 1
+  /// Bed of repeat r of a condition: bed_seed(seed, beds, its condition_rank, r − 1), i.e.
+  /// seed + r − 1 when shared, and that plus rank · kConditionBedStride per condition.
+  std::uint64_t seed = 101;
+  BedSharing beds = BedSharing::per_condition;
   double noise_depth_mm = 1.0, noise_draft_N = 10.0, noise_vertical_N = 10.0;
   double noise_spring_mm = 0.2, noise_profile_mm = 2.0;
   std::uint64_t noise_seed = 7;

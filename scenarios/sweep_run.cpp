@@ -238,6 +238,24 @@ CaseStatus status_in(const SweepConfig& cfg, const SweepCase& c, const fs::path&
   return CaseStatus::missing;
 }
 
+// The executable as it is now: its size and modification time ("" if it cannot be read), to
+// tell a run of this binary from one of an earlier build (SweepRunOptions::keep_unstable).
+std::string executable_id(const fs::path& exe) {
+  std::error_code ec, ec2;
+  const auto size = fs::file_size(exe, ec);
+  const auto time = fs::last_write_time(exe, ec2);
+  if (ec || ec2) return "";
+  return std::to_string(size) + "-" + std::to_string(time.time_since_epoch().count());
+}
+
+// Whether the failed run in `dir` stopped unstable, made by executable `exe_id` with `threads`.
+bool unstable_by(const fs::path& dir, const std::string& exe_id, int threads) {
+  const json info = read_json(dir / kRunInfoFile);
+  return !exe_id.empty() && info.is_object() && info.value("exit_code", 0) == kUnstableExitCode &&
+         info.value("signal", 0) == 0 && info.value("executable_id", std::string()) == exe_id &&
+         info.value("threads", 0) == threads;
+}
+
 }  // namespace
 
 CaseStatus case_status(const SweepConfig& cfg, const SweepCase& c, const fs::path& out_dir) {
@@ -267,6 +285,7 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
       throw std::invalid_argument("case " + std::to_string(i) + " shares its directory " +
                                   dir_of(i).string() + " with another selected case");
   std::vector<std::size_t> todo;
+  const std::string exe_id = executable_id(opts.executable);
   for (std::size_t i : which) {
     if (i >= count)
       throw std::out_of_range("case " + std::to_string(i) + " out of range: the sweep has " +
@@ -282,13 +301,22 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
     }
     if (st == CaseStatus::finished) {
       result.skipped.push_back(i);
+    } else if (st == CaseStatus::failed && opts.keep_unstable &&
+               unstable_by(dir_of(i), exe_id, opts.threads)) {
+      result.failed.push_back(i);
+      result.failed_earlier.push_back(i);
     } else {
       todo.push_back(i);
     }
   }
   progress << opts.prefix << "sweep: " << which.size() << " of " << count << " cases here, "
-           << result.skipped.size() << " finished earlier, running " << todo.size() << " ("
-           << opts.jobs << " at once, " << opts.threads << " thread(s) each)\n"
+           << result.skipped.size() << " finished earlier, "
+           << (result.failed_earlier.empty()
+                   ? std::string()
+                   : std::to_string(result.failed_earlier.size()) +
+                         " stopped unstable earlier with this binary (kept, not rerun), ")
+           << "running " << todo.size() << " (" << opts.jobs << " at once, " << opts.threads
+           << " thread(s) each)\n"
            << std::flush;
 
   struct Running {
@@ -346,6 +374,8 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
       json info;
       info["exit_code"] = ended->exit_code;
       info["signal"] = ended->signal;
+      info["executable_id"] = exe_id;
+      info["threads"] = opts.threads;
       info["wall_seconds"] = secs;
       info["pid"] = it->child.pid();
       info["rank"] = opts.rank;
@@ -384,6 +414,10 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
   // In index order, not completion order.
   std::sort(result.ran.begin(), result.ran.end());
   std::sort(result.failed.begin(), result.failed.end());
+  for (std::size_t i : result.failed_earlier)
+    progress << opts.prefix << "sweep: case " << case_dir_name(i, count) << " ["
+             << describe_case(cfg, cases[i])
+             << "] stopped unstable earlier, log: " << (dir_of(i) / kLogFile).string() << "\n";
   return result;
 }
 

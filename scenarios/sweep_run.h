@@ -71,12 +71,24 @@ struct SweepRunOptions {
   /// same run made as another sweep's case counts as finished. Empty: OUT/cases/NNNN. The
   /// selected cases' directories must differ (std::invalid_argument otherwise).
   std::vector<std::filesystem::path> case_dirs;
+  /// Keep a case whose last run stopped unstable (exit code kUnstableExitCode: the run's own
+  /// diagnosis, the same for the same input, binary and thread count) as failed, without
+  /// running it again, when that run was made by this very executable (same size and
+  /// modification time: run_info.json's `executable_id`) with the same `threads`. A run
+  /// killed, or failed otherwise, is retried as before. For stores of runs whose identity is
+  /// their whole input (the diagnosis, the blinded generator); a sweep retries every failure.
+  bool keep_unstable = false;
 };
+
+/// The exit code of `furrowsim run` for a simulation stopped unstable (InstabilityError).
+inline constexpr int kUnstableExitCode = 3;
 
 struct SweepRunResult {              // case indices, each list increasing
   std::vector<std::size_t> ran;      ///< cases run now and finished
   std::vector<std::size_t> skipped;  ///< finished earlier: not rerun
-  std::vector<std::size_t> failed;   ///< run now and failed (exit code, log in run_info.json)
+  std::vector<std::size_t> failed;   ///< failed (exit code, log in run_info.json): run now, or
+                                     ///< kept from before (keep_unstable)
+  std::vector<std::size_t> failed_earlier;  ///< of `failed`, those kept and not run now
 };
 
 /// Runs those of `which` (case indices) not finished yet, `jobs` at a time, each as

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # How often does a diagnosis name a mechanism when nothing is concealed? The harness' null
 # case (scenarios/diagnosis/case_null.yaml) drawn again on COUNT independent sets of truth
-# beds (seeds FIRST, FIRST+1, … one per repeat; then FIRST+STEP, …) and noise seeds, each diagnosed
+# beds (seeds FIRST, FIRST+1, … one per repeat, each condition's offset by 100,000 × its rank
+# among the names, diagnosis/bed_seeds.h; then FIRST+STEP, …) and noise seeds, each diagnosed
 # as the harness does. Prints one line per set and the count that named something: the
 # false-positive rate of the naming rule (docs/diagnosis.md#how-often-the-null-is-named).
 #   COUNT=8 bash scripts/diagnosis_null_rate.sh
@@ -51,7 +52,7 @@ for k in $(seq 1 "$COUNT"); do
     -e "s|^  seed: .*|  seed: $((seed + 7))|" \
     -e "s|^repeats: *[0-9]*|repeats: $REPEATS|" \
     "$GEN" >"$dir/generator.yaml"
-  echo "=== $CASE set $k: beds $seed-$((seed + REPEATS - 1))"
+  echo "=== $CASE set $k: beds from $seed (truth.json lists each condition's)"
   "$FURROWSIM" synthesize "$dir/generator.yaml" --out "$dir/truth" --jobs "$JOBS"
   # shellcheck disable=SC2086
   "$FURROWSIM" diagnose --scenario "$BASE" --recordings "$dir/truth/recordings" \
@@ -65,7 +66,7 @@ for k in $(seq 1 "$COUNT"); do
     result=$([ "$CASE" = null ] && echo "NAMED" || echo "check FAILED")
     failed=$((failed + 1))
   fi
-  lines+="beds $seed-$((seed + REPEATS - 1)): $result: $verdict"$'\n'
+  lines+="beds from $seed: $result: $verdict"$'\n'
 done
 echo "=== the $CASE case on $COUNT independent sets of truth beds"
 printf '%s' "$lines"

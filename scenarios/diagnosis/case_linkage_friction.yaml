@@ -11,7 +11,8 @@ conditions:
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: uphill_7kmh, slope_deg: 15, speed_kmh: 7, spring_precompression_mm: 30}  # held out: another speed
 repeats: 12                # twelve passes per condition, a replicated field trial (six until 2026-12-22: docs/diagnosis.md, the thirteenth look)
-seed: 501                  # the truth's beds (501-512): each case its own, so the cases are independent; the diagnosis uses 11, 12, ...
+seed: 501                  # the first bed: downhill 501-, uphill 100501-, uphill_7kmh 200501- (each case and condition its own, diagnosis/bed_seeds.h); the diagnosis uses 11-, 100011-, 200011-
+beds: per_condition        # each condition over ground of its own, as a field trial's passes (shared until 2026-12-25: docs/diagnosis.md, the seventeenth look)
 noise:                     # white measurement noise, one sd per sample
   depth_mm: 1.0
   draft_N: 15

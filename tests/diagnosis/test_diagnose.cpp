@@ -8,6 +8,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -140,4 +142,52 @@ TEST_CASE("a far probe level with too few beds is left out, not its mechanism", 
   CHECK_THAT(four.note, Catch::Contains("so its far level is left out (its signature is linear "
                                         "through the near probe): uphill keeps fewer"));
   CHECK_THAT(four.note, !Catch::Contains("not ranked"));
+}
+
+TEST_CASE("the diagnosis runs each condition on beds of its own unless told shared",
+          "[diagnosis]") {
+  const test::TempDir dir;
+  fs::create_directories(dir.path() / "recordings");
+  for (const char* c : {"uphill", "downhill"})
+    for (int r = 1; r <= 2; ++r) {
+      io::Recording rec = test::depth_recording(c, r, [](double) { return 20.0; });
+      if (std::string(c) == "downhill") rec.conditions.slope_deg = -15.0;
+      io::write_recording_csv(rec, dir.path() / "recordings" / (rec.id + ".csv"));
+    }
+  // A binary that notes each run's slope and seed and fails: the base phase stops there.
+  const fs::path calls = dir.path() / "calls";
+  const fs::path fake = dir.path() / "furrowsim_notes.sh";
+  {
+    std::ofstream f(fake);
+    f << "#!/bin/sh\necho \"$*\" >> " << calls.string() << "\nexit 1\n";
+  }
+  fs::permissions(fake, fs::perms::owner_all);
+  auto seeds_run = [&](diagnosis::BedSharing beds) {
+    fs::remove(calls);
+    diagnosis::DiagnoseOptions o;
+    o.scenario = kCoarse;
+    o.recordings = {dir.path() / "recordings"};
+    o.out_dir = dir.path() / diagnosis::bed_sharing_name(beds);
+    o.executable = fake.string();
+    o.beds = beds;
+    std::ostringstream progress;
+    CHECK_THROWS_WITH(diagnosis::run_diagnosis(o, progress), Catch::Contains("the base run of"));
+    std::set<std::string> seen;  // "slope seed"
+    std::ifstream in(calls);
+    for (std::string line; std::getline(in, line);) {
+      auto value = [&](const std::string& key) {
+        const auto at = line.find(" " + key + "=");
+        REQUIRE(at != std::string::npos);
+        const auto from = at + key.size() + 2;
+        return line.substr(from, line.find(' ', from) - from);
+      };
+      seen.insert(value("slope_deg") + " " + value("seed"));
+    }
+    return seen;
+  };
+  // The default budget: two seeds. The scenario's seed is 11; downhill ranks first by name.
+  CHECK(seeds_run(diagnosis::BedSharing::per_condition) ==
+        std::set<std::string>{"-15 11", "-15 12", "15 100011", "15 100012"});
+  CHECK(seeds_run(diagnosis::BedSharing::shared) ==
+        std::set<std::string>{"-15 11", "-15 12", "15 11", "15 12"});
 }

@@ -33,40 +33,48 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(f);
 }
 
-// A one-repeat generator file on the harness' base scenario: beds from `seed`, `nuisance`
-// the nuisance section's YAML.
+// A one-repeat generator file on the harness' base scenario: beds from `seed` (`beds`: each
+// condition its own, or shared), `nuisance` the nuisance section's YAML.
 std::string generator(const std::string& set_lines, const std::string& truth, int seed,
-                      const std::string& nuisance) {
+                      const std::string& nuisance, const std::string& beds = "per_condition") {
   const std::string base =
       std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
   return "kind: synthetic_recordings\nscenario: " + base + "\nset: [" + set_lines +
          "]\ntruth: " + truth +
          "\nconditions:\n  - {name: uphill, slope_deg: 15}\n  - {name: downhill, slope_deg: "
          "-15}\nrepeats: 1\nseed: " +
-         std::to_string(seed) +
+         std::to_string(seed) + "\nbeds: " + beds +
          "\nnoise: {depth_mm: 1.0, draft_N: 15, vertical_N: 15, spring_deflection_mm: 0.2, "
          "profile_mm: 2, seed: 7}\nnuisance: " +
          nuisance + "\n";
 }
 
 // The reduced harness' diagnose command line, its runs in `runs`: two seeds, two fit levels,
-// four candidates (4 base + 16 signature, every seed, + 2 fit + 4 final runs).
-std::vector<std::string> reduced_diagnose(const fs::path& runs) {
+// four candidates (4 base + 16 signature, every seed, + 2 fit + 4 final runs); `beds` its
+// --beds.
+std::vector<std::string> reduced_diagnose(const fs::path& runs,
+                                          const std::string& beds = "per_condition") {
   const std::string base =
       std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
   std::vector<std::string> diagnose = {FURROW_CLI_PATH, "diagnose", "--scenario", base,
                                        "--fit-on",      "uphill"};
-  diagnose.insert(diagnose.end(), {"--jobs", "2", "--runs", runs.string(), "--budget", "26"});
+  diagnose.insert(diagnose.end(),
+                  {"--jobs", "2", "--runs", runs.string(), "--budget", "26", "--beds", beds});
   diagnose.insert(diagnose.end(), {"--mechanisms", "linkage_friction", "surface_undulation",
                                    "rolling_resistance", "clay_steel_adhesion"});
   return diagnose;
 }
 
-// The machinery case's generator, on the diagnosis' own bed (seed 11): the base model with the
-// clay's rolling friction at 0.35 and measurement noise.
+// The machinery case's generator, on the diagnosis' own first bed (seed 11) in both conditions
+// (`beds: shared`, diagnosed with --beds shared): the base model with the clay's rolling
+// friction at 0.35 and measurement noise. Shared, as it was measured until 2026-12-25: with
+// each condition on beds of its own (uphill on 100011, 100012) the two beds' spread, pooled
+// over the conditions, came out twice as large, and the downhill mismatch (RMS z 1.65) no
+// longer reached a key channel's 3σ — a two-bed noise estimate moves that much from draw to
+// draw (docs/diagnosis.md, the seventeenth look).
 std::string machinery_generator() {
   return generator("'materials_set[1]=interactions[0].rolling_friction=0.35'",
-                   "{mechanism: rolling_resistance, value: 0.35}", 11, "{}");
+                   "{mechanism: rolling_resistance, value: 0.35}", 11, "{}", "shared");
 }
 
 }  // namespace
@@ -77,16 +85,18 @@ TEST_CASE(
     "[harness][diagnosis]") {
   test::TempDir dir;
   const std::string cli = FURROW_CLI_PATH;
-  const fs::path runs = dir.path() / "runs";  // shared: the null case reuses the base runs
-  const std::vector<std::string> diagnose = reduced_diagnose(runs);
+  const fs::path runs = dir.path() / "runs";  // shared: the null case reuses downhill's runs
+  const std::vector<std::string> machinery = reduced_diagnose(runs, "shared");
+  const std::vector<std::string> blinded = reduced_diagnose(runs);  // each condition its own beds
 
-  // The machinery, on the diagnosis' own bed (seed 11): recordings from the base model with
-  // the clay's rolling friction at 0.35 and measurement noise. Not blinded — the bed is
-  // shared, so the bed-to-bed noise that hides every concealed effect at this particle scale
-  // (docs/diagnosis.md#what-the-harness-measured) is absent — but every stage must work for
+  // The machinery, on the diagnosis' own first bed (seed 11, both conditions): recordings from
+  // the base model with the clay's rolling friction at 0.35 and measurement noise. Not blinded —
+  // the bed is shared, so the bed-to-bed noise that hides every concealed effect at this particle
+  // scale (docs/diagnosis.md#what-the-harness-measured) is absent — but every stage must work for
   // it to pass: locate, rank, fit, rerun, held-out improvement, interval.
   dir.write("positive.yaml", machinery_generator());
-  // Blinded null: nothing concealed, other beds, noise and both nuisances; nothing may be named.
+  // Blinded null: nothing concealed, other beds (each condition its own, on both sides), noise
+  // and both nuisances; nothing may be named.
   dir.write("null.yaml",
             generator("", "{mechanism: none}", 101,
                       "{speed_jitter_kmh: 0.15, speed_jitter_hz: 7, travel_offset_mm: 3}"));
@@ -95,7 +105,7 @@ TEST_CASE(
     REQUIRE(
         run_program({cli, "synthesize", dir.file(c + ".yaml"), "--out", dir.file(c), "--jobs", "2"},
                     dir.path() / (c + "_synth.txt")) == 0);
-    std::vector<std::string> argv = diagnose;
+    std::vector<std::string> argv = c == "null" ? blinded : machinery;
     argv.insert(argv.end(),
                 {"--recordings", dir.file(c) + "/recordings", "--out", dir.file(c) + "/diagnosis"});
     REQUIRE(run_program(argv, dir.path() / (c + "_diagnose.txt")) == 0);
@@ -117,9 +127,10 @@ TEST_CASE(
     CHECK(fs::exists(dir.file(c) + "/diagnosis/report.md"));
     if (c == "null") {
       CHECK(check == 0);  // every criterion of the null case: nothing named
-      // The base and signature runs were the positive case's.
-      CHECK(d["budget"]["runs_executed_now"] == 0);
-      CHECK(d["budget"]["runs_reused"].get<int>() == 20);  // 4 base + 16 signature
+      // Downhill's base and signature runs (beds 11, 12) were the positive case's; uphill's,
+      // on its own beds (100011, 100012), are new.
+      CHECK(d["budget"]["runs_executed_now"] == 10);       // uphill: 2 base + 8 signature
+      CHECK(d["budget"]["runs_reused"].get<int>() == 10);  // downhill: 2 base + 8 signature
       CHECK(d.at("held_out_check").is_null());             // nothing fitted
     } else {
       // The machinery case is held to what it reaches (docs/diagnosis.md#what-the-harness-
@@ -160,7 +171,7 @@ TEST_CASE(
   // the identity, and the ranking is the independent one (to rounding: it is computed the
   // correlated way).
   {
-    std::vector<std::string> argv = diagnose;
+    std::vector<std::string> argv = blinded;
     argv.insert(argv.end(), {"--correlated-noise", "--recordings", dir.file("null") + "/recordings",
                              "--out", dir.file("null_corr")});
     const int rc = run_program(argv, dir.path() / "null_corr.txt");
@@ -202,7 +213,7 @@ TEST_CASE(
     }
   }
   // Resumed: a second diagnosis of the same recordings reruns nothing and says the same.
-  std::vector<std::string> again = diagnose;
+  std::vector<std::string> again = machinery;
   again.insert(again.end(),
                {"--recordings", dir.file("positive") + "/recordings", "--out", dir.file("again")});
   REQUIRE(run_program(again, dir.path() / "again.txt") == 0);
@@ -222,7 +233,7 @@ TEST_CASE("the reduced harness with two probe levels: the far runs are a point o
   // ~25 minutes (it was 1,488 s with this block, which took about 2.5 min).
   test::TempDir dir;
   const std::string cli = FURROW_CLI_PATH;
-  const std::vector<std::string> diagnose = reduced_diagnose(dir.path() / "runs");
+  const std::vector<std::string> diagnose = reduced_diagnose(dir.path() / "runs", "shared");
   dir.write("positive.yaml", machinery_generator());
   REQUIRE(run_program({cli, "synthesize", dir.file("positive.yaml"), "--out", dir.file("positive"),
                        "--jobs", "2"},

@@ -107,7 +107,8 @@ TEST_CASE("a name whose fit brings the held-out conditions no closer is withdraw
   CHECK_THAT(r.verdict, Catch::StartsWith("no missing physics is named: speed_fluctuation leads"));
   CHECK_THAT(r.verdict, Catch::Contains("ΔBIC = 30.1"));
   CHECK_THAT(r.verdict, Catch::Contains("amplitude 0.355 [0.00936, 1.72] km/h"));
-  CHECK_THAT(r.verdict, Catch::Contains("Σ z² over 2 features is 5 with the base model and 6.25 "
+  // One decimal, as the progress line and the report write them (6.25: half to even).
+  CHECK_THAT(r.verdict, Catch::Contains("Σ z² over 2 features is 5.0 with the base model and 6.2 "
                                         "with the fit"));
   CHECK(check_held_out(before, same, {"downhill"}).contradicts());  // 5 → 5: not closer
   CHECK(check_held_out(before, hair, {"downhill"}).contradicts());  // 5 → 4.25: by 0.75 < 2

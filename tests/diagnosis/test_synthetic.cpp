@@ -35,7 +35,9 @@ TEST_CASE("each truth run is kept by its identity: resolved configuration, condi
   cfg.repeats = 2;
   cfg.seed = 101;
   const std::vector<std::filesystem::path> dirs = diagnosis::truth_run_dirs(cfg, "OUT");
-  REQUIRE(dirs.size() == 4);  // (uphill, downhill) × (101, 102), in generator order
+  // (uphill, downhill) × passes 1, 2, in generator order; per condition (the default), uphill
+  // on 100101, 100102 and downhill on 101, 102 (diagnosis/bed_seeds.h).
+  REQUIRE(dirs.size() == 4);
   for (const auto& d : dirs) {
     CHECK(d.parent_path() == std::filesystem::path("OUT/truth_runs"));
     CHECK(d.filename().string().rfind("run-", 0) == 0);
@@ -66,7 +68,8 @@ TEST_CASE("each truth run is kept by its identity: resolved configuration, condi
   CHECK(all_new(
       with([](auto& c) { c.set = {"materials_set[1]=interactions[0].rolling_friction=0.25"}; })));
   CHECK(all_new(with([](auto& c) { c.set.clear(); })));
-  // Another seed: the beds that moved are new runs, the bed both use is the same run (102).
+  // Another seed: the beds that moved are new runs, the bed both use is the same run (102, and
+  // 100102 uphill).
   const auto moved = with([](auto& c) { c.seed = 102; });
   CHECK(moved[0] == dirs[1]);
   CHECK(moved[2] == dirs[3]);
@@ -77,6 +80,12 @@ TEST_CASE("each truth run is kept by its identity: resolved configuration, condi
   CHECK(more[0] == dirs[0]);
   CHECK(more[1] == dirs[1]);
   CHECK(more[3] == dirs[2]);
+  // Shared beds: downhill keeps its beds (rank 0), uphill's move to 101, 102: new runs.
+  const auto shared = with([](auto& c) { c.beds = diagnosis::BedSharing::shared; });
+  CHECK(shared[2] == dirs[2]);
+  CHECK(shared[3] == dirs[3]);
+  CHECK(std::find(dirs.begin(), dirs.end(), shared[0]) == dirs.end());
+  CHECK(std::find(dirs.begin(), dirs.end(), shared[1]) == dirs.end());
   // A bad override is refused here, before any truth run starts.
   CHECK_THROWS_AS(with([](auto& c) { c.set = {"bin.no_such_key=1"}; }), scenarios::ConfigError);
 }
@@ -233,4 +242,66 @@ TEST_CASE("a truth run that fails is a lost pass and a condition without any pas
   std::ostringstream again;
   CHECK_THROWS_WITH(diagnosis::generate_recordings(cfg, tmp.path() / "out", fake, again),
                     Catch::Contains("every truth run of condition 'uphill' failed"));
+}
+
+TEST_CASE("each condition's passes run over beds of their own unless the generator says shared",
+          "[diagnosis]") {
+  const test::TempDir tmp;
+  // A binary that only notes each truth run's arguments and fails: no run is made.
+  const std::string fake =
+      tmp.write("furrowsim_notes.sh",
+                "#!/bin/sh\necho \"$*\" >> " + (tmp.path() / "args").string() + "\nexit 3\n");
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  auto beds_run = [&](diagnosis::BedSharing beds) {
+    std::filesystem::remove(tmp.path() / "args");
+    diagnosis::SyntheticConfig cfg;
+    cfg.scenario = std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
+    // Listed uphill first: the beds follow the names' order, not the file's.
+    cfg.conditions = {{"uphill", 15.0, 5.0, 30.0}, {"downhill", -15.0, 5.0, 30.0}};
+    cfg.repeats = 2;
+    cfg.seed = 101;
+    cfg.beds = beds;
+    std::ostringstream progress;
+    CHECK_THROWS_WITH(diagnosis::generate_recordings(
+                          cfg, tmp.path() / diagnosis::bed_sharing_name(beds), fake, progress),
+                      Catch::Contains("every truth run of condition"));
+    std::set<std::string> seen;  // "slope seed" of every run
+    std::istringstream args(test::read_text(tmp.path() / "args"));
+    for (std::string line; std::getline(args, line);) {
+      const auto value = [&](const std::string& key) {
+        const auto at = line.find(key + "=");
+        REQUIRE(at != std::string::npos);
+        const auto from = at + key.size() + 1;
+        return line.substr(from, line.find(' ', from) - from);
+      };
+      seen.insert(value("slope_deg") + " " + value("seed"));
+    }
+    return seen;
+  };
+  CHECK(beds_run(diagnosis::BedSharing::per_condition) ==
+        std::set<std::string>{"15 100101", "15 100102", "-15 101", "-15 102"});
+  CHECK(beds_run(diagnosis::BedSharing::shared) ==
+        std::set<std::string>{"15 101", "15 102", "-15 101", "-15 102"});
+}
+
+TEST_CASE("a generator file's beds must be per_condition or shared", "[diagnosis]") {
+  const test::TempDir tmp;
+  const std::string base =
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml";
+  const std::string file =
+      tmp.write("g.yaml", "kind: synthetic_recordings\nscenario: " + base +
+                              "\ntruth: {mechanism: none}\nconditions:\n  - {name: uphill, "
+                              "slope_deg: 15}\nbeds: sideways\n");
+  try {
+    (void)diagnosis::load_synthetic_config(file, 1);
+    FAIL("loaded");
+  } catch (const scenarios::ConfigError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("g.yaml") && Catch::Contains("beds") &&
+                             Catch::Contains("sideways") && Catch::Contains("per_condition") &&
+                             Catch::Contains("shared"));
+  }
+  tmp.write("g.yaml", test::replace_once(test::read_text(file), "sideways", "shared"));
+  CHECK(diagnosis::load_synthetic_config(file, 1).beds == diagnosis::BedSharing::shared);
+  tmp.write("g.yaml", test::replace_once(test::read_text(file), "beds: shared\n", ""));
+  CHECK(diagnosis::load_synthetic_config(file, 1).beds == diagnosis::BedSharing::per_condition);
 }

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -373,6 +374,66 @@ TEST_CASE("local sweep: a failing case is reported, the others finish", "[sweep]
   CHECK(table["cases"][1]["status"] == "failed");
   CHECK(table["cases"][1]["metrics"]["mean_depth_m"].is_null());
   CHECK(table["counts"]["failed"] == 1);
+}
+
+TEST_CASE("a store keeps a run that stopped unstable with this binary and retries the others",
+          "[sweep]") {
+  TempDir dir;
+  const fs::path calls = dir.path() / "calls";
+  // Stand-ins for furrowsim: each notes its call and fails, as an unstable run (exit 3) or
+  // otherwise (exit 1), without a summary.
+  auto script = [&](const std::string& name, int code) {
+    const std::string p = dir.write(name, "#!/bin/sh\necho " + name + " >> " + calls.string() +
+                                              "\nexit " + std::to_string(code) + "\n");
+    fs::permissions(p, fs::perms::owner_all);
+    return p;
+  };
+  const std::string unstable = script("unstable.sh", furrow::scenarios::kUnstableExitCode);
+  const std::string broken = script("broken.sh", 1);
+  const SweepConfig cfg =
+      furrow::scenarios::load_sweep_config(dir.write("s.yaml", planter_sweep("[3]", "[10]")), 2);
+  auto count_calls = [&] {
+    if (!fs::exists(calls)) return 0;
+    std::istringstream in(read_text(calls));
+    int n = 0;
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  auto run = [&](const std::string& exe, bool keep, int threads, std::ostringstream& progress) {
+    auto o = local_options(dir.path() / "unused");
+    o.case_dirs = {dir.path() / "store" / "run"};
+    o.executable = exe;
+    o.keep_unstable = keep;
+    o.threads = threads;
+    return furrow::scenarios::run_sweep_cases(cfg, {0}, o, progress);
+  };
+  std::ostringstream p1, p2, p3, p4, p5, p6, p7;
+  auto first = run(unstable, true, 1, p1);
+  CHECK(first.failed == std::vector<std::size_t>{0});
+  CHECK(first.failed_earlier.empty());
+  CHECK(count_calls() == 1);
+  CHECK(read_json(dir.path() / "store/run/run_info.json")["threads"] == 1);
+  // Again, the same binary and threads: kept as failed, not run.
+  auto again = run(unstable, true, 1, p2);
+  CHECK(again.failed == std::vector<std::size_t>{0});
+  CHECK(again.failed_earlier == std::vector<std::size_t>{0});
+  CHECK(again.ran.empty());
+  CHECK(count_calls() == 1);
+  CHECK_THAT(p2.str(), Catch::Contains("1 stopped unstable earlier with this binary") &&
+                           Catch::Contains("store/run/log.txt"));
+  // Without keep_unstable (a sweep), with other threads, or with the binary rebuilt: run again.
+  CHECK(run(unstable, false, 1, p3).failed_earlier.empty());
+  CHECK(count_calls() == 2);
+  CHECK(run(unstable, true, 2, p4).failed_earlier.empty());
+  CHECK(count_calls() == 3);
+  fs::last_write_time(unstable, fs::last_write_time(unstable) + std::chrono::seconds(5));
+  CHECK(run(unstable, true, 2, p5).failed_earlier.empty());
+  CHECK(count_calls() == 4);
+  // A run that failed otherwise (exit 1: a crash, a missing file) is always retried.
+  run(broken, true, 2, p6);
+  CHECK(count_calls() == 5);
+  CHECK(run(broken, true, 2, p7).failed_earlier.empty());
+  CHECK(count_calls() == 6);
 }
 
 TEST_CASE("sweep metrics: listed ones only and one in no summary is an error", "[sweep]") {
