@@ -84,11 +84,13 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
        "the range's end (piecewise-linear signatures; a far run per mechanism, condition and seed "
        "more runs)")
       ->check(CLI::Range(1, 2));
-  d->add_option("--beds", o->beds,
-                "The simulated beds: per_condition (each condition its own seeds, as a field "
-                "trial's passes run over other ground in each condition) or shared (bed s of "
-                "every condition on one seed: common random numbers across conditions, the "
-                "layout until 2026-12-25)")
+  d->add_option(
+       "--beds", o->beds,
+       "The simulated beds: per_condition (each condition its own seeds, as a field "
+       "trial's passes run over other ground in each condition) or shared (bed s of "
+       "every condition on one seed: the same grains, settled under each slope; the "
+       "layout until 2026-12-25; for recordings whose passes ran over the same ground in every "
+       "condition)")
       ->check(CLI::IsMember({"per_condition", "shared"}));
   d->add_flag("--correlated-noise", o->correlated_noise,
               "Rank with the features' bed-to-bed correlation, estimated from the recorded "

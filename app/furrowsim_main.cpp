@@ -28,6 +28,7 @@
 #include "scenarios/rolling_run.h"
 #include "scenarios/settle_config.h"
 #include "scenarios/settle_scene.h"
+#include "scenarios/sweep_run.h"
 
 #include <omp.h>
 #include <yaml-cpp/yaml.h>
@@ -219,7 +220,7 @@ int main(int argc, char** argv) {
   } catch (const furrow::dem::InstabilityError& e) {
     std::cerr << "simulation stopped, unstable: " << e.what()
               << "\n(outputs written so far stay readable in " << out_dir << ")\n";
-    return 3;
+    return furrow::scenarios::kUnstableExitCode;  // the stores keep such a run (keep_unstable)
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -7,8 +7,12 @@
 // was shared by the fitted and the held-out conditions: a fit that absorbed it on uphill
 // carried it to downhill, and the held-out check could not tell that from physics
 // (docs/diagnosis.md, the sixteenth and seventeenth looks). `per_condition` gives each
-// condition beds of its own; `shared` keeps the old layout (common random numbers across
-// conditions) for the machinery checks and for the stores measured with it.
+// condition beds of its own; `shared` keeps the old layout (one seed in every condition: the
+// same grains and starting positions, settled under each condition's slope, which keys the
+// bed cache) for the machinery checks and for the stores measured with it.
+//
+// A condition's beds follow its rank among the names present, so adding a condition that
+// sorts before it gives it other beds (new runs; its results move by chance only).
 #pragma once
 
 #include <algorithm>
@@ -52,12 +56,12 @@ inline std::uint64_t bed_seed(std::uint64_t first, BedSharing sharing, std::size
   if (bed < 0 || static_cast<std::uint64_t>(bed) >= kConditionBedStride)
     throw std::invalid_argument("bed_seed: bed " + std::to_string(bed) + " outside [0, " +
                                 std::to_string(kConditionBedStride) + ")");
-  const std::uint64_t offset = (sharing == BedSharing::shared ? 0 : rank * kConditionBedStride) +
-                               static_cast<std::uint64_t>(bed);
   if (sharing == BedSharing::per_condition &&
       rank >
           (std::numeric_limits<std::uint64_t>::max() - kConditionBedStride) / kConditionBedStride)
     throw std::invalid_argument("bed_seed: condition rank " + std::to_string(rank) + " too large");
+  const std::uint64_t offset = (sharing == BedSharing::shared ? 0 : rank * kConditionBedStride) +
+                               static_cast<std::uint64_t>(bed);
   if (first > std::numeric_limits<std::uint64_t>::max() - offset)
     throw std::invalid_argument("bed_seed: seed " + std::to_string(first) + " + " +
                                 std::to_string(offset) + " is past 2^64 - 1");

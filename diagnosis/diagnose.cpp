@@ -479,8 +479,16 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   real.recorded = recs;
   // Bed s of condition c: its own seed per condition (--beds per_condition), or one seed in
   // every condition (shared); diagnosis/bed_seeds.h.
-  for (const std::string& c : order)
-    (void)bed_seed(base.bin.seed, o.beds, condition_rank(order, c), plan.seeds - 1);
+  try {
+    for (const std::string& c : order)
+      (void)bed_seed(base.bin.seed, o.beds, condition_rank(order, c), plan.seeds - 1);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(o.scenario.string() +
+                                ": key 'seed' = " + std::to_string(base.bin.seed) +
+                                ": with --beds " + bed_sharing_name(o.beds) + " and " +
+                                std::to_string(C) + " conditions the last bed is past 2^64 - 1 (" +
+                                e.what() + "); allowed: a smaller seed, or --beds shared");
+  }
   auto spec = [&](const std::string& c, int s, int m, double theta, bool at_far) {
     return RunSpec{c, s,     bed_seed(base.bin.seed, o.beds, condition_rank(order, c), s),
                    m, theta, at_far};
@@ -494,9 +502,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       run_phase("base", o, base_runs, mech, conds, mbase, base.resolved_yaml, progress);
   for (std::size_t k = 0; k < base_runs.size(); ++k)
     if (pb.dirs[k].empty())
-      throw std::runtime_error("the base run of " + base_runs[k].condition + " failed: see " +
-                               pb.logs[k].string());
-  // [seed]: the recordings of the runs `runs[k]` of that seed, every condition.
+      throw std::runtime_error(
+          "the base run of " + base_runs[k].condition + " failed: see " + pb.logs[k].string() +
+          " (a run that stopped unstable is kept, not rerun, while the binary and threads are "
+          "the same: delete its directory to retry it)");
+  // [bed]: the recordings of the runs `runs[k]` on bed s, every condition.
   auto per_seed = [&](const PhaseResult& ph, const std::vector<RunSpec>& runs, int m,
                       bool far_level = false) {
     std::vector<std::vector<io::Recording>> out(static_cast<std::size_t>(plan.seeds));

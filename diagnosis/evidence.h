@@ -21,14 +21,15 @@ namespace furrow::diagnosis {
 struct Realisations {
   /// Every recorded pass (furrow and profile recordings; `conditions.repeat` numbers a pass).
   std::vector<io::Recording> recorded;
-  /// [seed]: the base model's runs on that seed's bed, every condition (furrow and profile).
+  /// [bed]: the base model's runs on bed s, every condition (furrow and profile); one seed in
+  /// every condition, or each condition's own (DiagnoseOptions::beds, bed_seeds.h).
   std::vector<std::vector<io::Recording>> base;
   struct Probe {
     std::string mechanism;           ///< registry id
     double step = 1.0;               ///< probe − base, parameter unit
     std::pair<double, double> span;  ///< (lo − base, hi − base), parameter unit
-    /// [seed]: the runs at the probe value on that seed's bed, every condition; the same
-    /// seeds, in the same order, as `base`.
+    /// [bed]: the runs at the probe value on bed s, every condition; the same beds, in the
+    /// same order, as `base`.
     std::vector<std::vector<io::Recording>> per_seed;
     /// A far level (Signature::far_step): far probe − base, parameter unit, 0 for none; and
     /// its runs per seed as `per_seed` (empty without one).

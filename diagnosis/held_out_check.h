@@ -34,11 +34,12 @@ struct HeldOutCheck {
   double chi2_after = 0.0;  ///< the fitted model's, the same way
   /// What chance shared by the beds predicts, the same way: the held-out mismatch left once
   /// the fitted conditions' base-model residuals are carried to the held-out features by the
-  /// beds' correlation alone, z_H − C_HF C_FF⁻¹ z_F. A pass (and a simulated seed) is one bed
-  /// in every condition, so a chance deviation of the recorded beds from the simulated ones
-  /// shows in every condition, and a fit that absorbs it on the fitted conditions brings the
-  /// held-out ones closer too (the sixteenth look). chi2_before without a bed correlation,
-  /// or with no fitted feature it holds.
+  /// beds' correlation alone, z_H − C_HF C_FF⁻¹ z_F. Where a pass (and a simulated seed) is
+  /// one bed in every condition (--beds shared), a chance deviation of the recorded beds from
+  /// the simulated ones shows in every condition, and a fit that absorbs it on the fitted
+  /// conditions brings the held-out ones closer too (the sixteenth look); with each condition
+  /// on beds of its own the correlation between conditions is chance, shrunk toward 0.
+  /// chi2_before without a bed correlation, or with no fitted feature it holds.
   double chi2_chance = 0.0;
   bool correlated = false;  ///< the features' correlation counted (mismatch_chi2)
   /// Something was compared, and both mismatches are finite (a feature without noise to

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <ostream>
 #include <random>
@@ -76,10 +77,15 @@ SyntheticConfig load_synthetic_config(const std::string& path, int default_jobs)
   try {
     (void)bed_seed(c.seed, c.beds, c.conditions.size() - 1, c.repeats - 1);
   } catch (const std::invalid_argument&) {
+    // The largest seed whose last bed fits: 2⁶⁴ − 1 − (repeats − 1), less the last
+    // condition's offset when each condition has beds of its own.
+    const std::uint64_t offset =
+        (c.beds == BedSharing::shared ? 0 : (c.conditions.size() - 1) * kConditionBedStride) +
+        static_cast<std::uint64_t>(c.repeats - 1);
     root.at("seed", "")
         .fail("the last condition's last bed is past 2^64 - 1",
-              "a seed below 2^64 - 1 - " + std::to_string(kConditionBedStride) +
-                  " × (conditions − 1) − repeats");
+              "at most " + std::to_string(std::numeric_limits<std::uint64_t>::max() - offset) +
+                  " with these conditions, repeats and beds");
   }
   {
     const ConfigMap n = root.map("noise", {"depth_mm", "draft_N", "vertical_N",

@@ -414,6 +414,7 @@ SweepRunResult run_sweep_cases(const SweepConfig& cfg, const std::vector<std::si
   // In index order, not completion order.
   std::sort(result.ran.begin(), result.ran.end());
   std::sort(result.failed.begin(), result.failed.end());
+  std::sort(result.failed_earlier.begin(), result.failed_earlier.end());
   for (std::size_t i : result.failed_earlier)
     progress << opts.prefix << "sweep: case " << case_dir_name(i, count) << " ["
              << describe_case(cfg, cases[i])

@@ -91,7 +91,8 @@ struct SweepRunResult {              // case indices, each list increasing
   std::vector<std::size_t> failed_earlier;  ///< of `failed`, those kept and not run now
 };
 
-/// Runs those of `which` (case indices) not finished yet, `jobs` at a time, each as
+/// Runs those of `which` (case indices) not finished yet (nor kept failed: keep_unstable),
+/// `jobs` at a time, each as
 /// `executable run SCENARIO --out OUT/cases/NNNN --threads T --quiet --set ...` with
 /// stdout and stderr in OUT/cases/NNNN/log.txt. Checks every selected case directory first
 /// (a mismatching case.json: ConfigError, or with `force` the directory is emptied and the

@@ -7,7 +7,7 @@ seeds of noise and nuisance) with the concealed setting removed. The difference,
 pass, is the effect on those beds. The generator draws every pass's noise from one stream,
 so a pass lost in only one of the two shifts the later passes' draws: the script says how
 many pairs start at the same travel (their noise cancels) and how many do not. The diagnosis
-measured the mechanism's signature on its own beds (11, 12, ...) at its probe; times
+measured the mechanism's signature on its own beds (11, 12, ... per condition, bed_seeds.h) at its probe; times
 (truth value - base value) it is the effect the ranking expects (the near probe's line; a
 far level of `--probe-levels 2` is not used here).
 

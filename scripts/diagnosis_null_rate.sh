@@ -35,6 +35,9 @@ FILE_REPEATS=$(sed -n 's/^repeats: *\([0-9]*\).*/\1/p' "$GEN")
   { echo "REPEATS=$REPEATS: passes per condition, a whole number from 1" >&2; exit 2; }
 REPEATS=${REPEATS:-$FILE_REPEATS}
 [ "$STEP" -ge "$REPEATS" ] || { echo "STEP=$STEP: the sets' first beds must be at least $REPEATS apart (the repeats per condition: REPEATS, or $GEN's)" >&2; exit 2; }
+# Each condition's beds start 100,000 further (diagnosis/bed_seeds.h): the sets must end below that.
+LAST=$((FIRST + STEP * (COUNT - 1) + REPEATS - 1))
+[ "$LAST" -lt 100000 ] || { echo "FIRST=$FIRST STEP=$STEP COUNT=$COUNT: the last set's last bed, $LAST, must stay below 100000, where the next condition's beds begin" >&2; exit 2; }
 JOBS=${JOBS:-$(nproc)}
 BUDGET=${BUDGET:-363}
 BASE=scenarios/diagnosis/furrow_coarse.yaml

@@ -174,7 +174,8 @@ TEST_CASE("the diagnosis runs each condition on beds of its own unless told shar
     CHECK_THROWS_WITH(diagnosis::run_diagnosis(o, progress), Catch::Contains("the base run of"));
     std::set<std::string> seen;  // "slope seed"
     std::ifstream in(calls);
-    for (std::string line; std::getline(in, line);) {
+    int n = 0;
+    for (std::string line; std::getline(in, line); ++n) {
       auto value = [&](const std::string& key) {
         const auto at = line.find(" " + key + "=");
         REQUIRE(at != std::string::npos);
@@ -183,6 +184,7 @@ TEST_CASE("the diagnosis runs each condition on beds of its own unless told shar
       };
       seen.insert(value("slope_deg") + " " + value("seed"));
     }
+    CHECK(n == 4);  // each base run once: two conditions × two seeds
     return seen;
   };
   // The default budget: two seeds. The scenario's seed is 11; downhill ranks first by name.

@@ -158,7 +158,7 @@ TEST_CASE("a bed whose probe run failed leaves that condition's signature to the
 }
 
 TEST_CASE("a leader that one realisation unseats is not named", "[diagnosis]") {
-  Ranking r = names_a(14.2);
+  Ranking r = names_a(14.0);
   Stability st;
   st.subsets = {{"recorded pass 1", "A", 12.0},
                 {"recorded pass 2", "B", 3.0},
@@ -179,6 +179,7 @@ TEST_CASE("a leader that one realisation unseats is not named", "[diagnosis]") {
   CHECK_THAT(r.verdict, Catch::Contains("without recorded pass 2, B leads"));
   CHECK_THAT(r.verdict, Catch::Contains("without simulated bed 1, none leads"));
   CHECK_THAT(r.verdict, Catch::Contains("2 of 4 subsets"));
+  CHECK_THAT(r.verdict, Catch::Contains("A leads on all the data (ΔBIC = 14.0)"));  // one decimal
 }
 
 TEST_CASE("signature similarity is the 1/σ²-weighted cosine over the scored residuals",
@@ -249,7 +250,7 @@ TEST_CASE(
 }
 
 TEST_CASE("a leader the relabellings match as often as not is not named", "[diagnosis]") {
-  Ranking r = names_a(17.6);
+  Ranking r = names_a(17.0);
   Permutation perm;
   perm.recorded = perm.simulated = 6;
   perm.splits = 924;
@@ -269,7 +270,8 @@ TEST_CASE("a leader the relabellings match as often as not is not named", "[diag
   require_calibration(r, perm, 0.01);
   CHECK_FALSE(r.supported);
   CHECK_THAT(r.verdict, Catch::Contains("no missing physics is named: A leads"));
-  CHECK_THAT(r.verdict, Catch::Contains("p = 0.2 of 924 splits"));
+  CHECK_THAT(r.verdict, Catch::Contains("p = 0.2 of 924 splits (at most 0.01 required)"));
+  CHECK_THAT(r.verdict, Catch::Contains("(ΔBIC = 17.0)"));
 }
 
 TEST_CASE("the ΔBIC a data set needs is the one that gives p at most the asked", "[diagnosis]") {

@@ -235,13 +235,17 @@ TEST_CASE("a truth run that fails is a lost pass and a condition without any pas
   REQUIRE(truth["lost_passes"].size() == 1);
   CHECK(truth["lost_passes"][0]["condition"] == "uphill");
   CHECK(truth["lost_passes"][0]["repeat"] == 2);
+  CHECK(truth["beds"] == "per_condition");
+  CHECK(truth["seeds"] == nlohmann::json::parse(R"({"uphill": [101, 102]})"));
 
-  // Only the lost bed: the one pass there is, fails; nothing can be recorded.
+  // Only the lost bed: the one pass there is failed (exit 3, unstable), and the store keeps it
+  // failed without running it again (SweepRunOptions::keep_unstable); nothing can be recorded.
   cfg.repeats = 1;
   cfg.seed = 102;
   std::ostringstream again;
   CHECK_THROWS_WITH(diagnosis::generate_recordings(cfg, tmp.path() / "out", fake, again),
                     Catch::Contains("every truth run of condition 'uphill' failed"));
+  CHECK_THAT(again.str(), Catch::Contains("stopped unstable earlier with this binary"));
 }
 
 TEST_CASE("each condition's passes run over beds of their own unless the generator says shared",

@@ -429,11 +429,20 @@ TEST_CASE("a store keeps a run that stopped unstable with this binary and retrie
   fs::last_write_time(unstable, fs::last_write_time(unstable) + std::chrono::seconds(5));
   CHECK(run(unstable, true, 2, p5).failed_earlier.empty());
   CHECK(count_calls() == 4);
+  // A run recorded before run_info.json had executable_id (until 2026-12-25): retried.
+  {
+    json old = read_json(dir.path() / "store/run/run_info.json");
+    old.erase("executable_id");
+    std::ofstream(dir.path() / "store/run/run_info.json") << old.dump();
+  }
+  std::ostringstream p8;
+  CHECK(run(unstable, true, 2, p8).failed_earlier.empty());
+  CHECK(count_calls() == 5);
   // A run that failed otherwise (exit 1: a crash, a missing file) is always retried.
   run(broken, true, 2, p6);
-  CHECK(count_calls() == 5);
-  CHECK(run(broken, true, 2, p7).failed_earlier.empty());
   CHECK(count_calls() == 6);
+  CHECK(run(broken, true, 2, p7).failed_earlier.empty());
+  CHECK(count_calls() == 7);
 }
 
 TEST_CASE("sweep metrics: listed ones only and one in no summary is an error", "[sweep]") {
