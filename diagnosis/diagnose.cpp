@@ -479,9 +479,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   real.recorded = recs;
   // Bed s of condition c: its own seed per condition (--beds per_condition), or one seed in
   // every condition (shared); diagnosis/bed_seeds.h.
+  std::map<std::string, std::size_t> rank_of;  // condition: its rank among the names sorted
   try {
-    for (const std::string& c : order)
-      (void)bed_seed(base.bin.seed, o.beds, condition_rank(order, c), plan.seeds - 1);
+    for (const std::string& c : order) {
+      rank_of[c] = condition_rank(order, c);
+      (void)bed_seed(base.bin.seed, o.beds, rank_of[c], plan.seeds - 1);  // the last bed fits
+    }
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(o.scenario.string() +
                                 ": key 'seed' = " + std::to_string(base.bin.seed) +
@@ -490,8 +493,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                 e.what() + "); allowed: a smaller seed, or --beds shared");
   }
   auto spec = [&](const std::string& c, int s, int m, double theta, bool at_far) {
-    return RunSpec{c, s,     bed_seed(base.bin.seed, o.beds, condition_rank(order, c), s),
-                   m, theta, at_far};
+    return RunSpec{c, s, bed_seed(base.bin.seed, o.beds, rank_of.at(c), s), m, theta, at_far};
   };
 
   // --- base runs: each condition at `seeds` bed realisations (the simulation's own noise)
