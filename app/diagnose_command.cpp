@@ -87,7 +87,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
   d->add_option(
        "--beds", o->beds,
        "The simulated beds: per_condition (each condition its own seeds, as a field "
-       "trial's passes run over other ground in each condition) or shared (bed s of "
+       "trial's passes run over other ground in each condition; two conditions' features are "
+       "then independent by design, and the bed-to-bed correlation is estimated within each "
+       "condition only) or shared (bed s of "
        "every condition on one seed: the same grains, settled under each slope; the "
        "layout until 2026-12-25; for recordings whose passes ran over the same ground in every "
        "condition)")

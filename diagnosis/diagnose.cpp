@@ -273,7 +273,9 @@ ordered_json correlation_json(const FeatureCorrelation& c) {
           {"realisations", c.realisations},
           {"degrees_of_freedom", c.degrees_of_freedom},
           {"shrinkage", c.shrinkage},
-          {"first_mode_share", c.first_mode_share}};
+          {"first_mode_share", c.first_mode_share},
+          // true: conditions independent by design (--beds per_condition), not estimated
+          {"block_diagonal", c.block_diagonal}};
 }
 
 ordered_json errors_json(const std::vector<ChannelError>& e) {
@@ -477,6 +479,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
 
   Realisations real;
   real.recorded = recs;
+  real.beds = o.beds;  // per_condition: the correlation estimated within each condition only
   // Bed s of condition c: its own seed per condition (--beds per_condition), or one seed in
   // every condition (shared); diagnosis/bed_seeds.h.
   std::map<std::string, std::size_t> rank_of;  // condition: its rank among the names sorted
@@ -582,7 +585,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   if (o.naming.rank.correlated)
     progress << "diagnose: correlated noise: " << ev.correlation.names.size() << " features, "
              << ev.correlation.degrees_of_freedom << " degrees of freedom, shrinkage "
-             << fixed(ev.correlation.shrinkage, 2) << ", first mode "
+             << fixed(ev.correlation.shrinkage, 2)
+             << (ev.correlation.block_diagonal ? " (within each condition)" : "") << ", first mode "
              << fixed(100 * ev.correlation.first_mode_share, 0) << " % of the scatter\n";
   const Located& located = ev.located;
   const FeatureSet& recorded = ev.recorded;
@@ -1167,8 +1171,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     md << "\nCorrelated noise (`--correlated-noise`): the likelihood counts how the "
        << ev.correlation.names.size()
        << " scored features go together from one bed to the next, estimated from the scatter "
-          "of the recorded passes and of the base beds, each about its own median ("
-       << ev.correlation.degrees_of_freedom
+          "of the recorded passes and of the base beds, each about its own median"
+       << (ev.correlation.block_diagonal
+               ? ", within each condition (each condition's beds its own, so two conditions' "
+                 "features are independent by design)"
+               : "")
+       << " (" << ev.correlation.degrees_of_freedom
        << " degrees of freedom), pulled toward "
           "independence by "
        << fixed(100 * ev.correlation.shrinkage, 0) << " %; its first mode carries "
@@ -1267,12 +1275,17 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                          ", so the mechanism is not named"
                    : ": the fit does not bring them closer by at least " + num(kHeldOutMinDrop) +
                          " (`--no-held-out-check`: reported only)");
-      md << ". Chance alone, carried from the fitted conditions to the held-out ones by the "
-            "beds' correlation between conditions (the passes paired by number, "
-         << (o.beds == BedSharing::shared ? "each simulated seed one bed in every condition"
-                                          : "the simulated beds each condition's own")
-         << "), would leave " << fixed(held_check.chi2_chance, 1)
-         << " (reported, not a rule: docs/diagnosis.md, the sixteenth look).\n\n";
+      if (o.beds == BedSharing::shared)
+        md << ". Chance alone, carried from the fitted conditions to the held-out ones by the "
+              "beds' correlation between conditions (the passes paired by number, each "
+              "simulated seed one bed in every condition), would leave "
+           << fixed(held_check.chi2_chance, 1)
+           << " (reported, not a rule: docs/diagnosis.md, the sixteenth look).\n\n";
+      else
+        md << ". Each condition's beds are its own, so no chance offset of the fitted "
+              "conditions' beds carries over to the held-out ones (their correlation is 0 by "
+              "design, and what it would leave is the base model's "
+           << fixed(held_check.chi2_chance, 1) << ").\n\n";
     } else {
       md << "**Held out:** not tested: " << held_check.untested_reason() << ".\n\n";
     }

@@ -58,6 +58,20 @@ std::vector<std::string> scored_names(const std::vector<Residual>& res) {
   return out;
 }
 
+// The correlation of the scored features of `res`, in scored_names' order: per condition
+// (block-diagonal) when each condition's beds are its own, else over all of them.
+FeatureCorrelation scored_correlation(const std::vector<std::vector<Realisation>>& groups,
+                                      const std::vector<Residual>& res, BedSharing beds) {
+  std::vector<int> blocks;
+  if (beds == BedSharing::per_condition) {
+    std::map<std::string, int> index;  // condition → its block
+    for (const Residual& x : res)
+      if (x.scored)
+        blocks.push_back(index.emplace(x.condition, static_cast<int>(index.size())).first->second);
+  }
+  return estimate_correlation(groups, scored_names(res), blocks);
+}
+
 }  // namespace
 
 Evidence assess(const Realisations& r, const FeatureSettings& features, double threshold_sigma,
@@ -137,7 +151,7 @@ Evidence assess(const Realisations& r, const FeatureSettings& features, double t
     std::vector<std::vector<Realisation>> groups(2);
     for (const auto& [pass, f] : by_pass) groups[0].push_back(realisation_of(f));
     groups[1] = seed_realisations(base, skip);
-    e.correlation = estimate_correlation(groups, scored_names(e.located.residuals));
+    e.correlation = scored_correlation(groups, e.located.residuals, r.beds);
   }
   e.correlation_ranked = rank.correlated;
   e.ranking =
@@ -259,7 +273,7 @@ Permutation permutation_null(const Realisations& r, const Evidence& full,
     pool_bed_noise(recorded, simulated);
     const std::vector<Residual> res = residuals(recorded, simulated);
     FeatureCorrelation corr;
-    if (rank.correlated) corr = estimate_correlation(groups, scored_names(res));
+    if (rank.correlated) corr = scored_correlation(groups, res, r.beds);
     const Ranking rk = rank_mechanisms(res, full.signatures, spans, rank, corr);
     return std::max(0.0, rk.candidates.front().delta_bic);
   };

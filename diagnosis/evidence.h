@@ -7,6 +7,7 @@
 // wrote. docs/diagnosis.md#statistics.
 #pragma once
 
+#include "diagnosis/bed_seeds.h"
 #include "diagnosis/features.h"
 #include "diagnosis/ranking.h"
 #include "io/recording.h"
@@ -37,6 +38,12 @@ struct Realisations {
     std::vector<std::vector<io::Recording>> far_per_seed{};
   };
   std::vector<Probe> probes;
+  /// How the beds are laid out, on both sides alike (the relabelling needs it): per_condition,
+  /// each condition's recorded passes and simulated beds its own ground, so the features of
+  /// two conditions are independent by design and the correlation is estimated within each
+  /// condition only (estimate_correlation's blocks); shared, pass k of every condition one
+  /// bed, the correlation between conditions estimated too. Default shared: it assumes nothing.
+  BedSharing beds = BedSharing::shared;
 };
 
 /// Which realisation is left out: none (both −1), the recorded passes numbered `repeat`

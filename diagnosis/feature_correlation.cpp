@@ -57,7 +57,12 @@ std::vector<double> correlation_block(const FeatureCorrelation& c,
 }
 
 FeatureCorrelation estimate_correlation(const std::vector<std::vector<Realisation>>& groups,
-                                        const std::vector<std::string>& names) {
+                                        const std::vector<std::string>& names,
+                                        const std::vector<int>& blocks) {
+  if (!blocks.empty() && blocks.size() != names.size())
+    throw std::invalid_argument("estimate_correlation: " + std::to_string(blocks.size()) +
+                                " block indices for " + std::to_string(names.size()) +
+                                " features; allowed: none, or one per feature");
   const auto n = static_cast<Eigen::Index>(names.size());
   const double nan = std::numeric_limits<double>::quiet_NaN();
   // Deviations from each group's median, one row per realisation (NaN: absent, not finite, or
@@ -95,6 +100,7 @@ FeatureCorrelation estimate_correlation(const std::vector<std::vector<Realisatio
   out.names = names;
   out.realisations = static_cast<int>(dev.size());
   out.degrees_of_freedom = dof;
+  out.block_diagonal = !blocks.empty();
   Eigen::MatrixXd R = Eigen::MatrixXd::Identity(n, n);
   if (dof >= 3 && n >= 2) {
     // Standardised by each feature's robust scale (1.4826 × the median |deviation|) and
@@ -119,6 +125,9 @@ FeatureCorrelation estimate_correlation(const std::vector<std::vector<Realisatio
     std::vector<char> seen(groups.size());
     for (Eigen::Index i = 0; i < n; ++i)
       for (Eigen::Index j = i + 1; j < n; ++j) {
+        if (!blocks.empty() &&
+            blocks[static_cast<std::size_t>(i)] != blocks[static_cast<std::size_t>(j)])
+          continue;  // independent by design: 0, and no part of λ
         // Over the m realisations that have both, from G groups: ν = m − G degrees of freedom
         // (each group's centre took one; a group of two gives two rows of opposite sign).
         std::vector<std::pair<double, double>> u;

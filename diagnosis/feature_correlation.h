@@ -43,6 +43,9 @@ struct FeatureCorrelation {
   /// The largest eigenvalue of the matrix over its size: the share of the standardised
   /// scatter that its first mode carries (1/size: independent; near 1: one offset moves all).
   double first_mode_share = 0.0;
+  /// Whether features of different blocks (conditions) were held independent by design
+  /// instead of estimated (estimate_correlation's `blocks`): each condition on beds of its own.
+  bool block_diagonal = false;
   [[nodiscard]] bool empty() const { return names.empty(); }
   /// The correlation of two named features: 1 for one with itself, 0 for a name not held.
   [[nodiscard]] double at(const std::string& a, const std::string& b) const;
@@ -68,7 +71,17 @@ std::vector<double> correlation_block(const FeatureCorrelation& c,
 /// λ = Σ Var(r_ij) / Σ r_ij² over i ≠ j, Var(r) ≈ (1 − r²)²/ν, clipped to [0, 1], raised until
 /// the result's smallest eigenvalue is at least 0.01. Fewer than 3 degrees of freedom: the
 /// identity (λ = 1).
+///
+/// `blocks`: empty (one block), or one block index per name (a condition's). Two features of
+/// different blocks are independent by design, their beds and passes unrelated
+/// (BedSharing::per_condition): their correlation is 0, not estimated, and their pair is left
+/// out of λ. Counted, such pairs' sample correlations are noise alone, which pulls λ toward 1
+/// and shrinks the real correlations within a condition with it, and a chance correlation
+/// between conditions would carry a fitted condition's noise into a held-out one
+/// (check_held_out's chi2_chance). std::invalid_argument if blocks is neither empty nor
+/// names.size() entries.
 FeatureCorrelation estimate_correlation(const std::vector<std::vector<Realisation>>& groups,
-                                        const std::vector<std::string>& names);
+                                        const std::vector<std::string>& names,
+                                        const std::vector<int>& blocks = {});
 
 }  // namespace furrow::diagnosis

@@ -37,9 +37,12 @@ struct HeldOutCheck {
   /// beds' correlation alone, z_H − C_HF C_FF⁻¹ z_F. Where a pass (and a simulated seed) is
   /// one bed in every condition (--beds shared), a chance deviation of the recorded beds from
   /// the simulated ones shows in every condition, and a fit that absorbs it on the fitted
-  /// conditions brings the held-out ones closer too (the sixteenth look); with each condition
-  /// on beds of its own the correlation between conditions is chance, shrunk toward 0.
-  /// chi2_before without a bed correlation, or with no fitted feature it holds.
+  /// conditions brings the held-out ones closer too (the sixteenth look). With each condition
+  /// on beds of its own (--beds per_condition) the correlation between conditions is 0 by
+  /// design (FeatureCorrelation::block_diagonal), and this is chi2_before: nothing carries
+  /// over. Until 2026-12-25 it was estimated there too, and its chance values moved this either
+  /// way (above chi2_before in the seventeenth look). chi2_before without a bed correlation,
+  /// or with no fitted feature it holds.
   double chi2_chance = 0.0;
   bool correlated = false;  ///< the features' correlation counted (mismatch_chi2)
   /// Something was compared, and both mismatches are finite (a feature without noise to

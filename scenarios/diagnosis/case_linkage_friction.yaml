@@ -9,9 +9,12 @@ truth: {mechanism: linkage_friction, value: 60}
 conditions:
   - {name: uphill, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 30}
   - {name: downhill, slope_deg: -15, speed_kmh: 5, spring_precompression_mm: 30}
-  - {name: uphill_7kmh, slope_deg: 15, speed_kmh: 7, spring_precompression_mm: 30}  # held out: another speed
+  # Held out: the spring at half its pre-compression, where the friction shows as it does on
+  # the fitted uphill (uphill at 7 km/h until 2026-12-25: no held-out channel reached 3σ there,
+  # docs/diagnosis.md, the seventeenth and eighteenth looks).
+  - {name: uphill_15mm, slope_deg: 15, speed_kmh: 5, spring_precompression_mm: 15}
 repeats: 12                # twelve passes per condition, a replicated field trial (six until 2026-12-22: docs/diagnosis.md, the thirteenth look)
-seed: 501                  # the first bed: downhill 501-, uphill 100501-, uphill_7kmh 200501- (each case and condition its own, diagnosis/bed_seeds.h); the diagnosis uses 11-, 100011-, 200011-
+seed: 501                  # the first bed: downhill 501-, uphill 100501-, uphill_15mm 200501- (each case and condition its own, diagnosis/bed_seeds.h); the diagnosis uses 11-, 100011-, 200011-
 beds: per_condition        # each condition over ground of its own, as a field trial's passes (shared until 2026-12-25: docs/diagnosis.md, the seventeenth look)
 noise:                     # white measurement noise, one sd per sample
   depth_mm: 1.0

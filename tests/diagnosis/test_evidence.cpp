@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 
 using namespace furrow;
@@ -428,4 +429,37 @@ TEST_CASE("with the features' correlation counted, features that move together a
   CHECK(rejected / n > 0.1 - 3 * sd);
   // Six of the eight scored features are one offset: the first mode carries most of it.
   CHECK(first_mode > 0.5);
+}
+
+TEST_CASE("beds per condition: the correlation is estimated within each condition only",
+          "[diagnosis]") {
+  // The shared-offset data carry one offset in both conditions of a pass or bed. Laid out
+  // shared, the estimate sees it across the conditions; declared per condition (each
+  // condition's ground its own, as a field trial's), features of two conditions are held
+  // independent, and those within one are still estimated.
+  Realisations r = shared_offset_data(0);
+  const Evidence shared = assess(r, settings(), 3.0, {});
+  r.beds = BedSharing::per_condition;
+  const Evidence own = assess(r, settings(), 3.0, {});
+  CHECK_FALSE(shared.correlation.block_diagonal);
+  CHECK(own.correlation.block_diagonal);
+  REQUIRE(own.correlation.names == shared.correlation.names);
+  std::map<std::string, std::string> condition;
+  for (const Residual& x : own.located.residuals) condition[x.name] = x.condition;
+  double across_shared = 0.0;
+  int within = 0;
+  for (const std::string& a : own.correlation.names)
+    for (const std::string& b : own.correlation.names) {
+      if (a == b) continue;
+      if (condition.at(a) != condition.at(b)) {
+        CHECK(own.correlation.at(a, b) == 0.0);
+        across_shared = std::max(across_shared, std::abs(shared.correlation.at(a, b)));
+      } else if (own.correlation.at(a, b) != 0.0) {
+        ++within;
+      }
+    }
+  CHECK(across_shared > 0.0);
+  CHECK(within > 0);
+  // The ranking does not count the correlation without --correlated-noise: unchanged.
+  CHECK(own.ranking.candidates.front().delta_bic == shared.ranking.candidates.front().delta_bic);
 }

@@ -167,3 +167,101 @@ TEST_CASE("a feature read twice is lifted to positive definite, one without scat
   CHECK(c.at("a", "d") == 0.0);
   CHECK(c.at("c", "d") == 0.0);
 }
+
+TEST_CASE("features of different blocks are independent by design, each block its own estimate",
+          "[diagnosis]") {
+  // Block 1 is block 0 read again under other names: perfectly correlated across the blocks,
+  // which the blocks declare independent. So the cross entries are 0 however the data go,
+  // each block's entries are those block 0 alone gives, and λ, pooled over the two blocks'
+  // identical pairs, is block 0's own.
+  const auto zero = draw(2, 16, 0.6, 31);
+  std::vector<std::vector<Realisation>> both = zero;
+  for (auto& g : both)
+    for (Realisation& r : g)
+      for (const char* n : {"a", "b", "c"}) {
+        std::string copy(n);
+        copy += "1";
+        r[copy] = r.at(n);
+      }
+  const FeatureCorrelation alone = estimate_correlation(zero, {"a", "b", "c"});
+  const FeatureCorrelation blocked =
+      estimate_correlation(both, {"a", "b", "c", "a1", "b1", "c1"}, {0, 0, 0, 1, 1, 1});
+  REQUIRE(alone.shrinkage < 1.0);  // something was estimated
+  CHECK(blocked.block_diagonal);
+  CHECK_FALSE(alone.block_diagonal);
+  CHECK(blocked.shrinkage == Approx(alone.shrinkage).margin(1e-12));
+  for (const char* x : {"a", "b", "c"})
+    for (const char* y : {"a", "b", "c"}) {
+      std::string x1(x), y1(y);
+      x1 += "1";
+      y1 += "1";
+      CHECK(blocked.at(x, y) == Approx(alone.at(x, y)).margin(1e-12));
+      CHECK(blocked.at(x1, y1) == Approx(alone.at(x, y)).margin(1e-12));
+      CHECK(blocked.at(x, y1) == 0.0);
+    }
+  // Unblocked, the copies are read as the same feature: correlated near 1 across.
+  const FeatureCorrelation pooled = estimate_correlation(both, {"a", "b", "c", "a1", "b1", "c1"});
+  CHECK(pooled.at("a", "a1") > 0.9);
+  CHECK_THROWS_WITH(estimate_correlation(both, {"a", "b"}, {0}),
+                    Catch::Contains("1 block indices for 2 features"));
+}
+
+TEST_CASE("conditions independent by design: the blocks estimate their correlation better",
+          "[diagnosis]") {
+  // Three conditions of 12 features each, equicorrelated at 0.5 within a condition and
+  // independent across (each condition's beds its own), from 2 groups of 16 (the harness'
+  // passes and beds). Estimated over every pair, the ~2/3 of pairs across conditions are noise
+  // alone and pull λ toward 1, and the correlations within with it; held at 0, λ comes from
+  // the pairs within. Over 40 draws the blocks' mean squared error of the within entries is
+  // the smaller, and so is λ.
+  const int conditions = 3, per = 12, draws = 40;
+  std::vector<std::string> names;
+  std::vector<int> blocks;
+  for (int c = 0; c < conditions; ++c)
+    for (int i = 0; i < per; ++i) {
+      std::string n("c");
+      n += std::to_string(c);
+      n += "f";
+      n += std::to_string(i);
+      names.push_back(n);
+      blocks.push_back(c);
+    }
+  double err_pooled = 0.0, err_blocked = 0.0, lambda_pooled = 0.0, lambda_blocked = 0.0;
+  double cross_pooled = 0.0;
+  for (int k = 0; k < draws; ++k) {
+    std::mt19937 rng(500 + static_cast<unsigned>(k));
+    std::normal_distribution<double> z(0.0, 1.0);
+    std::vector<std::vector<Realisation>> groups(2);
+    for (auto& g : groups)
+      for (int r = 0; r < 16; ++r) {
+        Realisation x;
+        for (int c = 0; c < conditions; ++c) {
+          const double common = z(rng);  // the condition's bed offset
+          for (int i = 0; i < per; ++i)
+            x[names[static_cast<std::size_t>(c * per + i)]] =
+                std::sqrt(0.5) * common + std::sqrt(0.5) * z(rng);
+        }
+        g.push_back(x);
+      }
+    const FeatureCorrelation p = estimate_correlation(groups, names);
+    const FeatureCorrelation b = estimate_correlation(groups, names, blocks);
+    lambda_pooled += p.shrinkage / draws;
+    lambda_blocked += b.shrinkage / draws;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      for (std::size_t j = i + 1; j < names.size(); ++j) {
+        if (blocks[i] == blocks[j]) {
+          const double ep = p.at(names[i], names[j]) - 0.5, eb = b.at(names[i], names[j]) - 0.5;
+          err_pooled += ep * ep;
+          err_blocked += eb * eb;
+        } else {
+          CHECK(b.at(names[i], names[j]) == 0.0);
+          cross_pooled += std::abs(p.at(names[i], names[j]));
+        }
+      }
+  }
+  INFO("λ " << lambda_pooled << " pooled, " << lambda_blocked << " blocked; within-condition "
+            << "squared error " << err_pooled << " pooled, " << err_blocked << " blocked");
+  CHECK(lambda_blocked < lambda_pooled);
+  CHECK(err_blocked < err_pooled);
+  CHECK(cross_pooled > 0.0);  // pooled, chance correlations across conditions remain
+}

@@ -157,6 +157,8 @@ TEST_CASE(
       CHECK(h.at("chi2_after").get<double>() < h.at("chi2_before").get<double>());
       // What the beds carry over: nothing where the bed correlation is the identity (too few
       // realisations to estimate one), else a finite mismatch.
+      // Shared beds: the correlation between conditions is estimated, not held at 0.
+      CHECK(d.at("located").at("correlation").at("block_diagonal") == false);
       const double chance = h.at("chi2_chance").get<double>();
       if (d.at("located").at("correlation").at("shrinkage").get<double>() == 1.0)
         CHECK(chance == Approx(h.at("chi2_before").get<double>()));
@@ -193,6 +195,8 @@ TEST_CASE(
     for (const auto* d : {&n, &i}) {
       REQUIRE_FALSE(d->at("located").at("channels").empty());
       CHECK(d->at("located").at("correlation").at("degrees_of_freedom") == 1);
+      // Each condition on beds of its own: the conditions independent by design.
+      CHECK(d->at("located").at("correlation").at("block_diagonal") == true);
       for (const auto& ch : d->at("located").at("channels")) {
         INFO(ch.dump());
         CHECK(ch.at("chi2_correlated").get<double>() ==
