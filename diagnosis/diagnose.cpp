@@ -755,8 +755,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         if (held_check.tested())
           progress << "diagnose: held out (" << held_check.features << " features): mismatch "
                    << fixed(held_check.chi2_before, 1) << " with the base model, "
-                   << fixed(held_check.chi2_after, 1) << " with " << L.id << " fitted, "
-                   << fixed(held_check.chi2_chance, 1) << " with what the beds carry over"
+                   << fixed(held_check.chi2_after, 1) << " with " << L.id
+                   << " fitted"
+                   // Beds per condition carry nothing over: chi2_chance is chi2_before.
+                   << (o.beds == BedSharing::shared ? ", " + fixed(held_check.chi2_chance, 1) +
+                                                          " with what the beds carry over"
+                                                    : std::string())
                    << (held_check.contradicts()
                            ? (o.held_out_check ? ": the name is withdrawn" : ": reported only")
                            : "")

@@ -460,6 +460,17 @@ TEST_CASE("beds per condition: the correlation is estimated within each conditio
     }
   CHECK(across_shared > 0.0);
   CHECK(within > 0);
-  // The ranking does not count the correlation without --correlated-noise: unchanged.
-  CHECK(own.ranking.candidates.front().delta_bic == shared.ranking.candidates.front().delta_bic);
+  // Ranked with the correlation, the relabelling's observed split estimates it the same way
+  // (blocked), so it gives assess's ΔBIC; the pooled estimate gives another likelihood.
+  RankSettings corr;
+  corr.correlated = true;
+  const Evidence ranked = assess(r, settings(), 3.0, corr);
+  CHECK(ranked.correlation.block_diagonal);
+  const Permutation perm = permutation_null(r, ranked, settings(), corr);
+  CHECK(perm.observed ==
+        Approx(std::max(0.0, ranked.ranking.candidates.front().delta_bic)).margin(1e-9));
+  r.beds = BedSharing::shared;
+  const Evidence pooled = assess(r, settings(), 3.0, corr);
+  CHECK(pooled.ranking.candidates.front().neg2_log_l !=
+        Approx(ranked.ranking.candidates.front().neg2_log_l).margin(1e-6));
 }

@@ -212,8 +212,8 @@ TEST_CASE("conditions independent by design: the blocks estimate their correlati
   // independent across (each condition's beds its own), from 2 groups of 16 (the harness'
   // passes and beds). Estimated over every pair, the ~2/3 of pairs across conditions are noise
   // alone and pull λ toward 1, and the correlations within with it; held at 0, λ comes from
-  // the pairs within. Over 40 draws the blocks' mean squared error of the within entries is
-  // the smaller, and so is λ.
+  // the pairs within. Over 40 draws the blocks' summed squared error of the within entries
+  // is the smaller, and so is their mean λ.
   const int conditions = 3, per = 12, draws = 40;
   std::vector<std::string> names;
   std::vector<int> blocks;
