@@ -757,10 +757,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                    << fixed(held_check.chi2_before, 1) << " with the base model, "
                    << fixed(held_check.chi2_after, 1) << " with " << L.id
                    << " fitted"
-                   // Beds per condition carry nothing over: chi2_chance is chi2_before.
-                   << (o.beds == BedSharing::shared ? ", " + fixed(held_check.chi2_chance, 1) +
-                                                          " with what the beds carry over"
-                                                    : std::string())
+                   // Conditions independent by design carry nothing over: chi2_chance is
+                   // chi2_before.
+                   << (!ev.correlation.block_diagonal ? ", " + fixed(held_check.chi2_chance, 1) +
+                                                            " with what the beds carry over"
+                                                      : std::string())
                    << (held_check.contradicts()
                            ? (o.held_out_check ? ": the name is withdrawn" : ": reported only")
                            : "")
@@ -1279,7 +1280,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                          ", so the mechanism is not named"
                    : ": the fit does not bring them closer by at least " + num(kHeldOutMinDrop) +
                          " (`--no-held-out-check`: reported only)");
-      if (o.beds == BedSharing::shared)
+      if (!ev.correlation.block_diagonal)
         md << ". Chance alone, carried from the fitted conditions to the held-out ones by the "
               "beds' correlation between conditions (the passes paired by number, each "
               "simulated seed one bed in every condition), would leave "
