@@ -33,6 +33,7 @@ struct DiagnoseOptionsCli {
   bool no_leave_one_out = false;
   bool no_held_out_check = false;
   int attempts = 1;
+  int fit_beds = 1;
   std::string beds = "per_condition";
   double max_permutation_p = diagnosis::NamingGates{}.max_permutation_p;
   double entry_mm = -1.0;
@@ -64,6 +65,12 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
                 "Runs allowed (0: 2 seeds per condition and 3 fit levels); more seeds and fit "
                 "levels buy confidence")
       ->check(CLI::Range(0, 100000));
+  d->add_option("--fit-beds", o->fit_beds,
+                "Beds each fit level runs on, 1 to the plan's seeds (default 1): more average "
+                "the levels' bed noise, and with 2 or more the interval also covers the "
+                "scatter of each bed's own fit (fit levels × fitted conditions × this runs per "
+                "attempt, in the budget)")
+      ->check(CLI::Range(1, diagnosis::kMaxSeeds));
   d->add_option("--out", o->out_dir, "Output directory (default: out/diagnosis)");
   d->add_option("--runs", o->runs_dir,
                 "Where the runs go (default OUT/runs); diagnoses on one base scenario may share "
@@ -181,6 +188,7 @@ int DiagnoseCommands::run() const {
       d.out_dir = fs::absolute(o.out_dir.empty() ? fs::path("out/diagnosis") : fs::path(o.out_dir));
       if (!o.runs_dir.empty()) d.runs_dir = fs::absolute(o.runs_dir);
       d.budget = o.budget;
+      d.fit_beds = o.fit_beds;
       d.jobs = o.jobs > 0 ? o.jobs : cores;
       d.threads = o.threads;
       d.executable = fs::read_symlink("/proc/self/exe").string();

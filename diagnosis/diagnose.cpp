@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
@@ -43,34 +44,52 @@ void check_attempts(int attempts, int M) {
 
 }  // namespace
 
-BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F, int attempts) {
+BudgetPlan plan_budget(int budget, int C, int Cf, int M, int F, int attempts, int fit_beds) {
   check_attempts(attempts, M);
+  if (fit_beds < 1 || fit_beds > kMaxSeeds)
+    throw std::invalid_argument("--fit-beds " + std::to_string(fit_beds) + ": allowed 1 to " +
+                                std::to_string(kMaxSeeds) + " (and at most the plan's seeds)");
   // Base runs, then per attempt a fit and its final runs, and the signatures.
   auto cost = [&](int seeds, int levels) {
-    return (1 + attempts) * seeds * C + (M + F) * C * seeds + attempts * levels * Cf;
+    return (1 + attempts) * seeds * C + (M + F) * C * seeds + attempts * levels * Cf * fit_beds;
   };
+  // The fit beds are the base runs' first beds: a budget buys at least as many seeds.
+  const int s0 = std::max(2, fit_beds);
+  const std::string fit_beds_text =
+      fit_beds > 1 ? " × " + std::to_string(fit_beds) + " fit beds" : std::string();
   BudgetPlan p;
-  p.minimum = cost(2, 2);
+  p.fit_beds = fit_beds;
+  p.minimum = cost(s0, 2);
   if (budget == 0) {
     p.seeds = 2;
     p.fit_levels = 3;
+    if (fit_beds > p.seeds)
+      throw std::invalid_argument(
+          "--fit-beds " + std::to_string(fit_beds) +
+          ": more than the default plan's 2 seeds "
+          "(the fit levels run on the base runs' first beds); allowed: 1 or 2, or a --budget of "
+          "at least " +
+          std::to_string(p.minimum) + " runs");
   } else {
     if (budget < p.minimum)
       throw std::invalid_argument(
           "--budget " + std::to_string(budget) + " is below the minimum " +
-          std::to_string(p.minimum) + " runs: " + std::to_string(2 * C) + " base (2 seeds) + " +
-          std::to_string(2 * (M + F) * C) + " signature (" + std::to_string(M) + " mechanisms" +
+          std::to_string(p.minimum) + " runs: " + std::to_string(s0 * C) + " base (" +
+          std::to_string(s0) + " seeds) + " + std::to_string(s0 * (M + F) * C) + " signature (" +
+          std::to_string(M) + " mechanisms" +
           (F > 0 ? " + " + std::to_string(F) + " far probes" : std::string()) + " × " +
-          std::to_string(C) + " conditions × 2 seeds) + 2 fit (× " + std::to_string(Cf) +
-          " fitted conditions) + " + std::to_string(2 * C) + " final runs" +
+          std::to_string(C) + " conditions × " + std::to_string(s0) + " seeds) + 2 fit (× " +
+          std::to_string(Cf) + " fitted conditions" + fit_beds_text + ") + " +
+          std::to_string(s0 * C) + " final runs" +
           (attempts > 1 ? ", the fit and final runs × " + std::to_string(attempts) + " attempts"
                         : std::string()) +
-          "; allowed: >= the minimum, or fewer mechanisms (--mechanisms)");
+          "; allowed: >= the minimum, or fewer mechanisms (--mechanisms)" +
+          (fit_beds > 1 ? std::string(" or fit beds (--fit-beds)") : std::string()));
     // A third level first (a quadratic through two points and the base has no misfit to
     // measure), then beds: at the harness' fidelity the passes scatter between beds by as much
     // as a mechanism moves them (docs/diagnosis.md#signal-and-bed-noise), so beds are what
     // buy confidence; then the remaining levels.
-    p.seeds = 2;
+    p.seeds = s0;
     p.fit_levels = 2;
     if (cost(p.seeds, 3) <= budget) p.fit_levels = 3;
     while (p.seeds < kMaxSeeds && cost(p.seeds + 1, p.fit_levels) <= budget) ++p.seeds;
@@ -453,7 +472,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   // Attempts past the first are paid for only where the check can withdraw a name.
   check_attempts(o.attempts, M);
   const int attempts = o.held_out_check && !held.empty() ? o.attempts : 1;
-  const BudgetPlan plan = plan_budget(o.budget, C, static_cast<int>(fitted.size()), M, F, attempts);
+  const BudgetPlan plan =
+      plan_budget(o.budget, C, static_cast<int>(fitted.size()), M, F, attempts, o.fit_beds);
   // Where each mechanism is probed, in words (progress and report).
   auto unit_of = [&](int m) { return mech[m].unit == "1" ? std::string() : " " + mech[m].unit; };
   auto probed_at = [&](int m) {
@@ -468,8 +488,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   progress << "diagnose: " << recs.size() << " recordings, " << C << " conditions (fit on";
   for (const std::string& f : fitted) progress << " " << f;
   progress << "), " << M << " candidate mechanisms; plan: " << plan.seeds << " seed(s)"
-           << " (" << bed_sharing_name(o.beds) << "), " << plan.fit_levels << " fit levels, "
-           << o.probe_levels << " probe level(s), up to " << plan.runs << " runs\n";
+           << " (" << bed_sharing_name(o.beds) << "), " << plan.fit_levels << " fit levels"
+           << (plan.fit_beds > 1 ? " on " + std::to_string(plan.fit_beds) + " beds each"
+                                 : std::string())
+           << ", " << o.probe_levels << " probe level(s), up to " << plan.runs << " runs\n";
   if (o.probe_levels == 2)
     for (int m = 0; m < M; ++m)
       progress << "diagnose: " << mech[m].id << " probed at " << probed_at(m) << "\n";
@@ -618,6 +640,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   PhaseResult pf, pfinal;
   int lead = -1;
   ParameterFit pfit;
+  BedScatter bed_scatter;  // the fit beds' own fits (--fit-beds ≥ 2)
   // Fits `top` (a ranking's first candidate) and reruns every condition at θ̂: sets lead, pf,
   // pfit, final_runs, pfinal, after_res, after, held_check and fit_json.
   int earlier_ran = 0, earlier_skipped = 0, earlier_failed = 0;  // withdrawn leaders' runs
@@ -646,9 +669,11 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         t = std::clamp(t + 0.05 * (L.hi - L.lo), L.lo, L.hi);
       levels.push_back(t);
     }
+    // Each level on the first fit_beds beds of every fitted condition (the base runs' beds).
     std::vector<RunSpec> fit_runs;
     for (double t : levels)
-      for (const std::string& c : fitted) fit_runs.push_back(spec(c, 0, lead, t, false));
+      for (const std::string& c : fitted)
+        for (int b = 0; b < plan.fit_beds; ++b) fit_runs.push_back(spec(c, b, lead, t, false));
     pf = run_phase("fit", o, fit_runs, mech, conds, mbase, base.resolved_yaml, progress);
     std::vector<FitPoint> pts;
     auto restrict = [&](const FeatureSet& f) {
@@ -665,27 +690,61 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     if (far_used[static_cast<std::size_t>(lead)])
       pts.push_back(
           {far[lead], restrict(ev.far_probe.at(static_cast<std::size_t>(probe_of[lead])))});
-    for (double t : levels) {
+    const std::size_t shared_points = pts.size();  // base and probe(s): every bed's fit has them
+    // A level's point: the runs at θ = t (of bed `bed`, or of every bed with bed < 0) that ran,
+    // if each fitted condition has one.
+    auto level_point = [&](double t, int bed) -> std::optional<FitPoint> {
       std::vector<std::size_t> idx;
+      std::set<std::string> have;
       for (std::size_t k = 0; k < fit_runs.size(); ++k)
-        if (fit_runs[k].theta == t && !pf.dirs[k].empty()) idx.push_back(k);
-      if (idx.size() == fitted.size())
-        pts.push_back({t, run_features(reader, pf.dirs, fit_runs, idx, fset)});
-    }
+        if (fit_runs[k].theta == t && (bed < 0 || fit_runs[k].bed == bed) && !pf.dirs[k].empty()) {
+          idx.push_back(k);
+          have.insert(fit_runs[k].condition);
+        }
+      if (have.size() != fitted.size()) return std::nullopt;
+      return FitPoint{t, run_features(reader, pf.dirs, fit_runs, idx, fset)};
+    };
+    for (double t : levels)
+      if (std::optional<FitPoint> p = level_point(t, -1)) pts.push_back(std::move(*p));
     // A run at another θ is, past the first few grains, another realisation of the bed (the
     // dynamics are chaotic): its features scatter about the smooth response by the bed-to-bed
     // spread, not by one run's batch error (the base and probe points average every seed's
-    // beds: spread / √seeds). Without this the first same-bed test fitted 0.301 [0.275,
-    // 0.323] to a truth of 0.35.
-    for (FitPoint& p : pts)
-      for (Feature& f : p.simulated)
-        if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
-          f.se = std::max(f.se, it->second->spread / std::sqrt(static_cast<double>(f.repeats)));
+    // beds: spread / √seeds; a level's, its fit beds': spread / √fit_beds). Without this the
+    // first same-bed test fitted 0.301 [0.275, 0.323] to a truth of 0.35.
+    auto floor_at_spread = [&](std::vector<FitPoint>& points) {
+      for (FitPoint& p : points)
+        for (Feature& f : p.simulated)
+          if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
+            f.se = std::max(f.se, it->second->spread / std::sqrt(static_cast<double>(f.repeats)));
+    };
+    floor_at_spread(pts);
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
+    // With two or more fit beds, the fit from each bed's levels alone (a bed that lost a level
+    // is left out): their scatter is what the profile's independent-feature Δχ² cannot see.
+    std::vector<double> per_bed;
+    for (int b = 0; plan.fit_beds >= 2 && b < plan.fit_beds; ++b) {
+      std::vector<FitPoint> own(pts.begin(),
+                                pts.begin() + static_cast<std::ptrdiff_t>(shared_points));
+      for (double t : levels)
+        if (std::optional<FitPoint> p = level_point(t, b)) own.push_back(std::move(*p));
+      if (own.size() != shared_points + levels.size()) continue;
+      floor_at_spread(own);
+      per_bed.push_back(fit_parameter(recorded, own, fitted, L.lo, L.hi).theta);
+    }
+    const ParameterFit profile_fit = pfit;
+    bed_scatter = widen_by_bed_scatter(pfit, per_bed, L.lo, L.hi);
     progress << "diagnose: " << L.id << " fitted on";
     for (const std::string& f : fitted) progress << " " << f;
     progress << ": " << L.parameter << " = " << num(pfit.theta, 4) << " [" << num(pfit.lo, 4)
              << ", " << num(pfit.hi, 4) << "]" << (L.unit == "1" ? "" : " " + L.unit) << "\n";
+    if (per_bed.size() >= 2) {
+      progress << "diagnose: each fit bed's levels alone:";
+      for (double t : per_bed) progress << " " << num(t, 4);
+      progress << " (sd " << num(bed_scatter.sd, 3) << ", ±" << num(bed_scatter.half_width, 3)
+               << " for their mean; the profile's interval [" << num(profile_fit.lo, 4) << ", "
+               << num(profile_fit.hi, 4) << "]"
+               << (bed_scatter.widened ? ", widened to cover it)" : ", covers it)") << "\n";
+    }
     for (const std::string& c : order)
       for (int s = 0; s < plan.seeds; ++s)
         final_runs.push_back(spec(c, s, lead, pfit.theta, false));
@@ -709,20 +768,36 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       prof.push_back({pfit.grid_theta[k], pfit.grid_chi2[k]});
     ordered_json pts_json = ordered_json::array();
     for (const FitPoint& p : pts) pts_json.push_back(p.theta);
-    fit_json = {{"mechanism", L.id},
-                {"parameter", L.parameter},
-                {"unit", L.unit},
-                {"base", L.base},
-                {"theta", pfit.theta},
-                {"interval", {pfit.lo, pfit.hi}},
-                {"interval_note", "Δχ² ≤ " + num(pfit.scale, 3) +
-                                      " about the minimum (95 %: 3.84 × max(1, χ²/dof))"},
-                {"at_range_bound", pfit.at_bound},
-                {"chi2", pfit.chi2},
-                {"features", pfit.n},
-                {"fitted_on", fitted},
-                {"run_thetas", pts_json},
-                {"chi2_profile", prof}};
+    fit_json = {
+        {"mechanism", L.id},
+        {"parameter", L.parameter},
+        {"unit", L.unit},
+        {"base", L.base},
+        {"theta", pfit.theta},
+        {"interval", {pfit.lo, pfit.hi}},
+        {"interval_note",
+         "Δχ² ≤ " + num(pfit.scale, 3) + " about the minimum (95 %: 3.84 × max(1, χ²/dof))" +
+             (per_bed.size() >= 2
+                  ? std::string(", and θ̂ ± t(0.975, B − 1) sd / √B of the B fit beds' "
+                                "own fits")
+              : plan.fit_beds == 1
+                  ? std::string("; one run per level: the features counted as independent, "
+                                "so it may be too narrow")
+                  : std::string("; fewer than two fit beds ran every level, so their scatter "
+                                "is not measured"))},
+        {"profile_interval", {profile_fit.lo, profile_fit.hi}},
+        {"fit_beds", plan.fit_beds},
+        {"per_bed_theta", per_bed},
+        {"bed_scatter",
+         {{"sd", bed_scatter.sd},
+          {"half_width", bed_scatter.half_width},
+          {"widened", bed_scatter.widened}}},
+        {"at_range_bound", pfit.at_bound},
+        {"chi2", pfit.chi2},
+        {"features", pfit.n},
+        {"fitted_on", fitted},
+        {"run_thetas", pts_json},
+        {"chi2_profile", prof}};
     io::SvgPlot plot;
     plot.title = "Fit of " + L.parameter + " (" + L.id + ")";
     plot.x_label = L.parameter + " (" + L.unit + ")";
@@ -895,6 +970,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                  {"seeds", plan.seeds},
                  {"beds", bed_sharing_name(o.beds)},
                  {"fit_levels", plan.fit_levels},
+                 {"fit_beds", plan.fit_beds},
                  {"probe_levels", o.probe_levels},
                  {"attempts", attempts},
                  {"runs_executed_now", runs_ran},
@@ -1264,8 +1340,29 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (const auto& t : fit_json["run_thetas"]) md << " " << num(t.get<double>(), 4);
     md << " " << mech[lead].unit << " on the fitted conditions; χ²_min = " << fixed(pfit.chi2, 1)
        << " on " << pfit.n << " features; interval where Δχ² ≤ " << num(pfit.scale)
-       << (pfit.at_bound ? " (the best fit is at the range's bound)" : "")
-       << ".\n\n![fit](plots/fit_profile.png)\n\n";
+       << (pfit.at_bound ? " (the best fit is at the range's bound)" : "") << ".";
+    if (plan.fit_beds > 1)
+      md << " Each fit level ran on " << plan.fit_beds << " beds.";
+    else
+      md << " Each fit level is one run on the first bed, and the profile counts the features' "
+            "noise as independent where one run moves many of them together, so the interval "
+            "may be too narrow (docs/diagnosis.md, the nineteenth look); `--fit-beds 2` or more "
+            "also measures the levels' scatter.";
+    if (plan.fit_beds > 1 && bed_scatter.per_bed.size() < 2)
+      md << " Fewer than two of them ran every level, so their scatter is not measured and the "
+            "interval is the profile's alone.";
+    if (bed_scatter.per_bed.size() >= 2) {
+      md << " Fitted from each bed's levels alone (the base and probe points shared):";
+      for (double t : bed_scatter.per_bed) md << " " << num(t, 4);
+      md << " " << mech[lead].unit << "; their mean's 95 % half-width, t sd / √B, is "
+         << num(bed_scatter.half_width, 3) << " "
+         << (bed_scatter.widened
+                 ? "and widens the profile's interval to the one above (the profile counts "
+                   "each feature's noise as independent; one run moves many features together)"
+                 : "and the profile's interval already covers it")
+         << ".";
+    }
+    md << "\n\n![fit](plots/fit_profile.png)\n\n";
     if (held_check.tested()) {
       md << "**Held out** (";
       for (std::size_t k = 0; k < held_check.conditions.size(); ++k)

@@ -30,6 +30,11 @@ struct DiagnoseOptions {
   /// diagnoses on the same base sharing one store reuse each other's identical runs.
   std::filesystem::path runs_dir;
   int budget = 0;  ///< runs allowed; 0: the default (2 seeds, 3 fit levels)
+  /// Beds each fit level runs on (1 … the plan's seeds): the level's point averages them, and
+  /// with two or more the fit's interval also covers the scatter of the fits made from each
+  /// bed's levels alone (widen_by_bed_scatter). Costs fit levels × fitted conditions × this per
+  /// attempt. 1: one run per level, the layout until 2026-12-25.
+  int fit_beds = 1;
   /// The simulated beds: each condition its own (per_condition), or bed s in every condition
   /// on one seed (shared: the layout until 2026-12-25). diagnosis/bed_seeds.h.
   BedSharing beds = BedSharing::per_condition;
@@ -73,14 +78,17 @@ struct DiagnoseOptions {
 struct BudgetPlan {
   int seeds = 2;
   int fit_levels = 3;
-  int runs = 0;     ///< the plan's total, if every attempt fits a mechanism
-  int minimum = 0;  ///< the smallest budget that can run at all
+  int fit_beds = 1;  ///< beds per fit level (DiagnoseOptions::fit_beds)
+  int runs = 0;      ///< the plan's total, if every attempt fits a mechanism
+  int minimum = 0;   ///< the smallest budget that can run at all
 };
 /// The most seeds (bed realisations) a budget buys: 16 since 2026-12-22 (8 before), for the
 /// thirteenth look's twelve-bed harness (docs/diagnosis.md).
 inline constexpr int kMaxSeeds = 16;
-/// C conditions (Cf fitted), M mechanisms, F of them with a far probe (--probe-levels 2).
-/// budget 0: seeds 2, levels 3. Otherwise the
+/// C conditions (Cf fitted), M mechanisms, F of them with a far probe (--probe-levels 2),
+/// `fit_beds` runs per fit level and fitted condition (1 … the plan's seeds: the beds are the
+/// base runs' first ones, so more than the seeds would run beds no base run measured;
+/// std::invalid_argument, naming --fit-beds, otherwise). budget 0: seeds 2, levels 3. Otherwise the
 /// largest plan within it: a third level, then seeds (2 at least, to kMaxSeeds), then levels
 /// (to 5);
 /// std::invalid_argument below the minimum (2 seeds, 2 levels), saying what it is, or for
@@ -89,7 +97,7 @@ inline constexpr int kMaxSeeds = 16;
 /// at least: one bed cannot tell the diagnosis how much another bed differs, and without that
 /// every mismatch looks significant (with one, the blinded null case named a mechanism).
 BudgetPlan plan_budget(int budget, int conditions, int fitted, int mechanisms, int far_probes = 0,
-                       int attempts = 1);
+                       int attempts = 1, int fit_beds = 1);
 
 /// A signature run that failed: its condition, its bed's seed (bin.seed) and where its log is.
 struct FailedRun {

@@ -3,6 +3,7 @@
 #include "diagnosis/number_text.h"
 
 #include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/students_t.hpp>
 
 #include <Eigen/Dense>
 
@@ -766,6 +767,32 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
   const double span = range_hi - range_lo;
   F.at_bound = F.theta <= range_lo + 1e-3 * span || F.theta >= range_hi - 1e-3 * span;
   return F;
+}
+
+BedScatter widen_by_bed_scatter(ParameterFit& fit, const std::vector<double>& per_bed,
+                                double range_lo, double range_hi) {
+  BedScatter b;
+  for (double t : per_bed)
+    if (!std::isfinite(t))
+      throw std::invalid_argument("widen_by_bed_scatter: a bed's fitted θ is not finite");
+  b.per_bed = per_bed;
+  const std::size_t n = per_bed.size();
+  if (n < 2) return b;
+  double mean = 0.0;
+  for (double t : per_bed) mean += t;
+  mean /= static_cast<double>(n);
+  double ss = 0.0;
+  for (double t : per_bed) ss += (t - mean) * (t - mean);
+  b.sd = std::sqrt(ss / static_cast<double>(n - 1));
+  const boost::math::students_t dist(static_cast<double>(n - 1));
+  b.half_width = boost::math::quantile(boost::math::complement(dist, 0.025)) * b.sd /
+                 std::sqrt(static_cast<double>(n));
+  const double lo = std::max(range_lo, fit.theta - b.half_width);
+  const double hi = std::min(range_hi, fit.theta + b.half_width);
+  b.widened = lo < fit.lo || hi > fit.hi;
+  fit.lo = std::min(fit.lo, lo);
+  fit.hi = std::max(fit.hi, hi);
+  return b;
 }
 
 std::vector<ChannelError> channel_errors(const std::vector<Residual>& res) {

@@ -229,6 +229,28 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
                            const std::vector<std::string>& conditions, double range_lo,
                            double range_hi);
 
+/// What the fits made from each bed's fit levels alone say about a fit whose levels ran on
+/// B ≥ 2 beds (DiagnoseOptions::fit_beds).
+struct BedScatter {
+  std::vector<double> per_bed;  ///< θ̂ from each bed's levels alone (with the shared points)
+  double sd = 0.0;              ///< their standard deviation (n − 1), parameter unit
+  /// t₀.₉₇₅(B − 1) sd / √B: the 95 % half-width of a mean of B such fits, parameter unit
+  double half_width = 0.0;
+  bool widened = false;  ///< the profile interval did not already cover θ̂ ± half_width
+};
+
+/// Widens `fit`'s interval to cover θ̂ ± t₀.₉₇₅(B − 1) s/√B within [range_lo, range_hi], s the
+/// standard deviation of `per_bed` (B fits, each from one bed's fit levels and the points the
+/// beds share: base and probe). Why: the profile's Δχ² counts each feature's noise as
+/// independent, but one run moves many features together (a deeper pass draws harder and
+/// presses more), and the response surface bends with its noisiest points; the beds' own fits
+/// carry all of that (docs/diagnosis.md, the nineteenth look). Their mean's spread, s/√B,
+/// stands for the B-bed fit's; a Student t, as B is small. Never narrows. B < 2: nothing
+/// to measure, `fit` unchanged and the scatter empty. std::invalid_argument for a non-finite
+/// θ in `per_bed`.
+BedScatter widen_by_bed_scatter(ParameterFit& fit, const std::vector<double>& per_bed,
+                                double range_lo, double range_hi);
+
 /// Error of one channel in one condition: RMS z over its scored features and the absolute
 /// error of its steady mean.
 struct ChannelError {

@@ -227,6 +227,35 @@ TEST_CASE(
   CHECK(a["ranking"] == p["ranking"]);
   CHECK(a["fit"] == p["fit"]);
 
+  // Each fit level on both beds (--fit-beds 2; 2 more fit runs, so --budget 28): the first
+  // bed's level runs are reused, and the fit from its levels alone is the one-bed fit, to the
+  // last digit; the interval covers the profile's and the two beds' own fits' scatter.
+  std::vector<std::string> beds2 = machinery;
+  *(std::find(beds2.begin(), beds2.end(), "--budget") + 1) = "28";
+  beds2.insert(beds2.end(), {"--fit-beds", "2", "--recordings",
+                             dir.file("positive") + "/recordings", "--out", dir.file("beds2")});
+  const int beds2_rc = run_program(beds2, dir.path() / "beds2.txt");
+  INFO(test::read_text(dir.path() / "beds2.txt"));
+  REQUIRE(beds2_rc == 0);
+  const auto b2 = read_json(dir.file("beds2") + "/diagnosis.json");
+  CHECK(b2.at("budget").at("fit_beds") == 2);
+  CHECK(b2.at("ranking") == p.at("ranking"));
+  const auto& f2 = b2.at("fit");
+  REQUIRE(f2.at("per_bed_theta").size() == 2);
+  CHECK(f2.at("per_bed_theta").at(0).get<double>() ==
+        Approx(p.at("fit").at("theta").get<double>()).epsilon(1e-12));
+  const double lo = f2.at("interval").at(0).get<double>(),
+               hi = f2.at("interval").at(1).get<double>();
+  CHECK(lo <= f2.at("profile_interval").at(0).get<double>());
+  CHECK(hi >= f2.at("profile_interval").at(1).get<double>());
+  const double half = f2.at("bed_scatter").at("half_width").get<double>();
+  const double theta = f2.at("theta").get<double>();
+  CHECK(half > 0.0);
+  CHECK(lo <= std::max(theta - half, 0.0) + 1e-12);  // the rolling friction's range: 0 … 0.5
+  CHECK(hi >= std::min(theta + half, 0.5) - 1e-12);
+  // Run now: the second bed's 2 level runs and 4 final runs at the new θ̂.
+  CHECK(b2.at("budget").at("runs_executed_now") == 6);
+
   // The same case with two probe levels: the next test case, [validation] (five minutes).
 }
 

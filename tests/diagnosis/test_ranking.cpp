@@ -265,6 +265,143 @@ TEST_CASE("the budget buys a third level, then seeds, then levels, and refuses t
   CHECK_THROWS_WITH(plan_budget(534, 3, 1, 8, 0, 9), Catch::Contains("allowed 1"));
 }
 
+TEST_CASE("fit beds cost levels × fitted conditions × beds, and no more beds than seeds",
+          "[diagnosis]") {
+  // The harness' 483-run plan (16 seeds, 3 levels, one fitted condition) with 4 beds a level:
+  // 3 × 1 × 4 = 12 fit runs instead of 3, so 492 keeps 16 seeds and 491 buys 15.
+  const BudgetPlan four = plan_budget(492, 3, 1, 8, 0, 1, 4);
+  CHECK(four.seeds == 16);
+  CHECK(four.fit_levels == 3);
+  CHECK(four.fit_beds == 4);
+  CHECK(four.runs == 492);
+  CHECK(plan_budget(491, 3, 1, 8, 0, 1, 4).seeds == 15);
+  CHECK(plan_budget(483, 3, 1, 8).fit_beds == 1);
+  // Two attempts pay for the fit beds twice; two fitted conditions twice over.
+  CHECK(plan_budget(0, 3, 1, 8, 0, 2, 2).runs == plan_budget(0, 3, 1, 8, 0, 2).runs + 2 * 3);
+  CHECK(plan_budget(0, 3, 2, 8, 0, 1, 2).runs == plan_budget(0, 3, 2, 8).runs + 3 * 2);
+  // The default plan has 2 seeds: a third fit bed would run a bed no base run measured.
+  CHECK_THROWS_WITH(plan_budget(0, 3, 1, 8, 0, 1, 3),
+                    Catch::Contains("--fit-beds 3: more than the default plan's 2 seeds"));
+  CHECK_THROWS_WITH(plan_budget(0, 3, 1, 8, 0, 1, 0), Catch::Contains("--fit-beds 0"));
+  // With a budget the plan starts at as many seeds as fit beds: 2 × 4 × 3 base and final,
+  // 8 × 3 × 4 signature and 2 × 4 fit runs are 128 at least.
+  CHECK(plan_budget(128, 3, 1, 8, 0, 1, 4).seeds == 4);
+  CHECK(plan_budget(128, 3, 1, 8, 0, 1, 4).fit_levels == 2);
+  CHECK_THROWS_WITH(plan_budget(127, 3, 1, 8, 0, 1, 4),
+                    Catch::Contains("below the minimum 128 runs") && Catch::Contains("4 seeds") &&
+                        Catch::Contains("× 4 fit beds"));
+}
+
+TEST_CASE("the fit beds' own fits widen the interval by t sd over root B and never narrow it",
+          "[diagnosis]") {
+  ParameterFit f;
+  f.theta = 2.5;
+  f.lo = 2.0;
+  f.hi = 3.0;
+  // 1, 2, 3, 4: sd √(5/3); t₀.₉₇₅(3) = 3.18245: half-width 3.18245 × 1.29099 / 2 = 2.05426.
+  ParameterFit a = f;
+  const BedScatter s = widen_by_bed_scatter(a, {1.0, 2.0, 3.0, 4.0}, 0.0, 10.0);
+  CHECK(s.sd == Approx(std::sqrt(5.0 / 3.0)).epsilon(1e-12));
+  CHECK(s.half_width == Approx(3.182446305 * std::sqrt(5.0 / 3.0) / 2.0).epsilon(1e-8));
+  CHECK(s.widened);
+  CHECK(a.lo == Approx(2.5 - s.half_width).epsilon(1e-12));
+  CHECK(a.hi == Approx(2.5 + s.half_width).epsilon(1e-12));
+  CHECK(a.theta == 2.5);
+  // Clamped to the range.
+  ParameterFit b = f;
+  (void)widen_by_bed_scatter(b, {1.0, 2.0, 3.0, 4.0}, 1.0, 4.0);
+  CHECK(b.lo == 1.0);
+  CHECK(b.hi == 4.0);
+  // A profile interval wider than the scatter's is kept as it is.
+  ParameterFit c = f;
+  c.lo = -10.0;
+  c.hi = 10.0;
+  CHECK_FALSE(widen_by_bed_scatter(c, {1.0, 2.0, 3.0, 4.0}, -20.0, 20.0).widened);
+  CHECK(c.lo == -10.0);
+  CHECK(c.hi == 10.0);
+  // One bed measures no scatter.
+  ParameterFit d = f;
+  const BedScatter one = widen_by_bed_scatter(d, {7.0}, 0.0, 10.0);
+  CHECK(one.half_width == 0.0);
+  CHECK_FALSE(one.widened);
+  CHECK(d.lo == 2.0);
+  CHECK(d.hi == 3.0);
+  CHECK_THROWS_AS(widen_by_bed_scatter(d, {1.0, std::nan("")}, 0.0, 10.0), std::invalid_argument);
+}
+
+TEST_CASE("runs that move every feature together: the fit beds' scatter covers the truth",
+          "[diagnosis]") {
+  // 14 features respond as a_k θ (a_k 0.5 … 1.5), recorded at θ = 3.3 with σ 0.05. Each run
+  // also carries a shock g a_k, g ~ N(0, 0.6²) shared by its features (a run that acts as if
+  // at another θ), and its own noise N(0, 0.1²) per feature. Every point's se is its marginal
+  // one (√(0.6² a_k² + 0.1²), over √runs), as diagnose floors it at the beds' spread. The
+  // base point averages 16 beds; each of 3 levels, 4 fit beds. The profile counts the 14
+  // features as independent where one shock moves them all, so its interval is too narrow;
+  // the beds' own fits see the shock, and the widened interval covers the truth about 95 %.
+  const int n = 14, beds = 4, draws = 400;
+  const double truth = 3.3, shock = 0.6, own = 0.1, rec_se = 0.05;
+  const std::vector<double> levels{2.0, 4.0, 6.0};
+  std::mt19937_64 rng(20261225);
+  std::normal_distribution<double> z(0.0, 1.0);
+  auto slope = [&](int k) { return 0.5 + static_cast<double>(k) / (n - 1); };
+  auto marginal = [&](int k) { return std::hypot(shock * slope(k), own); };
+  // One point at θ: the mean of `runs` runs.
+  auto point = [&](double t, int runs) {
+    FitPoint p{t, {}};
+    std::vector<double> g(static_cast<std::size_t>(runs));
+    for (double& x : g) x = shock * z(rng);
+    for (int k = 0; k < n; ++k) {
+      double v = 0.0;
+      for (double gr : g) v += slope(k) * (t + gr) + own * z(rng);
+      const double se = marginal(k) / std::sqrt(static_cast<double>(runs));
+      p.simulated.push_back(
+          {fname(k, "c.depth.f"), "c", "depth", "w", "mm", v / runs, se, runs, true});
+    }
+    return p;
+  };
+  int covered_profile = 0, covered_widened = 0;
+  for (int d = 0; d < draws; ++d) {
+    FeatureSet rec;
+    for (int k = 0; k < n; ++k)
+      rec.push_back({fname(k, "c.depth.f"), "c", "depth", "w", "mm",
+                     slope(k) * truth + rec_se * z(rng), rec_se, 16, true});
+    const FitPoint base = point(0.0, 16);
+    // Each bed's level runs, and their mean per level.
+    std::vector<std::vector<FitPoint>> bed_levels(beds);
+    for (int b = 0; b < beds; ++b)
+      for (double t : levels) bed_levels[b].push_back(point(t, 1));
+    std::vector<FitPoint> pooled{base};
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+      FitPoint m{levels[l], bed_levels[0][l].simulated};
+      for (int k = 0; k < n; ++k) {
+        double v = 0.0;
+        for (int b = 0; b < beds; ++b) v += bed_levels[b][l].simulated[k].value;
+        m.simulated[k].value = v / beds;
+        m.simulated[k].se = marginal(k) / std::sqrt(static_cast<double>(beds));
+        m.simulated[k].repeats = beds;
+      }
+      pooled.push_back(m);
+    }
+    ParameterFit fit = fit_parameter(rec, pooled, {"c"}, 0.0, 10.0);
+    if (fit.lo <= truth && truth <= fit.hi) ++covered_profile;
+    std::vector<double> per_bed;
+    for (int b = 0; b < beds; ++b) {
+      std::vector<FitPoint> pts{base};
+      pts.insert(pts.end(), bed_levels[b].begin(), bed_levels[b].end());
+      per_bed.push_back(fit_parameter(rec, pts, {"c"}, 0.0, 10.0).theta);
+    }
+    (void)widen_by_bed_scatter(fit, per_bed, 0.0, 10.0);
+    if (fit.lo <= truth && truth <= fit.hi) ++covered_widened;
+  }
+  const double profile = static_cast<double>(covered_profile) / draws;
+  const double widened = static_cast<double>(covered_widened) / draws;
+  INFO("coverage: profile " << profile << ", widened " << widened);
+  // The profile alone misses far more often than its nominal 5 %.
+  CHECK(profile < 0.8);
+  // Widened, within 4 binomial standard errors (√(0.95 · 0.05 / 400) ≈ 0.011) of 95 %.
+  CHECK(widened > 0.95 - 4 * 0.011);
+}
+
 TEST_CASE("signatures on several beds average, and their scatter widens the error", "[diagnosis]") {
   auto sig = [](std::vector<std::pair<std::string, std::pair<double, double>>> slope) {
     return Signature{"m", 2.0, std::move(slope)};
