@@ -640,7 +640,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
   PhaseResult pf, pfinal;
   int lead = -1;
   ParameterFit pfit;
-  BedScatter bed_scatter;  // the fit beds' own fits (--fit-beds ≥ 2)
+  BedJackknife jackknife;  // leaving one fit bed out at a time (--fit-beds ≥ 2)
   // Fits `top` (a ranking's first candidate) and reruns every condition at θ̂: sets lead, pf,
   // pfit, final_runs, pfinal, after_res, after, held_check and fit_json.
   int earlier_ran = 0, earlier_skipped = 0, earlier_failed = 0;  // withdrawn leaders' runs
@@ -667,7 +667,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       if (near(L.base) || near(L.probe) || near(far[lead]) ||
           std::any_of(levels.begin(), levels.end(), [&](double a) { return near(a); }))
         t = std::clamp(t + 0.05 * (L.hi - L.lo), L.lo, L.hi);
-      levels.push_back(t);
+      // Still on another level (both clamped to the range's end): one run set there, not two
+      // pooling the same runs as if they were independent.
+      if (std::none_of(levels.begin(), levels.end(), [&](double a) { return near(a); }))
+        levels.push_back(t);
     }
     // Each level on the first fit_beds beds of every fitted condition (the base runs' beds).
     std::vector<RunSpec> fit_runs;
@@ -691,13 +694,13 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       pts.push_back(
           {far[lead], restrict(ev.far_probe.at(static_cast<std::size_t>(probe_of[lead])))});
     const std::size_t shared_points = pts.size();  // base and probe(s): every bed's fit has them
-    // A level's point: the runs at θ = t (of bed `bed`, or of every bed with bed < 0) that ran,
-    // if each fitted condition has one.
-    auto level_point = [&](double t, int bed) -> std::optional<FitPoint> {
+    // A level's point: the runs at θ = t (of every bed but `left_out`; < 0: of every bed) that
+    // ran, if each fitted condition has one.
+    auto level_point = [&](double t, int left_out) -> std::optional<FitPoint> {
       std::vector<std::size_t> idx;
       std::set<std::string> have;
       for (std::size_t k = 0; k < fit_runs.size(); ++k)
-        if (fit_runs[k].theta == t && (bed < 0 || fit_runs[k].bed == bed) && !pf.dirs[k].empty()) {
+        if (fit_runs[k].theta == t && fit_runs[k].bed != left_out && !pf.dirs[k].empty()) {
           idx.push_back(k);
           have.insert(fit_runs[k].condition);
         }
@@ -719,31 +722,41 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     };
     floor_at_spread(pts);
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
-    // With two or more fit beds, the fit from each bed's levels alone (a bed that lost a level
-    // is left out): their scatter is what the profile's independent-feature Δχ² cannot see.
-    std::vector<double> per_bed;
+    // With two or more fit beds, the fit again with each bed's level runs left out (the same
+    // fit of fewer runs: its errors floored at spread / √(B − 1)); a bed that lost a level is
+    // left out of the jackknife too.
+    std::vector<double> leave_one_out;
+    std::vector<int> ran(static_cast<std::size_t>(plan.fit_beds), 0);  // each bed's fit runs
+    for (std::size_t k = 0; k < fit_runs.size(); ++k)
+      if (!pf.dirs[k].empty()) ++ran[static_cast<std::size_t>(fit_runs[k].bed)];
+    const int per_bed_runs = static_cast<int>(levels.size() * fitted.size());
     for (int b = 0; plan.fit_beds >= 2 && b < plan.fit_beds; ++b) {
+      if (ran[static_cast<std::size_t>(b)] != per_bed_runs) continue;
       std::vector<FitPoint> own(pts.begin(),
                                 pts.begin() + static_cast<std::ptrdiff_t>(shared_points));
       for (double t : levels)
         if (std::optional<FitPoint> p = level_point(t, b)) own.push_back(std::move(*p));
       if (own.size() != shared_points + levels.size()) continue;
       floor_at_spread(own);
-      per_bed.push_back(fit_parameter(recorded, own, fitted, L.lo, L.hi).theta);
+      leave_one_out.push_back(fit_parameter(recorded, own, fitted, L.lo, L.hi).theta);
     }
     const ParameterFit profile_fit = pfit;
-    bed_scatter = widen_by_bed_scatter(pfit, per_bed, L.lo, L.hi);
+    jackknife = widen_by_bed_jackknife(pfit, leave_one_out, L.lo, L.hi);
     progress << "diagnose: " << L.id << " fitted on";
     for (const std::string& f : fitted) progress << " " << f;
     progress << ": " << L.parameter << " = " << num(pfit.theta, 4) << " [" << num(pfit.lo, 4)
              << ", " << num(pfit.hi, 4) << "]" << (L.unit == "1" ? "" : " " + L.unit) << "\n";
-    if (per_bed.size() >= 2) {
-      progress << "diagnose: each fit bed's levels alone:";
-      for (double t : per_bed) progress << " " << num(t, 4);
-      progress << " (sd " << num(bed_scatter.sd, 3) << ", ±" << num(bed_scatter.half_width, 3)
-               << " for their mean; the profile's interval [" << num(profile_fit.lo, 4) << ", "
+    if (plan.fit_beds >= 2 && leave_one_out.size() < 2)
+      progress << "diagnose: fewer than two of the " << plan.fit_beds
+               << " fit beds ran every level: the jackknife is not measured, the interval is the "
+                  "profile's\n";
+    if (leave_one_out.size() >= 2) {
+      progress << "diagnose: each fit bed left out:";
+      for (double t : leave_one_out) progress << " " << num(t, 4);
+      progress << " (jackknife se " << num(jackknife.se, 3) << ", ±" << num(jackknife.half_width, 3)
+               << "; the profile's interval [" << num(profile_fit.lo, 4) << ", "
                << num(profile_fit.hi, 4) << "]"
-               << (bed_scatter.widened ? ", widened to cover it)" : ", covers it)") << "\n";
+               << (jackknife.widened ? ", widened to cover it)" : ", covers it)") << "\n";
     }
     for (const std::string& c : order)
       for (int s = 0; s < plan.seeds; ++s)
@@ -777,21 +790,21 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         {"interval", {pfit.lo, pfit.hi}},
         {"interval_note",
          "Δχ² ≤ " + num(pfit.scale, 3) + " about the minimum (95 %: 3.84 × max(1, χ²/dof))" +
-             (per_bed.size() >= 2
-                  ? std::string(", and θ̂ ± t(0.975, B − 1) sd / √B of the B fit beds' "
-                                "own fits")
+             (leave_one_out.size() >= 2
+                  ? std::string(", and θ̂ ± t(0.975, B − 1) × the jackknife's se, leaving out "
+                                "each of the B fit beds that ran every level")
               : plan.fit_beds == 1
                   ? std::string("; one run per level: the features counted as independent, "
                                 "so it may be too narrow")
-                  : std::string("; fewer than two fit beds ran every level, so their scatter "
+                  : std::string("; fewer than two fit beds ran every level, so the jackknife "
                                 "is not measured"))},
         {"profile_interval", {profile_fit.lo, profile_fit.hi}},
         {"fit_beds", plan.fit_beds},
-        {"per_bed_theta", per_bed},
-        {"bed_scatter",
-         {{"sd", bed_scatter.sd},
-          {"half_width", bed_scatter.half_width},
-          {"widened", bed_scatter.widened}}},
+        {"leave_one_bed_out_theta", leave_one_out},
+        {"bed_jackknife",
+         {{"se", jackknife.se},
+          {"half_width", jackknife.half_width},
+          {"widened", jackknife.widened}}},
         {"at_range_bound", pfit.at_bound},
         {"chi2", pfit.chi2},
         {"features", pfit.n},
@@ -1348,18 +1361,18 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
             "noise as independent where one run moves many of them together, so the interval "
             "may be too narrow (docs/diagnosis.md, the nineteenth look); `--fit-beds 2` or more "
             "also measures the levels' scatter.";
-    if (plan.fit_beds > 1 && bed_scatter.per_bed.size() < 2)
-      md << " Fewer than two of them ran every level, so their scatter is not measured and the "
+    if (plan.fit_beds > 1 && jackknife.leave_one_out.size() < 2)
+      md << " Fewer than two of them ran every level, so the jackknife is not measured and the "
             "interval is the profile's alone.";
-    if (bed_scatter.per_bed.size() >= 2) {
-      md << " Fitted from each bed's levels alone (the base and probe points shared):";
-      for (double t : bed_scatter.per_bed) md << " " << num(t, 4);
-      md << " " << mech[lead].unit << "; their mean's 95 % half-width, t sd / √B, is "
-         << num(bed_scatter.half_width, 3) << " "
-         << (bed_scatter.widened
-                 ? "and widens the profile's interval to the one above (the profile counts "
-                   "each feature's noise as independent; one run moves many features together)"
-                 : "and the profile's interval already covers it")
+    if (jackknife.leave_one_out.size() >= 2) {
+      md << " Fitted again with each bed's level runs left out:";
+      for (double t : jackknife.leave_one_out) md << " " << num(t, 4);
+      md << " " << mech[lead].unit << "; the jackknife's standard error is " << num(jackknife.se, 3)
+         << ", and θ̂ ± t₀.₉₇₅ × it (" << num(jackknife.half_width, 3) << ") "
+         << (jackknife.widened
+                 ? "widens the profile's interval to the one above (the profile counts each "
+                   "feature's noise as independent; one run moves many features together)"
+                 : "lies inside the profile's interval")
          << ".";
     }
     md << "\n\n![fit](plots/fit_profile.png)\n\n";
@@ -1413,7 +1426,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
      << runs_ran << " runs now, " << runs_reused << " reused from the store (earlier diagnoses), "
      << runs_failed << " failed; " << fixed(wall / 60, 1) << " min wall with " << o.jobs
      << " at once. Plan: " << plan.seeds << " seed(s) per condition, " << plan.fit_levels
-     << " fit levels (" << plan.runs << " runs; minimum " << plan.minimum << ").\n";
+     << " fit levels"
+     << (plan.fit_beds > 1 ? " on " + std::to_string(plan.fit_beds) + " beds each" : std::string())
+     << " (" << plan.runs << " runs; minimum " << plan.minimum << ").\n";
   result.report_path = o.out_dir / "report.md";
   scenarios::write_text_atomic(result.report_path, md.str());
 

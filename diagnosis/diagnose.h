@@ -31,9 +31,9 @@ struct DiagnoseOptions {
   std::filesystem::path runs_dir;
   int budget = 0;  ///< runs allowed; 0: the default (2 seeds, 3 fit levels)
   /// Beds each fit level runs on (1 … the plan's seeds): the level's point averages them, and
-  /// with two or more the fit's interval also covers the scatter of the fits made from each
-  /// bed's levels alone (widen_by_bed_scatter). Costs fit levels × fitted conditions × this per
-  /// attempt. 1: one run per level, the layout until 2026-12-25.
+  /// with two or more the fit's interval also covers the delete-one-bed jackknife's
+  /// (widen_by_bed_jackknife). Costs fit levels × fitted conditions × this per attempt. 1: one
+  /// run per level, the layout until 2026-12-25.
   int fit_beds = 1;
   /// The simulated beds: each condition its own (per_condition), or bed s in every condition
   /// on one seed (shared: the layout until 2026-12-25). diagnosis/bed_seeds.h.
@@ -89,9 +89,10 @@ inline constexpr int kMaxSeeds = 16;
 /// `fit_beds` runs per fit level and fitted condition (1 … the plan's seeds: the beds are the
 /// base runs' first ones, so more than the seeds would run beds no base run measured;
 /// std::invalid_argument, naming --fit-beds, otherwise). budget 0: seeds 2, levels 3. Otherwise the
-/// largest plan within it: a third level, then seeds (2 at least, to kMaxSeeds), then levels
-/// (to 5);
-/// std::invalid_argument below the minimum (2 seeds, 2 levels), saying what it is, or for
+/// largest plan within it: a third level, then seeds (max(2, fit_beds) at least, to
+/// kMaxSeeds), then levels (to 5);
+/// std::invalid_argument below the minimum (max(2, fit_beds) seeds, 2 levels), saying what it
+/// is, or for
 /// `attempts` (leaders that may be fitted, DiagnoseOptions::attempts: each a fit and its final
 /// runs) outside 1 … M. Two seeds
 /// at least: one bed cannot tell the diagnosis how much another bed differs, and without that

@@ -684,19 +684,34 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
       for (const Feature& f : p.simulated)
         if (f.name == r.name) ys.push_back({p.theta, &f});
     if (ys.size() < points.size()) continue;  // a feature some runs lack
+    // Weighted least squares, each point by 1/se²: a point averaging sixteen beds (the base)
+    // counts for more than one averaging a few (a fit level). Unweighted, the fit levels' noise
+    // bent the curve away from the base point, and the rolling case's χ² profile had a second
+    // minimum at the base model (docs/diagnosis.md, the nineteenth look).
     Eigen::MatrixXd X(ys.size(), order + 1);
-    Eigen::VectorXd y(ys.size());
-    double se2 = 0.0;
+    Eigen::VectorXd y(ys.size()), w(ys.size());
     for (std::size_t k = 0; k < ys.size(); ++k) {
       const double u = (ys[k].first - c0) / h;
       for (int j = 0; j <= order; ++j) X(k, j) = std::pow(u, j);
       y(k) = ys[k].second->value;
-      se2 += ys[k].second->se * ys[k].second->se;
+      const double se = ys[k].second->se;
+      w(k) = se > 0.0 ? 1.0 / (se * se) : 0.0;
     }
-    // The fitted curve averages the runs: its noise is about one run's over √(points / terms).
-    const double npts = static_cast<double>(ys.size());
-    const double se_sim = std::sqrt(se2 / npts * (order + 1) / npts);
-    models.push_back({r.value, r.se, X.colPivHouseholderQr().solve(y), se_sim});
+    if (w.maxCoeff() <= 0.0) w.setOnes();  // no errors at all: every point alike
+    const double wmax = w.maxCoeff();
+    for (Eigen::Index k = 0; k < w.size(); ++k)
+      if (w(k) <= 0.0) w(k) = wmax;  // a point without an error: as sure as the surest
+    const Eigen::VectorXd sw = w.cwiseSqrt();
+    const Eigen::MatrixXd Xw = sw.asDiagonal() * X;
+    const Eigen::VectorXd coef = Xw.colPivHouseholderQr().solve(sw.asDiagonal() * y);
+    // The fitted curve's noise: its variance x(θ)ᵀ (XᵀWX)⁻¹ x(θ), averaged over the points'
+    // θ (the mean leverage; with equal errors se² (terms / points), as before the weights).
+    const Eigen::MatrixXd cov =
+        (Xw.transpose() * Xw).completeOrthogonalDecomposition().pseudoInverse();
+    double var = 0.0;
+    for (Eigen::Index k = 0; k < X.rows(); ++k) var += X.row(k) * cov * X.row(k).transpose();
+    const double se_sim = std::sqrt(std::max(0.0, var / static_cast<double>(X.rows())));
+    models.push_back({r.value, r.se, coef, se_sim});
   }
   if (models.empty())
     throw std::invalid_argument(
@@ -769,24 +784,23 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
   return F;
 }
 
-BedScatter widen_by_bed_scatter(ParameterFit& fit, const std::vector<double>& per_bed,
-                                double range_lo, double range_hi) {
-  BedScatter b;
-  for (double t : per_bed)
+BedJackknife widen_by_bed_jackknife(ParameterFit& fit, const std::vector<double>& leave_one_out,
+                                    double range_lo, double range_hi) {
+  BedJackknife b;
+  for (double t : leave_one_out)
     if (!std::isfinite(t))
-      throw std::invalid_argument("widen_by_bed_scatter: a bed's fitted θ is not finite");
-  b.per_bed = per_bed;
-  const std::size_t n = per_bed.size();
+      throw std::invalid_argument("widen_by_bed_jackknife: a leave-one-bed-out θ is not finite");
+  b.leave_one_out = leave_one_out;
+  const std::size_t n = leave_one_out.size();
   if (n < 2) return b;
   double mean = 0.0;
-  for (double t : per_bed) mean += t;
+  for (double t : leave_one_out) mean += t;
   mean /= static_cast<double>(n);
   double ss = 0.0;
-  for (double t : per_bed) ss += (t - mean) * (t - mean);
-  b.sd = std::sqrt(ss / static_cast<double>(n - 1));
+  for (double t : leave_one_out) ss += (t - mean) * (t - mean);
+  b.se = std::sqrt(static_cast<double>(n - 1) / static_cast<double>(n) * ss);
   const boost::math::students_t dist(static_cast<double>(n - 1));
-  b.half_width = boost::math::quantile(boost::math::complement(dist, 0.025)) * b.sd /
-                 std::sqrt(static_cast<double>(n));
+  b.half_width = boost::math::quantile(boost::math::complement(dist, 0.025)) * b.se;
   const double lo = std::max(range_lo, fit.theta - b.half_width);
   const double hi = std::min(range_hi, fit.theta + b.half_width);
   b.widened = lo < fit.lo || hi > fit.hi;

@@ -223,33 +223,41 @@ struct ParameterFit {
 };
 
 /// Fits θ in [range_lo, range_hi] to the recorded features of `conditions`: each feature's
-/// response to θ is a least-squares quadratic (linear with 2 points) through the points;
-/// χ²(θ) over the scored features with σ² = se_rec² + se_sim². Needs ≥ 2 distinct θ.
+/// response to θ is a quadratic (linear with 2 points) through the points by least squares,
+/// each point weighted by 1/se² (since 2026-12-25; unweighted before); χ²(θ) over the scored
+/// features with σ² = se_rec² + se_sim², se_sim² the curve's variance x(θ)ᵀ(XᵀWX)⁻¹x(θ)
+/// averaged over the points' θ. Needs ≥ 2 distinct θ.
 ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoint>& points,
                            const std::vector<std::string>& conditions, double range_lo,
                            double range_hi);
 
-/// What the fits made from each bed's fit levels alone say about a fit whose levels ran on
-/// B ≥ 2 beds (DiagnoseOptions::fit_beds).
-struct BedScatter {
-  std::vector<double> per_bed;  ///< θ̂ from each bed's levels alone (with the shared points)
-  double sd = 0.0;              ///< their standard deviation (n − 1), parameter unit
-  /// t₀.₉₇₅(B − 1) sd / √B: the 95 % half-width of a mean of B such fits, parameter unit
-  double half_width = 0.0;
-  bool widened = false;  ///< the profile interval did not already cover θ̂ ± half_width
+/// What leaving out one fit bed at a time says about a fit whose levels ran on B ≥ 2 beds
+/// (DiagnoseOptions::fit_beds): the delete-one jackknife over the beds.
+struct BedJackknife {
+  /// θ̂ with bed b's level runs left out (the other beds' levels and the shared base and probe
+  /// points), parameter unit; with B = 2, the other bed's fit alone
+  std::vector<double> leave_one_out;
+  /// √((B − 1)/B Σ (θ̂₋b − mean)²): the jackknife's standard error of θ̂, parameter unit
+  double se = 0.0;
+  double half_width = 0.0;  ///< t₀.₉₇₅(B − 1) se, parameter unit
+  bool widened = false;     ///< the profile's interval did not already cover θ̂ ± half_width
 };
 
-/// Widens `fit`'s interval to cover θ̂ ± t₀.₉₇₅(B − 1) s/√B within [range_lo, range_hi], s the
-/// standard deviation of `per_bed` (B fits, each from one bed's fit levels and the points the
-/// beds share: base and probe). Why: the profile's Δχ² counts each feature's noise as
-/// independent, but one run moves many features together (a deeper pass draws harder and
-/// presses more), and the response surface bends with its noisiest points; the beds' own fits
-/// carry all of that (docs/diagnosis.md, the nineteenth look). Their mean's spread, s/√B,
-/// stands for the B-bed fit's; a Student t, as B is small. Never narrows. B < 2: nothing
-/// to measure, `fit` unchanged and the scatter empty. std::invalid_argument for a non-finite
-/// θ in `per_bed`.
-BedScatter widen_by_bed_scatter(ParameterFit& fit, const std::vector<double>& per_bed,
-                                double range_lo, double range_hi);
+/// Widens `fit`'s interval to cover θ̂ ± t₀.₉₇₅(B − 1)·se_J within [range_lo, range_hi], se_J
+/// the delete-one jackknife's standard error from `leave_one_out` (B fits, each with one bed's
+/// level runs left out). Why: the profile's Δχ² counts each feature's noise as independent, but
+/// one run moves many features together (a deeper pass draws harder and presses more), and
+/// the response surface bends with its noisiest points; leaving a bed out carries all of that
+/// (docs/diagnosis.md, the nineteenth look). The jackknife, not the spread of each bed's fit
+/// alone: θ̂ is a nonlinear function of the levels, and a bed's levels alone can put the χ²
+/// minimum elsewhere (the rolling case's went back to the base model on two of four beds); for
+/// a statistic linear in the beds the two agree. A Student t, as B is small. Never narrows: the
+/// union of the two intervals, not a sum in quadrature, because the profile's σ already holds
+/// the levels' noise (counted as independent) and adding the two would count it twice. B < 2:
+/// nothing to measure, `fit` unchanged, se and half-width 0. std::invalid_argument for a
+/// non-finite θ in `leave_one_out`.
+BedJackknife widen_by_bed_jackknife(ParameterFit& fit, const std::vector<double>& leave_one_out,
+                                    double range_lo, double range_hi);
 
 /// Error of one channel in one condition: RMS z over its scored features and the absolute
 /// error of its steady mean.

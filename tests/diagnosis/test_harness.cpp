@@ -228,8 +228,8 @@ TEST_CASE(
   CHECK(a["fit"] == p["fit"]);
 
   // Each fit level on both beds (--fit-beds 2; 2 more fit runs, so --budget 28): the first
-  // bed's level runs are reused, and the fit from its levels alone is the one-bed fit, to the
-  // last digit; the interval covers the profile's and the two beds' own fits' scatter.
+  // bed's level runs are reused, and the fit with the second bed left out is the one-bed fit, to
+  // the last digit; the interval covers the profile's and the jackknife's.
   std::vector<std::string> beds2 = machinery;
   *(std::find(beds2.begin(), beds2.end(), "--budget") + 1) = "28";
   beds2.insert(beds2.end(), {"--fit-beds", "2", "--recordings",
@@ -241,18 +241,26 @@ TEST_CASE(
   CHECK(b2.at("budget").at("fit_beds") == 2);
   CHECK(b2.at("ranking") == p.at("ranking"));
   const auto& f2 = b2.at("fit");
-  REQUIRE(f2.at("per_bed_theta").size() == 2);
-  CHECK(f2.at("per_bed_theta").at(0).get<double>() ==
-        Approx(p.at("fit").at("theta").get<double>()).epsilon(1e-12));
-  const double lo = f2.at("interval").at(0).get<double>(),
-               hi = f2.at("interval").at(1).get<double>();
-  CHECK(lo <= f2.at("profile_interval").at(0).get<double>());
-  CHECK(hi >= f2.at("profile_interval").at(1).get<double>());
-  const double half = f2.at("bed_scatter").at("half_width").get<double>();
+  REQUIRE(f2.at("leave_one_bed_out_theta").size() == 2);
+  const double t0 = f2.at("leave_one_bed_out_theta").at(0).get<double>();  // bed 1's alone
+  const double t1 = f2.at("leave_one_bed_out_theta").at(1).get<double>();  // bed 0's alone
+  CHECK(t1 == Approx(p.at("fit").at("theta").get<double>()).epsilon(1e-12));
+  // Two beds: the jackknife's se |θ₋₀ − θ₋₁| / 2, its half-width t₀.₉₇₅(1) = 12.7062 times
+  // that, and each bound the wider of the profile's and θ̂ ± half-width in the rolling
+  // friction's range, 0 … 0.5.
+  const double lo = f2.at("interval").at(0).get<double>();
+  const double hi = f2.at("interval").at(1).get<double>();
+  const double se = std::abs(t0 - t1) / 2.0;
+  const double half = f2.at("bed_jackknife").at("half_width").get<double>();
   const double theta = f2.at("theta").get<double>();
-  CHECK(half > 0.0);
-  CHECK(lo <= std::max(theta - half, 0.0) + 1e-12);  // the rolling friction's range: 0 … 0.5
-  CHECK(hi >= std::min(theta + half, 0.5) - 1e-12);
+  CHECK(f2.at("bed_jackknife").at("se").get<double>() == Approx(se).epsilon(1e-9));
+  CHECK(half == Approx(12.7062047 * se).epsilon(1e-6));
+  CHECK(lo ==
+        Approx(std::min(f2.at("profile_interval").at(0).get<double>(), std::max(theta - half, 0.0)))
+            .epsilon(1e-12));
+  CHECK(hi ==
+        Approx(std::max(f2.at("profile_interval").at(1).get<double>(), std::min(theta + half, 0.5)))
+            .epsilon(1e-12));
   // Run now: the second bed's 2 level runs and 4 final runs at the new θ̂.
   CHECK(b2.at("budget").at("runs_executed_now") == 6);
 

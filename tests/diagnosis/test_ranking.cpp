@@ -292,44 +292,71 @@ TEST_CASE("fit beds cost levels × fitted conditions × beds, and no more beds t
                         Catch::Contains("× 4 fit beds"));
 }
 
-TEST_CASE("the fit beds' own fits widen the interval by t sd over root B and never narrow it",
-          "[diagnosis]") {
+TEST_CASE(
+    "leaving each fit bed out widens the interval by t times the jackknife's se, never narrowing "
+    "it",
+    "[diagnosis]") {
   ParameterFit f;
   f.theta = 2.5;
   f.lo = 2.0;
   f.hi = 3.0;
-  // 1, 2, 3, 4: sd √(5/3); t₀.₉₇₅(3) = 3.18245: half-width 3.18245 × 1.29099 / 2 = 2.05426.
+  // 1, 2, 3, 4: Σ (θ − 2.5)² = 5, se √(3/4 × 5) = 1.93649; t₀.₉₇₅(3) = 3.182446305: 6.16280.
   ParameterFit a = f;
-  const BedScatter s = widen_by_bed_scatter(a, {1.0, 2.0, 3.0, 4.0}, 0.0, 10.0);
-  CHECK(s.sd == Approx(std::sqrt(5.0 / 3.0)).epsilon(1e-12));
-  CHECK(s.half_width == Approx(3.182446305 * std::sqrt(5.0 / 3.0) / 2.0).epsilon(1e-8));
+  const BedJackknife s = widen_by_bed_jackknife(a, {1.0, 2.0, 3.0, 4.0}, -10.0, 10.0);
+  CHECK(s.se == Approx(std::sqrt(3.75)).epsilon(1e-12));
+  CHECK(s.half_width == Approx(3.182446305 * std::sqrt(3.75)).epsilon(1e-8));
   CHECK(s.widened);
   CHECK(a.lo == Approx(2.5 - s.half_width).epsilon(1e-12));
   CHECK(a.hi == Approx(2.5 + s.half_width).epsilon(1e-12));
   CHECK(a.theta == 2.5);
   // Clamped to the range.
   ParameterFit b = f;
-  (void)widen_by_bed_scatter(b, {1.0, 2.0, 3.0, 4.0}, 1.0, 4.0);
+  (void)widen_by_bed_jackknife(b, {1.0, 2.0, 3.0, 4.0}, 1.0, 4.0);
   CHECK(b.lo == 1.0);
   CHECK(b.hi == 4.0);
-  // A profile interval wider than the scatter's is kept as it is.
+  // Two beds: the jackknife's se is half their difference, as sd / √2 of the two.
+  ParameterFit two = f;
+  CHECK(widen_by_bed_jackknife(two, {2.0, 3.0}, -10.0, 10.0).se == Approx(0.5).epsilon(1e-12));
+  // A profile interval wider than the jackknife's is kept as it is.
   ParameterFit c = f;
   c.lo = -10.0;
   c.hi = 10.0;
-  CHECK_FALSE(widen_by_bed_scatter(c, {1.0, 2.0, 3.0, 4.0}, -20.0, 20.0).widened);
+  CHECK_FALSE(widen_by_bed_jackknife(c, {1.0, 2.0, 3.0, 4.0}, -20.0, 20.0).widened);
   CHECK(c.lo == -10.0);
   CHECK(c.hi == 10.0);
-  // One bed measures no scatter.
+  // One bed measures nothing.
   ParameterFit d = f;
-  const BedScatter one = widen_by_bed_scatter(d, {7.0}, 0.0, 10.0);
+  const BedJackknife one = widen_by_bed_jackknife(d, {7.0}, 0.0, 10.0);
   CHECK(one.half_width == 0.0);
   CHECK_FALSE(one.widened);
   CHECK(d.lo == 2.0);
   CHECK(d.hi == 3.0);
-  CHECK_THROWS_AS(widen_by_bed_scatter(d, {1.0, std::nan("")}, 0.0, 10.0), std::invalid_argument);
+  CHECK_THROWS_AS(widen_by_bed_jackknife(d, {1.0, std::nan("")}, 0.0, 10.0), std::invalid_argument);
 }
 
-TEST_CASE("runs that move every feature together: the fit beds' scatter covers the truth",
+TEST_CASE("the fitted curve weighs each point by its error: a precise base outweighs noisy levels",
+          "[diagnosis]") {
+  // Six features respond as θ; the base point at θ = 0 averages many beds (se 0.01), three
+  // levels are single noisy runs (se 1, off by ±0.5). Recorded at θ = 0 exactly: weighted,
+  // the curves pass through the base and θ̂ is 0; unweighted, the levels' noise would bend them
+  // (the least-squares quadratic through 0, 1.5, 1.5, 3.5 is 0.175 at θ = 0, so θ̂ would move off
+  // it).
+  auto at = [](double t, double off, double se) {
+    FitPoint p{t, {}};
+    for (int k = 0; k < 6; ++k)
+      p.simulated.push_back({fname(k, "c.depth.f"), "c", "depth", "w", "mm", t + off, se, 1, true});
+    return p;
+  };
+  FeatureSet rec = at(0.0, 0.0, 0.01).simulated;
+  const std::vector<FitPoint> pts{at(0.0, 0.0, 0.01), at(1.0, 0.5, 1.0), at(2.0, -0.5, 1.0),
+                                  at(3.0, 0.5, 1.0)};
+  // Over −2 … 4, so that the unweighted curve's root, −0.27, would be inside the range.
+  const ParameterFit F = fit_parameter(rec, pts, {"c"}, -2.0, 4.0);
+  CHECK(F.theta == Approx(0.0).margin(0.01));
+  CHECK_FALSE(F.at_bound);
+}
+
+TEST_CASE("runs that move every feature together: the fit beds' jackknife covers the truth",
           "[diagnosis]") {
   // 14 features respond as a_k θ (a_k 0.5 … 1.5), recorded at θ = 3.3 with σ 0.05. Each run
   // also carries a shock g a_k, g ~ N(0, 0.6²) shared by its features (a run that acts as if
@@ -337,7 +364,7 @@ TEST_CASE("runs that move every feature together: the fit beds' scatter covers t
   // one (√(0.6² a_k² + 0.1²), over √runs), as diagnose floors it at the beds' spread. The
   // base point averages 16 beds; each of 3 levels, 4 fit beds. The profile counts the 14
   // features as independent where one shock moves them all, so its interval is too narrow;
-  // the beds' own fits see the shock, and the widened interval covers the truth about 95 %.
+  // leaving each bed out shows the shock, and the widened interval covers the truth about 95 %.
   const int n = 14, beds = 4, draws = 400;
   const double truth = 3.3, shock = 0.6, own = 0.1, rec_se = 0.05;
   const std::vector<double> levels{2.0, 4.0, 6.0};
@@ -384,13 +411,25 @@ TEST_CASE("runs that move every feature together: the fit beds' scatter covers t
     }
     ParameterFit fit = fit_parameter(rec, pooled, {"c"}, 0.0, 10.0);
     if (fit.lo <= truth && truth <= fit.hi) ++covered_profile;
-    std::vector<double> per_bed;
+    // The fit again with each bed's levels left out: the other beds' mean, its se over √3.
+    std::vector<double> left_out;
     for (int b = 0; b < beds; ++b) {
       std::vector<FitPoint> pts{base};
-      pts.insert(pts.end(), bed_levels[b].begin(), bed_levels[b].end());
-      per_bed.push_back(fit_parameter(rec, pts, {"c"}, 0.0, 10.0).theta);
+      for (std::size_t l = 0; l < levels.size(); ++l) {
+        FitPoint m{levels[l], bed_levels[0][l].simulated};
+        for (int k = 0; k < n; ++k) {
+          double v = 0.0;
+          for (int o = 0; o < beds; ++o)
+            if (o != b) v += bed_levels[o][l].simulated[k].value;
+          m.simulated[k].value = v / (beds - 1);
+          m.simulated[k].se = marginal(k) / std::sqrt(static_cast<double>(beds - 1));
+          m.simulated[k].repeats = beds - 1;
+        }
+        pts.push_back(m);
+      }
+      left_out.push_back(fit_parameter(rec, pts, {"c"}, 0.0, 10.0).theta);
     }
-    (void)widen_by_bed_scatter(fit, per_bed, 0.0, 10.0);
+    (void)widen_by_bed_jackknife(fit, left_out, 0.0, 10.0);
     if (fit.lo <= truth && truth <= fit.hi) ++covered_widened;
   }
   const double profile = static_cast<double>(covered_profile) / draws;
