@@ -667,9 +667,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       if (near(L.base) || near(L.probe) || near(far[lead]) ||
           std::any_of(levels.begin(), levels.end(), [&](double a) { return near(a); }))
         t = std::clamp(t + 0.05 * (L.hi - L.lo), L.lo, L.hi);
-      // Still on another level (both clamped to the range's end): one run set there, not two
-      // pooling the same runs as if they were independent.
-      if (std::none_of(levels.begin(), levels.end(), [&](double a) { return near(a); }))
+      // Still on another level, the base or a probe (clamped to the range's end): no runs
+      // there, rather than the same runs pooled twice as if they were independent.
+      if (!near(L.base) && !near(L.probe) && !near(far[lead]) &&
+          std::none_of(levels.begin(), levels.end(), [&](double a) { return near(a); }))
         levels.push_back(t);
     }
     // Each level on the first fit_beds beds of every fitted condition (the base runs' beds).
@@ -723,15 +724,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     floor_at_spread(pts);
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
     // With two or more fit beds, the fit again with each bed's level runs left out (the same
-    // fit of fewer runs: its errors floored at spread / √(B − 1)); a bed that lost a level is
-    // left out of the jackknife too.
+    // fit of fewer runs: its errors floored at spread / √(B − 1)): every bed that ran at least
+    // one fit run shapes θ̂, so each is a unit of the jackknife; one that ran none is not.
     std::vector<double> leave_one_out;
     std::vector<int> ran(static_cast<std::size_t>(plan.fit_beds), 0);  // each bed's fit runs
     for (std::size_t k = 0; k < fit_runs.size(); ++k)
       if (!pf.dirs[k].empty()) ++ran[static_cast<std::size_t>(fit_runs[k].bed)];
-    const int per_bed_runs = static_cast<int>(levels.size() * fitted.size());
     for (int b = 0; plan.fit_beds >= 2 && b < plan.fit_beds; ++b) {
-      if (ran[static_cast<std::size_t>(b)] != per_bed_runs) continue;
+      if (ran[static_cast<std::size_t>(b)] == 0) continue;
       std::vector<FitPoint> own(pts.begin(),
                                 pts.begin() + static_cast<std::ptrdiff_t>(shared_points));
       for (double t : levels)
@@ -1360,7 +1360,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       md << " Each fit level is one run on the first bed, and the profile counts the features' "
             "noise as independent where one run moves many of them together, so the interval "
             "may be too narrow (docs/diagnosis.md, the nineteenth look); `--fit-beds 2` or more "
-            "also measures the levels' scatter.";
+            "also measures what leaving each bed out moves the fit by.";
     if (plan.fit_beds > 1 && jackknife.leave_one_out.size() < 2)
       md << " Fewer than two of them ran every level, so the jackknife is not measured and the "
             "interval is the profile's alone.";

@@ -695,9 +695,10 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
       for (int j = 0; j <= order; ++j) X(k, j) = std::pow(u, j);
       y(k) = ys[k].second->value;
       const double se = ys[k].second->se;
-      w(k) = se > 0.0 ? 1.0 / (se * se) : 0.0;
+      w(k) = se > 0.0 && std::isfinite(se) ? 1.0 / (se * se) : 0.0;
     }
-    if (w.maxCoeff() <= 0.0) w.setOnes();  // no errors at all: every point alike
+    const bool no_errors = w.maxCoeff() <= 0.0;
+    if (no_errors) w.setOnes();  // every point alike, and the curve without an error
     const double wmax = w.maxCoeff();
     for (Eigen::Index k = 0; k < w.size(); ++k)
       if (w(k) <= 0.0) w(k) = wmax;  // a point without an error: as sure as the surest
@@ -705,12 +706,13 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
     const Eigen::MatrixXd Xw = sw.asDiagonal() * X;
     const Eigen::VectorXd coef = Xw.colPivHouseholderQr().solve(sw.asDiagonal() * y);
     // The fitted curve's noise: its variance x(θ)ᵀ (XᵀWX)⁻¹ x(θ), averaged over the points'
-    // θ (the mean leverage; with equal errors se² (terms / points), as before the weights).
+    // θ (with equal errors se² · terms / points, as before the weights).
     const Eigen::MatrixXd cov =
         (Xw.transpose() * Xw).completeOrthogonalDecomposition().pseudoInverse();
     double var = 0.0;
     for (Eigen::Index k = 0; k < X.rows(); ++k) var += X.row(k) * cov * X.row(k).transpose();
-    const double se_sim = std::sqrt(std::max(0.0, var / static_cast<double>(X.rows())));
+    const double se_sim =
+        no_errors ? 0.0 : std::sqrt(std::max(0.0, var / static_cast<double>(X.rows())));
     models.push_back({r.value, r.se, coef, se_sim});
   }
   if (models.empty())

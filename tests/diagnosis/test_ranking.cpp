@@ -300,7 +300,7 @@ TEST_CASE(
   f.theta = 2.5;
   f.lo = 2.0;
   f.hi = 3.0;
-  // 1, 2, 3, 4: Σ (θ − 2.5)² = 5, se √(3/4 × 5) = 1.93649; t₀.₉₇₅(3) = 3.182446305: 6.16280.
+  // 1, 2, 3, 4: Σ (θ − 2.5)² = 5, se √(3/4 × 5) = 1.93649; t₀.₉₇₅(3) = 3.182446305: 6.16278.
   ParameterFit a = f;
   const BedJackknife s = widen_by_bed_jackknife(a, {1.0, 2.0, 3.0, 4.0}, -10.0, 10.0);
   CHECK(s.se == Approx(std::sqrt(3.75)).epsilon(1e-12));
