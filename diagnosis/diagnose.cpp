@@ -748,7 +748,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
              << ", " << num(pfit.hi, 4) << "]" << (L.unit == "1" ? "" : " " + L.unit) << "\n";
     if (plan.fit_beds >= 2 && leave_one_out.size() < 2)
       progress << "diagnose: fewer than two of the " << plan.fit_beds
-               << " fit beds ran every level: the jackknife is not measured, the interval is the "
+               << " fit beds ran: the jackknife is not measured, the interval is the "
                   "profile's\n";
     if (leave_one_out.size() >= 2) {
       progress << "diagnose: each fit bed left out:";
@@ -792,12 +792,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
          "Δχ² ≤ " + num(pfit.scale, 3) + " about the minimum (95 %: 3.84 × max(1, χ²/dof))" +
              (leave_one_out.size() >= 2
                   ? std::string(", and θ̂ ± t(0.975, B − 1) × the jackknife's se, leaving out "
-                                "each of the B fit beds that ran every level")
+                                "each of the B fit beds that ran")
               : plan.fit_beds == 1
                   ? std::string("; one run per level: the features counted as independent, "
                                 "so it may be too narrow")
-                  : std::string("; fewer than two fit beds ran every level, so the jackknife "
-                                "is not measured"))},
+                  : std::string("; fewer than two fit beds ran, so the jackknife is not "
+                                "measured"))},
         {"profile_interval", {profile_fit.lo, profile_fit.hi}},
         {"fit_beds", plan.fit_beds},
         {"leave_one_bed_out_theta", leave_one_out},
@@ -1362,7 +1362,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
             "may be too narrow (docs/diagnosis.md, the nineteenth look); `--fit-beds 2` or more "
             "also measures what leaving each bed out moves the fit by.";
     if (plan.fit_beds > 1 && jackknife.leave_one_out.size() < 2)
-      md << " Fewer than two of them ran every level, so the jackknife is not measured and the "
+      md << " Fewer than two of them ran, so the jackknife is not measured and the "
             "interval is the profile's alone.";
     if (jackknife.leave_one_out.size() >= 2) {
       md << " Fitted again with each bed's level runs left out:";
