@@ -145,12 +145,19 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
                  0.0,
                  30.0,
                  10.0,
-                 "the depth below the crest level varies along travel with the surface: the "
-                 "travel windows' depths and forces differ from each other, the mean runs "
-                 "shallower and the depth fluctuates more",
+                 "the depth below the local surface varies along travel with it (the opener "
+                 "cannot follow a 150 mm wave): the depth fluctuates more, the mean runs "
+                 "shallower, the travel windows' depths and forces differ from each other",
                  {{"bin.undulation_amplitude_mm", false, 0.0, 1.0}},
                  {{"bin.undulation_wavelength_mm",
-                   scenarios::value_text(base.undulation.wavelength * 1e3), "150"}}});
+                   scenarios::value_text(base.undulation.wavelength * 1e3), "150"},
+                  // Stated on the runs it matters to: they are new runs in a store whose
+                  // undulation runs recorded depth from the crests (before 2026-12-25).
+                  {"bin.undulation_depth_from",
+                   base.undulation.amplitude > 0.0
+                       ? std::string(base.undulation.depth_from_crests ? "crests" : "local_surface")
+                       : std::string(),
+                   "local_surface"}}});
   out.push_back(
       {"speed_fluctuation",
        "a speed fluctuation of the tractor",

@@ -26,7 +26,10 @@ struct MechanismKey {
 /// frequency of a speed fluctuation; at θ = base it keeps the base scenario's value.
 struct FixedKey {
   std::string key;
-  std::string base_value;    ///< the base scenario's value, as --set text
+  /// the base scenario's value, as --set text; "" for a key the base does not read: "key="
+  /// then, which the diagnosis' run table leaves unset (scenarios::enumerate_cases), so
+  /// base runs keep their identity in a store of runs
+  std::string base_value;
   std::string active_value;  ///< the mechanism's, as --set text
 };
 
@@ -75,7 +78,8 @@ void set_probes(std::vector<Mechanism>& mech, const std::vector<std::string>& pr
 /// where a threshold mechanism may not act yet (docs/diagnosis.md, the twelfth look).
 double far_probe(const Mechanism& m);
 
-/// Every setting of m at θ, base or not, so that runs differing only in θ set the same keys:
+/// Every setting of m at θ, base or not, so that runs differing only in θ set the same keys
+/// ("key=" with nothing after it: left unset, FixedKey::base_value):
 /// scenario keys as "key=value" in `scenario`, material-set keys as "key=value" in
 /// `material` (to be appended to the scenario's materials_set list).
 void mechanism_settings(const Mechanism& m, double theta, std::vector<std::string>& scenario,

@@ -22,6 +22,10 @@ double SurfaceUndulationSpec::surface(double x) const {
   return -0.5 * amplitude * (1.0 - std::cos(2.0 * std::numbers::pi * x / wavelength + phase));
 }
 
+double SurfaceUndulationSpec::recorded_depth(double x, double z) const {
+  return (depth_from_crests ? 0.0 : surface(x)) - z;
+}
+
 double start_angle_for_clearance(const mbd::PlanterModel& model, double clearance,
                                  const std::string& source_path) {
   const double s =
@@ -92,12 +96,26 @@ FurrowConfig load_furrow_config(const std::string& path,
   read_mesh_shape(opener, path, names, cfg.opener);
 
   // --- the soil bin
-  const ConfigMap bin =
-      root.map("bin", {"length_mm", "width_mm", "depth_mm", "periodic_y", "particle_material",
-                       "walls_material", "particle_scale", "size_classes", "settle_s", "relax_s",
-                       "packing", "overfill", "rayleigh_fraction", "cache_dir",
-                       "undulation_amplitude_mm", "undulation_wavelength_mm",
-                       "undulation_phase_deg", "pan_depth_mm", "pan_strength_factor"});
+  const ConfigMap bin = root.map("bin", {"length_mm",
+                                         "width_mm",
+                                         "depth_mm",
+                                         "periodic_y",
+                                         "particle_material",
+                                         "walls_material",
+                                         "particle_scale",
+                                         "size_classes",
+                                         "settle_s",
+                                         "relax_s",
+                                         "packing",
+                                         "overfill",
+                                         "rayleigh_fraction",
+                                         "cache_dir",
+                                         "undulation_amplitude_mm",
+                                         "undulation_wavelength_mm",
+                                         "undulation_phase_deg",
+                                         "undulation_depth_from",
+                                         "pan_depth_mm",
+                                         "pan_strength_factor"});
   SoilBinSpec& b = cfg.bin;
   b.length = bin.number("length_mm", Range::open_closed(0.0, 1e5), 500.0) * kMm;
   b.width = bin.number("width_mm", Range::open_closed(0.0, 1e5), 160.0) * kMm;
@@ -145,6 +163,11 @@ FurrowConfig load_furrow_config(const std::string& path,
                     ") mm (half of bin.depth_mm)");
     u.wavelength = bin.number("undulation_wavelength_mm", Range::above(0.0), 200.0) * kMm;
     u.phase = bin.number("undulation_phase_deg", Range::any(), 0.0) * kDeg;
+    // Read only where it matters (or is stated), so a flat field's resolved configuration,
+    // which keys every stored diagnosis run, does not change with it.
+    if (u.amplitude > 0.0 || bin.has("undulation_depth_from"))
+      u.depth_from_crests = bin.choice("undulation_depth_from", {"local_surface", "crests"},
+                                       "local_surface") == "crests";
   }
 
   // A compacted layer below pan_depth_mm: stronger bonds there (applied when they form).

@@ -44,14 +44,24 @@ struct SoilBinSpec {
 /// start — it is not part of the bed's cache key, so one flat bed serves every undulation:
 /// every particle whose centre lies above s(x) is removed, with
 ///   s(x) = −A (1 − cos(2π x / λ + φ)) / 2   (crests on the levelled surface z = 0, troughs A
-///   below). Depths are still measured from z = 0, the crests' plane.
+///   below). The recorded depth is the tip's below the local surface s(x), as a field
+///   engineer's ruler measures it from the ground beside the furrow; until 2026-12-25 it was
+///   below z = 0, the crests' plane (`depth_from_crests`, kept to reproduce those runs), which
+///   hid most of the undulation from the depth (docs/diagnosis.md, the twentieth look).
 struct SurfaceUndulationSpec {
   double amplitude = 0.0;   ///< m, A: troughs below crests, [0, bin depth / 2); 0: off
   double wavelength = 0.2;  ///< m, λ, > 0
   double phase = 0.0;       ///< rad, φ at x = 0 (0: a crest at the bin's start)
+  /// bin.undulation_depth_from: false (`local_surface`, the default) records the depth below
+  /// s(x); true (`crests`) below z = 0. Read only with A > 0 (or when stated): on a flat
+  /// field the two are one.
+  bool depth_from_crests = false;
 
   /// s(x), m: the cut surface's height at bin x (m); 0 everywhere when A = 0.
   [[nodiscard]] double surface(double x) const;
+  /// m: how deep a point at bin (x, z) (m) is recorded, below s(x) or, with
+  /// depth_from_crests, below z = 0; < 0 above it. −z exactly when A = 0.
+  [[nodiscard]] double recorded_depth(double x, double z) const;
 };
 
 /// A compacted layer (plough pan) below a depth (a candidate missing physics for the

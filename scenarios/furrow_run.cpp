@@ -390,7 +390,7 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
     const mbd::Wrench& w = cosim.last_interval().mean;
     extra = {tip.x(),
              tip.z(),
-             machine.tip_depth(),
+             cfg.undulation.recorded_depth(tip.x(), tip.z()),
              p.position.x(),
              p.position.y(),
              p.position.z(),
@@ -518,7 +518,8 @@ FurrowSummary run_furrow(const FurrowConfig& cfg, const fs::path& out_dir, bool 
       next_row += cfg.output.series_interval;
       track.time.push_back(cosim.time());
       track.travel.push_back(tip.x());
-      track.depth.push_back(machine.tip_depth());
+      // Below the local surface: on an undulating field the ground beside the furrow.
+      track.depth.push_back(cfg.undulation.recorded_depth(tip.x(), tip.z()));
       track.draft.push_back(-cosim.last_interval().mean.force.x());
       track.vertical.push_back(cosim.last_interval().mean.force.z());
       track.spring.push_back(machine.spring_force());

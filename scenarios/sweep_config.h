@@ -34,7 +34,8 @@ struct SweepConfig {
   std::vector<SweepScenario> scenarios;  ///< a factor of its own, outermost in case order
   std::vector<SweepVariable> variables;  ///< full factorial, last one varies fastest
   /// A designed set of points instead of the full factorial (the calibration's design): per
-  /// case, the index into each variable's values. Empty: every combination.
+  /// case, the index into each variable's values. Empty: every combination. There a variable's
+  /// empty set value leaves its key unset in that case (files cannot write one).
   std::vector<std::vector<std::size_t>> rows;
   std::vector<std::string> set;      ///< `key=value` overrides applied to every case first
   std::vector<std::string> metrics;  ///< summary.json keys to tabulate; empty: all numeric

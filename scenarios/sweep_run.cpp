@@ -141,8 +141,12 @@ std::vector<SweepCase> enumerate_cases(const SweepConfig& cfg) {
         c.scenario = s;
         c.value_index = row;
         c.sets = cfg.set;
-        for (std::size_t v = 0; v < nv; ++v)
-          c.sets.push_back(cfg.variables[v].key + "=" + cfg.variables[v].set_values.at(row.at(v)));
+        for (std::size_t v = 0; v < nv; ++v) {
+          // An empty value leaves the key unset in this case (the scenario's own value): a
+          // sweep file cannot write one, the diagnosis' run tables do (FixedKey::base_value).
+          const std::string& text = cfg.variables[v].set_values.at(row.at(v));
+          if (!text.empty()) c.sets.push_back(cfg.variables[v].key + "=" + text);
+        }
         cases.push_back(std::move(c));
       }
       continue;

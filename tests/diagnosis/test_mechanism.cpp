@@ -73,6 +73,31 @@ TEST_CASE("the registry reads its base values from the scenario and sets real ke
   scen.clear();
   diagnosis::mechanism_settings(speed, 1.0, scen, mat);
   CHECK(scen == std::vector<std::string>{"towing.fluctuation_kmh=1", "towing.fluctuation_hz=5"});
+  // The undulation states its depth datum only when on: a flat base does not read the key,
+  // so its base runs keep the settings (and store identity) they had without it.
+  const auto& wave = find(reg, "surface_undulation");
+  scen.clear();
+  diagnosis::mechanism_settings(wave, wave.base, scen, mat);
+  CHECK(scen == std::vector<std::string>{"bin.undulation_amplitude_mm=0",
+                                         "bin.undulation_wavelength_mm=200",
+                                         "bin.undulation_depth_from="});
+  scen.clear();
+  diagnosis::mechanism_settings(wave, 10.0, scen, mat);
+  CHECK(scen == std::vector<std::string>{"bin.undulation_amplitude_mm=10",
+                                         "bin.undulation_wavelength_mm=150",
+                                         "bin.undulation_depth_from=local_surface"});
+  const auto on = scenarios::load_furrow_config(
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml", scen);
+  CHECK_FALSE(on.undulation.depth_from_crests);
+  // A base that has an undulation of its own keeps its datum at θ = base.
+  const auto crest_base = scenarios::load_furrow_config(
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml",
+      {"bin.undulation_amplitude_mm=5", "bin.undulation_depth_from=crests"});
+  const auto reg2 = diagnosis::standard_mechanisms(crest_base);
+  const auto& wave2 = find(reg2, "surface_undulation");
+  scen.clear();
+  diagnosis::mechanism_settings(wave2, wave2.base, scen, mat);
+  CHECK(scen.back() == "bin.undulation_depth_from=crests");
 }
 
 TEST_CASE("clay-steel adhesion moves the opener's contact and leaves the bin's walls as they are",

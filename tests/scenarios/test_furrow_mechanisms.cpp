@@ -71,6 +71,33 @@ TEST_CASE("furrow: the mechanism keys are off by default and reach the model whe
   CHECK(scenarios::soil_bin_key(set) == scenarios::soil_bin_key(base));
   // The resolved configuration records them, so a checkpoint of one cannot resume the other.
   CHECK(set.resolved_yaml != base.resolved_yaml);
+  // The depth datum: read (and recorded) only where the field undulates or it is stated.
+  CHECK_FALSE(set.undulation.depth_from_crests);
+  CHECK(set.resolved_yaml.find("undulation_depth_from: local_surface") != std::string::npos);
+  CHECK(base.resolved_yaml.find("undulation_depth_from") == std::string::npos);
+  const auto crests = scenarios::load_furrow_config(
+      uphill(), {"bin.undulation_amplitude_mm=15", "bin.undulation_depth_from=crests"});
+  CHECK(crests.undulation.depth_from_crests);
+  fails({"bin.undulation_amplitude_mm=15", "bin.undulation_depth_from=trough"},
+        "bin.undulation_depth_from", "local_surface");
+}
+
+TEST_CASE("furrow: the depth is recorded below the local surface of an undulating field",
+          "[furrow][mechanisms]") {
+  scenarios::SurfaceUndulationSpec flat;
+  CHECK(flat.recorded_depth(0.123, -0.05) == 0.05);  // −z exactly on a flat field
+  scenarios::SurfaceUndulationSpec u;
+  u.amplitude = 0.02;
+  u.wavelength = 0.15;
+  const double trough = 0.075;  // half a wavelength from the crest at x = 0
+  REQUIRE(u.surface(trough) == Approx(-0.02));
+  // A tip 18 mm below the crests' plane: 18 mm deep under a crest, −2 mm (above the
+  // ground) over a trough, 8 mm at a quarter wave, where the surface is 10 mm down.
+  CHECK(u.recorded_depth(0.0, -0.018) == Approx(0.018));
+  CHECK(u.recorded_depth(trough, -0.018) == Approx(-0.002));
+  CHECK(u.recorded_depth(0.0375, -0.018) == Approx(0.008));
+  u.depth_from_crests = true;
+  CHECK(u.recorded_depth(trough, -0.018) == Approx(0.018));
 }
 
 TEST_CASE("furrow: the surface undulation removes exactly the particles above s(x)",

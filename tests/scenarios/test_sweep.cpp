@@ -132,6 +132,25 @@ TEST_CASE("sweep cases are enumerated scenario-major, the last variable fastest"
   CHECK(furrow::scenarios::case_dir_name(3, 100000) == "00003");
 }
 
+TEST_CASE("a designed set's empty value leaves its key unset in that case", "[sweep]") {
+  SweepConfig cfg;
+  cfg.scenarios.push_back({"a", "/a.yaml"});
+  cfg.set = {"time.duration_s=1"};
+  cfg.variables.resize(2);
+  cfg.variables[0].key = "bin.undulation_amplitude_mm";
+  cfg.variables[0].set_values = {"0", "10"};
+  cfg.variables[1].key = "bin.undulation_depth_from";
+  cfg.variables[1].set_values = {"", "local_surface"};
+  cfg.rows = {{0, 0}, {1, 1}};
+  const auto cases = furrow::scenarios::enumerate_cases(cfg);
+  REQUIRE(cases.size() == 2);
+  CHECK(cases[0].sets ==
+        std::vector<std::string>{"time.duration_s=1", "bin.undulation_amplitude_mm=0"});
+  CHECK(cases[1].sets == std::vector<std::string>{"time.duration_s=1",
+                                                  "bin.undulation_amplitude_mm=10",
+                                                  "bin.undulation_depth_from=local_surface"});
+}
+
 TEST_CASE("sweep without variables: one case per scenario", "[sweep]") {
   TempDir dir;
   dir.write("a.yaml", "kind: planter\n");
