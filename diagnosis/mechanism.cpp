@@ -137,6 +137,7 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
                  "(shallower when it enters from above), its fluctuation falls",
                  {{"planter.linkage_friction_nm", false, 0.0, 1.0}},
                  {}});
+  const std::string datum = base.undulation.depth_from_crests ? "crests" : "local_surface";
   out.push_back({"surface_undulation",
                  "surface undulation of the field",
                  "undulation amplitude (crest to trough) at 150 mm wavelength",
@@ -152,12 +153,11 @@ std::vector<Mechanism> standard_mechanisms(const scenarios::FurrowConfig& base) 
                  {{"bin.undulation_wavelength_mm",
                    scenarios::value_text(base.undulation.wavelength * 1e3), "150"},
                   // Stated on the runs it matters to: they are new runs in a store whose
-                  // undulation runs recorded depth from the crests (before 2026-12-25).
+                  // undulation runs recorded depth from the crests (before 2026-12-25). The
+                  // base's own datum either way, so probes and base measure alike; unset at
+                  // base on a flat field, which does not read it.
                   {"bin.undulation_depth_from",
-                   base.undulation.amplitude > 0.0
-                       ? std::string(base.undulation.depth_from_crests ? "crests" : "local_surface")
-                       : std::string(),
-                   "local_surface"}}});
+                   base.undulation.amplitude > 0.0 ? datum : std::string(), datum}}});
   out.push_back(
       {"speed_fluctuation",
        "a speed fluctuation of the tractor",

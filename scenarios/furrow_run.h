@@ -15,7 +15,8 @@
 namespace furrow::scenarios {
 
 /// Results over the steady region. Depths are the opener tip's below the undisturbed
-/// surface z = 0, sampled every sample_spacing of tip travel (the study's eqs. 20–22).
+/// surface (z = 0; on an undulating field its local height s(x), SurfaceUndulationSpec),
+/// sampled every sample_spacing of tip travel (the study's eqs. 20–22).
 struct FurrowSummary {
   double slope_deg = 0.0;
   double speed_kmh = 0.0;

@@ -80,7 +80,8 @@ std::string last_lines(const fs::path& p, std::size_t n) {
 std::string describe_case(const SweepConfig& cfg, const SweepCase& c) {
   std::string s = cfg.scenarios[c.scenario].name;
   for (std::size_t v = 0; v < cfg.variables.size(); ++v)
-    s += " " + cfg.variables[v].name + "=" + cfg.variables[v].values[c.value_index[v]];
+    if (!cfg.variables[v].set_values[c.value_index[v]].empty())  // unset in this case
+      s += " " + cfg.variables[v].name + "=" + cfg.variables[v].values[c.value_index[v]];
   return s;
 }
 
@@ -195,7 +196,8 @@ std::string case_record_json(const SweepConfig& cfg, const SweepCase& c) {
   j["scenario_path"] = cfg.scenarios[c.scenario].path;
   json vars = json::object();
   for (std::size_t v = 0; v < cfg.variables.size(); ++v)
-    vars[cfg.variables[v].name] = value_json(cfg.variables[v], c.value_index[v]);
+    if (!cfg.variables[v].set_values[c.value_index[v]].empty())  // unset in this case
+      vars[cfg.variables[v].name] = value_json(cfg.variables[v], c.value_index[v]);
   j["variables"] = vars;
   j["set"] = c.sets;
   j["sweep"] = cfg.source_path;

@@ -6,6 +6,7 @@
 // minutes on 2 cores; the machinery case with two probe levels is [validation]. The full
 // harness (twelve passes, twelve beds, all eight candidates, every case):
 // scripts/diagnosis_harness.sh.
+#include "doe/data_table.h"
 #include "scenarios/child_process.h"
 #include "support/read_text.h"
 #include "support/temp_dir.h"
@@ -226,6 +227,38 @@ TEST_CASE(
   CHECK(a["budget"]["runs_executed_now"] == 0);
   CHECK(a["ranking"] == p["ranking"]);
   CHECK(a["fit"] == p["fit"]);
+
+  // The undulation's signature runs record the depth below the local surface,
+  // s(x) = −A (1 − cos(2π x / λ)) / 2 at the tip's x (A 10 mm, λ 150 mm, φ 0), and the flat
+  // runs below z = 0: row by row from series.csv's tip_x_m, tip_z_m and depth_m.
+  int wavy = 0, flat = 0;
+  for (const auto& e : fs::directory_iterator(runs)) {
+    if (!fs::exists(e.path() / "series.csv")) continue;
+    const auto sets = read_json(e.path() / "case.json").at("set");
+    const bool on =
+        std::find(sets.begin(), sets.end(), "bin.undulation_amplitude_mm=10") != sets.end();
+    const doe::DataTable t = doe::read_data_table((e.path() / "series.csv").string());
+    const auto& x = t.numeric("tip_x_m");
+    const auto& z = t.numeric("tip_z_m");
+    const auto& depth = t.numeric("depth_m");
+    double off_crests = 0.0;  // the largest |depth − (−z)|: the troughs' share
+    for (std::size_t k = 0; k < t.rows(); ++k) {
+      const double s =
+          on ? -0.005 * (1.0 - std::cos(2.0 * 3.14159265358979323846 * x[k] / 0.15)) : 0.0;
+      INFO(e.path().string() << " row " << k);
+      REQUIRE(depth[k] == Approx(s - z[k]).margin(1e-12));
+      off_crests = std::max(off_crests, std::abs(depth[k] + z[k]));
+    }
+    if (on) {
+      CHECK(off_crests > 0.009);  // the tip passed over a trough (10 mm below the crests)
+      ++wavy;
+    } else {
+      CHECK(off_crests == 0.0);
+      ++flat;
+    }
+  }
+  CHECK(wavy >= 4);  // two beds and two conditions
+  CHECK(flat >= 4);
 
   // Each fit level on both beds (--fit-beds 2; 2 more fit runs, so --budget 28): the first
   // bed's level runs are reused, and the fit with the second bed left out is the one-bed fit, to

@@ -88,7 +88,7 @@ TEST_CASE("the registry reads its base values from the scenario and sets real ke
                                          "bin.undulation_depth_from=local_surface"});
   const auto on = scenarios::load_furrow_config(
       std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml", scen);
-  CHECK_FALSE(on.undulation.depth_from_crests);
+  CHECK(on.resolved_yaml.find("undulation_depth_from: local_surface") != std::string::npos);
   // A base that has an undulation of its own keeps its datum at θ = base.
   const auto crest_base = scenarios::load_furrow_config(
       std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml",
@@ -97,6 +97,21 @@ TEST_CASE("the registry reads its base values from the scenario and sets real ke
   const auto& wave2 = find(reg2, "surface_undulation");
   scen.clear();
   diagnosis::mechanism_settings(wave2, wave2.base, scen, mat);
+  CHECK(scen.back() == "bin.undulation_depth_from=crests");
+  // ... and its probes measure as it does.
+  scen.clear();
+  diagnosis::mechanism_settings(wave2, 10.0, scen, mat);
+  CHECK(scen.back() == "bin.undulation_depth_from=crests");
+  // So does a flat base that states its datum: unset at base (not read), its own on probes.
+  const auto flat_crests = scenarios::load_furrow_config(
+      std::string(FURROW_SOURCE_DIR) + "/scenarios/diagnosis/furrow_coarse.yaml",
+      {"bin.undulation_depth_from=crests"});
+  const auto reg3 = diagnosis::standard_mechanisms(flat_crests);
+  scen.clear();
+  diagnosis::mechanism_settings(find(reg3, "surface_undulation"), 0.0, scen, mat);
+  CHECK(scen.back() == "bin.undulation_depth_from=");
+  scen.clear();
+  diagnosis::mechanism_settings(find(reg3, "surface_undulation"), 10.0, scen, mat);
   CHECK(scen.back() == "bin.undulation_depth_from=crests");
 }
 
