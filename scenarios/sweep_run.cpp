@@ -77,10 +77,16 @@ std::string last_lines(const fs::path& p, std::size_t n) {
   return s;
 }
 
+// In a designed set an empty value leaves its key unset in that case (the scenario's own
+// value): a sweep file cannot write one, the diagnosis' run tables do (FixedKey::base_value).
+bool unset_in_case(const SweepVariable& v, std::size_t value) {
+  return v.set_values.at(value).empty();
+}
+
 std::string describe_case(const SweepConfig& cfg, const SweepCase& c) {
   std::string s = cfg.scenarios[c.scenario].name;
   for (std::size_t v = 0; v < cfg.variables.size(); ++v)
-    if (!cfg.variables[v].set_values[c.value_index[v]].empty())  // unset in this case
+    if (!unset_in_case(cfg.variables[v], c.value_index[v]))
       s += " " + cfg.variables[v].name + "=" + cfg.variables[v].values[c.value_index[v]];
   return s;
 }
@@ -142,12 +148,10 @@ std::vector<SweepCase> enumerate_cases(const SweepConfig& cfg) {
         c.scenario = s;
         c.value_index = row;
         c.sets = cfg.set;
-        for (std::size_t v = 0; v < nv; ++v) {
-          // An empty value leaves the key unset in this case (the scenario's own value): a
-          // sweep file cannot write one, the diagnosis' run tables do (FixedKey::base_value).
-          const std::string& text = cfg.variables[v].set_values.at(row.at(v));
-          if (!text.empty()) c.sets.push_back(cfg.variables[v].key + "=" + text);
-        }
+        for (std::size_t v = 0; v < nv; ++v)
+          if (!unset_in_case(cfg.variables[v], row.at(v)))
+            c.sets.push_back(cfg.variables[v].key + "=" +
+                             cfg.variables[v].set_values.at(row.at(v)));
         cases.push_back(std::move(c));
       }
       continue;
@@ -196,7 +200,7 @@ std::string case_record_json(const SweepConfig& cfg, const SweepCase& c) {
   j["scenario_path"] = cfg.scenarios[c.scenario].path;
   json vars = json::object();
   for (std::size_t v = 0; v < cfg.variables.size(); ++v)
-    if (!cfg.variables[v].set_values[c.value_index[v]].empty())  // unset in this case
+    if (!unset_in_case(cfg.variables[v], c.value_index[v]))
       vars[cfg.variables[v].name] = value_json(cfg.variables[v], c.value_index[v]);
   j["variables"] = vars;
   j["set"] = c.sets;
