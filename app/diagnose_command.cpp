@@ -66,8 +66,9 @@ DiagnoseCommands add_diagnose_commands(CLI::App& app) {
                 "levels buy confidence")
       ->check(CLI::Range(0, 100000));
   d->add_option("--fit-beds", o->fit_beds,
-                "Beds each fit level runs on, 1 to the plan's seeds (default 1): more average "
-                "the levels' bed noise, and with 2 or more the interval also covers what "
+                "Beds each fit level runs on, 1 to the plan's seeds (default 1; each run is "
+                "taken less the base run on its own bed): more average the levels' remaining "
+                "noise, and with 2 or more the interval also covers what "
                 "leaving each bed out moves the fit by (a jackknife; fit levels × fitted "
                 "conditions × this runs per attempt, in the budget)")
       ->check(CLI::Range(1, diagnosis::kMaxSeeds));

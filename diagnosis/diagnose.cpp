@@ -1,6 +1,7 @@
 #include "diagnosis/diagnose.h"
 
 #include "diagnosis/attempts.h"
+#include "diagnosis/bed_pairing.h"
 #include "diagnosis/features_document.h"
 #include "diagnosis/held_out_check.h"
 #include "diagnosis/number_text.h"
@@ -679,65 +680,89 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
       for (const std::string& c : fitted)
         for (int b = 0; b < plan.fit_beds; ++b) fit_runs.push_back(spec(c, b, lead, t, false));
     pf = run_phase("fit", o, fit_runs, mech, conds, mbase, base.resolved_yaml, progress);
-    std::vector<FitPoint> pts;
     auto restrict = [&](const FeatureSet& f) {
       FeatureSet out;
       for (const Feature& x : f)
         if (std::find(fitted.begin(), fitted.end(), x.condition) != fitted.end()) out.push_back(x);
       return out;
     };
-    pts.push_back({L.base, restrict(sim_base)});
-    // The probe's point averages the beds whose probe ran, the base's every bed: with a lost
-    // bed the two are no longer paired bed by bed, which the errors' floor at the beds'
-    // spread (fit_parameter) covers.
-    pts.push_back({L.probe, restrict(ev.probe.at(static_cast<std::size_t>(probe_of[lead])))});
-    if (far_used[static_cast<std::size_t>(lead)])
-      pts.push_back(
-          {far[lead], restrict(ev.far_probe.at(static_cast<std::size_t>(probe_of[lead])))});
-    const std::size_t shared_points = pts.size();  // base and probe(s): every bed's fit has them
+    // Every point as its difference from the base runs on its own beds (bed_pairing.h): a fit
+    // level runs on the first fit_beds beds only, and pooled against every bed's base mean a fit
+    // bed's own offset read as response (the twenty-first look). How much of a bed's offset
+    // carries over to the mechanism's run on it (β) is measured on the probe's beds, where every
+    // bed ran both; with a far level, the weaker of the two.
+    const Realisations::Probe& probe = real.probes.at(static_cast<std::size_t>(probe_of[lead]));
+    const bool with_far = far_used[static_cast<std::size_t>(lead)] != 0;
+    auto bed_features = [&](const std::vector<std::vector<io::Recording>>& per_bed) {
+      std::vector<FeatureSet> out;
+      for (const std::vector<io::Recording>& bed_runs : per_bed)
+        out.push_back(bed_runs.empty() ? FeatureSet{}
+                                       : restrict(combine_recordings(bed_runs, fset)));
+      return out;
+    };
+    const std::vector<FeatureSet> base_bed = bed_features(real.base);
+    const std::vector<FeatureSet> probe_bed = bed_features(probe.per_seed);
+    const std::vector<FeatureSet> far_bed =
+        with_far ? bed_features(probe.far_per_seed) : std::vector<FeatureSet>{};
+    BedPairing pairing = measure_bed_pairing(base_bed, probe_bed);
+    if (with_far) pairing = weaker_pairing(pairing, measure_bed_pairing(base_bed, far_bed));
+    // The base point averages every bed: its error is spread / √seeds at least. A run at
+    // another θ is, past the first few grains, another realisation of the bed (the dynamics are
+    // chaotic): without this floor the first same-bed test fitted 0.301 [0.275, 0.323] to a
+    // truth of 0.35.
+    PairedFitPoints pts{L.base, restrict(sim_base), {}};
+    for (Feature& f : pts.base)
+      if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
+        f.se = std::max(f.se, it->second->spread / std::sqrt(static_cast<double>(f.repeats)));
+    pts.differences.push_back({L.probe, paired_difference(probe_bed, base_bed, pts.base, pairing)});
+    if (with_far)
+      pts.differences.push_back(
+          {far[lead], paired_difference(far_bed, base_bed, pts.base, pairing)});
+    const std::size_t shared_points = pts.differences.size();  // every bed's fit has them
     // A level's point: the runs at θ = t (of every bed but `left_out`; < 0: of every bed) that
-    // ran, if each fitted condition has one.
+    // ran, each less its own bed's base run, if each fitted condition has one.
     auto level_point = [&](double t, int left_out) -> std::optional<FitPoint> {
-      std::vector<std::size_t> idx;
+      std::vector<FeatureSet> level_of, base_of;
       std::set<std::string> have;
-      for (std::size_t k = 0; k < fit_runs.size(); ++k)
-        if (fit_runs[k].theta == t && fit_runs[k].bed != left_out && !pf.dirs[k].empty()) {
-          idx.push_back(k);
-          have.insert(fit_runs[k].condition);
-        }
+      for (int b = 0; b < plan.fit_beds; ++b) {
+        if (b == left_out) continue;
+        std::vector<std::size_t> idx;
+        for (std::size_t k = 0; k < fit_runs.size(); ++k)
+          if (fit_runs[k].theta == t && fit_runs[k].bed == b && !pf.dirs[k].empty()) {
+            idx.push_back(k);
+            have.insert(fit_runs[k].condition);
+          }
+        if (idx.empty()) continue;
+        level_of.push_back(run_features(reader, pf.dirs, fit_runs, idx, fset));
+        base_of.push_back(base_bed.at(static_cast<std::size_t>(b)));
+      }
       if (have.size() != fitted.size()) return std::nullopt;
-      return FitPoint{t, run_features(reader, pf.dirs, fit_runs, idx, fset)};
+      return FitPoint{t, paired_difference(level_of, base_of, pts.base, pairing)};
     };
     for (double t : levels)
-      if (std::optional<FitPoint> p = level_point(t, -1)) pts.push_back(std::move(*p));
-    // A run at another θ is, past the first few grains, another realisation of the bed (the
-    // dynamics are chaotic): its features scatter about the smooth response by the bed-to-bed
-    // spread, not by one run's batch error (the base and probe points average every seed's
-    // beds: spread / √seeds; a level's, its fit beds': spread / √fit_beds). Without this the
-    // first same-bed test fitted 0.301 [0.275, 0.323] to a truth of 0.35.
-    auto floor_at_spread = [&](std::vector<FitPoint>& points) {
-      for (FitPoint& p : points)
-        for (Feature& f : p.simulated)
-          if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
-            f.se = std::max(f.se, it->second->spread / std::sqrt(static_cast<double>(f.repeats)));
-    };
-    floor_at_spread(pts);
+      if (std::optional<FitPoint> p = level_point(t, -1)) pts.differences.push_back(std::move(*p));
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
+    const BetaQuartiles bq = beta_quartiles(pairing);
+    progress << "diagnose: fit points paired with their beds' base runs: β " << num(bq.median, 2)
+             << " [" << num(bq.q1, 2) << ", " << num(bq.q3, 2) << "] (median and quartiles of "
+             << bq.terms << " features, from the " << (with_far ? "probes'" : "probe's")
+             << " beds)\n";
     // With two or more fit beds, the fit again with each bed's level runs left out (the same
-    // fit of fewer runs: its errors floored at spread / √(B − 1)): every bed that ran at least
-    // one fit run shapes θ̂, so each is a unit of the jackknife; one that ran none is not.
+    // fit of fewer runs): every bed that ran at least one fit run shapes θ̂, so each is a unit
+    // of the jackknife; one that ran none is not.
     std::vector<double> leave_one_out;
     std::vector<int> ran(static_cast<std::size_t>(plan.fit_beds), 0);  // each bed's fit runs
     for (std::size_t k = 0; k < fit_runs.size(); ++k)
       if (!pf.dirs[k].empty()) ++ran[static_cast<std::size_t>(fit_runs[k].bed)];
     for (int b = 0; plan.fit_beds >= 2 && b < plan.fit_beds; ++b) {
       if (ran[static_cast<std::size_t>(b)] == 0) continue;
-      std::vector<FitPoint> own(pts.begin(),
-                                pts.begin() + static_cast<std::ptrdiff_t>(shared_points));
+      PairedFitPoints own{pts.base_theta, pts.base,
+                          std::vector<FitPoint>(pts.differences.begin(),
+                                                pts.differences.begin() +
+                                                    static_cast<std::ptrdiff_t>(shared_points))};
       for (double t : levels)
-        if (std::optional<FitPoint> p = level_point(t, b)) own.push_back(std::move(*p));
-      if (own.size() != shared_points + levels.size()) continue;
-      floor_at_spread(own);
+        if (std::optional<FitPoint> p = level_point(t, b)) own.differences.push_back(std::move(*p));
+      if (own.differences.size() != shared_points + levels.size()) continue;
       leave_one_out.push_back(fit_parameter(recorded, own, fitted, L.lo, L.hi).theta);
     }
     const ParameterFit profile_fit = pfit;
@@ -779,8 +804,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     ordered_json prof = ordered_json::array();
     for (std::size_t k = 0; k < pfit.grid_theta.size(); k += 8)
       prof.push_back({pfit.grid_theta[k], pfit.grid_chi2[k]});
-    ordered_json pts_json = ordered_json::array();
-    for (const FitPoint& p : pts) pts_json.push_back(p.theta);
+    ordered_json pts_json = ordered_json::array({pts.base_theta});
+    for (const FitPoint& p : pts.differences) pts_json.push_back(p.theta);
     fit_json = {
         {"mechanism", L.id},
         {"parameter", L.parameter},
@@ -799,6 +824,12 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                   : std::string("; fewer than two fit beds ran, so the jackknife is not "
                                 "measured"))},
         {"profile_interval", {profile_fit.lo, profile_fit.hi}},
+        {"bed_pairing",
+         {{"note",
+           "each point less its own beds' base runs, by β: the regression of the probe's run on "
+           "the base run bed by bed, clamped to [0, 1] (with a far level, the weaker)"},
+          {"features", bq.terms},
+          {"beta_quartiles", {bq.q1, bq.median, bq.q3}}}},
         {"fit_beds", plan.fit_beds},
         {"leave_one_bed_out_theta", leave_one_out},
         {"bed_jackknife",
@@ -1354,6 +1385,16 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     md << " " << mech[lead].unit << " on the fitted conditions; χ²_min = " << fixed(pfit.chi2, 1)
        << " on " << pfit.n << " features; interval where Δχ² ≤ " << num(pfit.scale)
        << (pfit.at_bound ? " (the best fit is at the range's bound)" : "") << ".";
+    {
+      const auto& bp = fit_json.at("bed_pairing");
+      const auto& q = bp.at("beta_quartiles");
+      md << " Each run is taken less the base run on its own bed, by β (the regression of the "
+            "probe's run on the base run, bed by bed: median "
+         << num(q.at(1).get<double>(), 2) << ", quartiles " << num(q.at(0).get<double>(), 2)
+         << " and " << num(q.at(2).get<double>(), 2) << " over " << bp.at("features").get<int>()
+         << " features), so that a fit bed's own offset does not read as response "
+            "(docs/diagnosis.md, the twenty-first look).";
+    }
     if (plan.fit_beds > 1)
       md << " Each fit level ran on " << plan.fit_beds << " beds.";
     else

@@ -33,7 +33,8 @@ struct DiagnoseOptions {
   /// Beds each fit level runs on (1 … the plan's seeds): the level's point averages them, and
   /// with two or more the fit's interval also covers the delete-one-bed jackknife's
   /// (widen_by_bed_jackknife). Costs fit levels × fitted conditions × this per attempt. 1: one
-  /// run per level, the layout until 2026-12-25.
+  /// run per level, the layout until 2026-12-25. Each level's run is taken less the base run
+  /// on its own bed (bed_pairing.h), since the twenty-first look.
   int fit_beds = 1;
   /// The simulated beds: each condition its own (per_condition), or bed s in every condition
   /// on one seed (shared: the layout until 2026-12-25). diagnosis/bed_seeds.h.

@@ -659,62 +659,63 @@ double detection_limit(const std::vector<Residual>& res, const Signature& sig,
   return b;
 }
 
-ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoint>& points,
-                           const std::vector<std::string>& conditions, double range_lo,
-                           double range_hi) {
-  std::set<double> distinct;
-  for (const FitPoint& p : points) distinct.insert(p.theta);
-  if (distinct.size() < 2)
-    throw std::invalid_argument("fit_parameter: needs runs at 2 or more parameter values");
-  const int order = distinct.size() >= 3 ? 2 : 1;
-  struct Model {
-    double rec, se_rec;
-    Eigen::VectorXd coef;
-    double se_sim;
-  };
-  std::vector<Model> models;
-  // Scale θ to [−1, 1] for a well-conditioned polynomial fit.
-  const double c0 = 0.5 * (range_lo + range_hi), h = 0.5 * (range_hi - range_lo);
-  for (const Feature& r : recorded) {
-    if (!r.scored ||
-        std::find(conditions.begin(), conditions.end(), r.condition) == conditions.end())
-      continue;
-    std::vector<std::pair<double, const Feature*>> ys;
-    for (const FitPoint& p : points)
-      for (const Feature& f : p.simulated)
-        if (f.name == r.name) ys.push_back({p.theta, &f});
-    if (ys.size() < points.size()) continue;  // a feature some runs lack
-    // Weighted least squares, each point by 1/se²: a point averaging sixteen beds (the base)
-    // counts for more than one averaging a few (a fit level). Unweighted, the fit levels' noise
-    // bent the curve away from the base point, and the rolling case's χ² profile had a second
-    // minimum at the base model (docs/diagnosis.md, the nineteenth look).
-    Eigen::MatrixXd X(ys.size(), order + 1);
-    Eigen::VectorXd y(ys.size()), w(ys.size());
-    for (std::size_t k = 0; k < ys.size(); ++k) {
-      const double u = (ys[k].first - c0) / h;
-      for (int j = 0; j <= order; ++j) X(k, j) = std::pow(u, j);
-      y(k) = ys[k].second->value;
-      const double se = ys[k].second->se;
-      w(k) = se > 0.0 && std::isfinite(se) ? 1.0 / (se * se) : 0.0;
-    }
-    const bool no_errors = w.maxCoeff() <= 0.0;
-    if (no_errors) w.setOnes();  // every point alike, and the curve without an error
-    const double wmax = w.maxCoeff();
-    for (Eigen::Index k = 0; k < w.size(); ++k)
-      if (w(k) <= 0.0) w(k) = wmax;  // a point without an error: as sure as the surest
-    const Eigen::VectorXd sw = w.cwiseSqrt();
-    const Eigen::MatrixXd Xw = sw.asDiagonal() * X;
-    const Eigen::VectorXd coef = Xw.colPivHouseholderQr().solve(sw.asDiagonal() * y);
-    // The fitted curve's noise: its variance x(θ)ᵀ (XᵀWX)⁻¹ x(θ), averaged over the points'
-    // θ (with equal errors se² · terms / points, as before the weights).
-    const Eigen::MatrixXd cov =
-        (Xw.transpose() * Xw).completeOrthogonalDecomposition().pseudoInverse();
-    double var = 0.0;
-    for (Eigen::Index k = 0; k < X.rows(); ++k) var += X.row(k) * cov * X.row(k).transpose();
-    const double se_sim =
-        no_errors ? 0.0 : std::sqrt(std::max(0.0, var / static_cast<double>(X.rows())));
-    models.push_back({r.value, r.se, coef, se_sim});
+namespace {
+
+// One scored feature's response curve: yhat(u) = offset + Σ_{j=first..order} coef_j (u − u0)^j,
+// u the θ scaled to [−1, 1]; σ² = se_rec² + se_sim² about the recorded value.
+struct CurveModel {
+  double rec = 0.0, se_rec = 0.0;
+  double offset = 0.0;
+  int first = 0;
+  double u0 = 0.0;
+  Eigen::VectorXd coef;
+  double se_sim = 0.0;
+  [[nodiscard]] double at(double u, int order) const {
+    double y = offset;
+    for (int j = first; j <= order; ++j) y += coef(j - first) * std::pow(u - u0, j);
+    return y;
   }
+};
+
+// Weighted least squares of the points (u_k, y_k ± se_k) on the basis (u − u0)^j, j = first …
+// order: sets m.coef and m.se_sim (the curve's variance x(u)ᵀ(XᵀWX)⁻¹x(u) averaged over the
+// points' u; 0 when no point has an error). Each point is weighted by 1/se²: a point averaging
+// sixteen beds (the base) counts for more than one averaging a few (a fit level). Unweighted, the
+// fit levels' noise bent the curve away from the base point, and the rolling case's χ² profile
+// had a second minimum at the base model (docs/diagnosis.md, the nineteenth look).
+void fit_curve(CurveModel& m, const std::vector<std::pair<double, const Feature*>>& ys, int order) {
+  const int terms = order + 1 - m.first;
+  Eigen::MatrixXd X(ys.size(), terms);
+  Eigen::VectorXd y(ys.size()), w(ys.size());
+  for (std::size_t k = 0; k < ys.size(); ++k) {
+    for (int j = m.first; j <= order; ++j) X(k, j - m.first) = std::pow(ys[k].first - m.u0, j);
+    y(k) = ys[k].second->value;
+    const double se = ys[k].second->se;
+    w(k) = se > 0.0 && std::isfinite(se) ? 1.0 / (se * se) : 0.0;
+  }
+  const bool no_errors = w.maxCoeff() <= 0.0;
+  if (no_errors) w.setOnes();  // every point alike, and the curve without an error
+  const double wmax = w.maxCoeff();
+  for (Eigen::Index k = 0; k < w.size(); ++k)
+    if (w(k) <= 0.0) w(k) = wmax;  // a point without an error: as sure as the surest
+  const Eigen::VectorXd sw = w.cwiseSqrt();
+  const Eigen::MatrixXd Xw = sw.asDiagonal() * X;
+  m.coef = Xw.colPivHouseholderQr().solve(sw.asDiagonal() * y);
+  const Eigen::MatrixXd cov =
+      (Xw.transpose() * Xw).completeOrthogonalDecomposition().pseudoInverse();
+  double var = 0.0;
+  for (Eigen::Index k = 0; k < X.rows(); ++k) var += X.row(k) * cov * X.row(k).transpose();
+  m.se_sim = no_errors ? 0.0 : std::sqrt(std::max(0.0, var / static_cast<double>(X.rows())));
+}
+
+bool fitted_condition(const Feature& r, const std::vector<std::string>& conditions) {
+  return r.scored &&
+         std::find(conditions.begin(), conditions.end(), r.condition) != conditions.end();
+}
+
+// θ̂, its interval and the χ² profile from the features' curves.
+ParameterFit profile_fit(const std::vector<CurveModel>& models, int order, double c0, double h,
+                         double range_lo, double range_hi) {
   if (models.empty())
     throw std::invalid_argument(
         "fit_parameter: no recorded feature of the fitted conditions is "
@@ -722,9 +723,8 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
   auto chi2_at = [&](double theta) {
     const double u = (theta - c0) / h;
     double c2 = 0.0;
-    for (const Model& m : models) {
-      double yhat = 0.0;
-      for (int j = 0; j <= order; ++j) yhat += m.coef(j) * std::pow(u, j);
+    for (const CurveModel& m : models) {
+      const double yhat = m.at(u, order);
       const double s2 = m.se_rec * m.se_rec + m.se_sim * m.se_sim;
       c2 += (m.rec - yhat) * (m.rec - yhat) / s2;
     }
@@ -784,6 +784,75 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
   const double span = range_hi - range_lo;
   F.at_bound = F.theta <= range_lo + 1e-3 * span || F.theta >= range_hi - 1e-3 * span;
   return F;
+}
+
+}  // namespace
+
+ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoint>& points,
+                           const std::vector<std::string>& conditions, double range_lo,
+                           double range_hi) {
+  std::set<double> distinct;
+  for (const FitPoint& p : points) distinct.insert(p.theta);
+  if (distinct.size() < 2)
+    throw std::invalid_argument("fit_parameter: needs runs at 2 or more parameter values");
+  const int order = distinct.size() >= 3 ? 2 : 1;
+  // Scale θ to [−1, 1] for a well-conditioned polynomial fit.
+  const double c0 = 0.5 * (range_lo + range_hi), h = 0.5 * (range_hi - range_lo);
+  std::vector<CurveModel> models;
+  for (const Feature& r : recorded) {
+    if (!fitted_condition(r, conditions)) continue;
+    std::vector<std::pair<double, const Feature*>> ys;
+    for (const FitPoint& p : points)
+      for (const Feature& f : p.simulated)
+        if (f.name == r.name) ys.push_back({(p.theta - c0) / h, &f});
+    if (ys.size() < points.size()) continue;  // a feature some runs lack
+    CurveModel m;
+    m.rec = r.value;
+    m.se_rec = r.se;
+    fit_curve(m, ys, order);
+    models.push_back(std::move(m));
+  }
+  return profile_fit(models, order, c0, h, range_lo, range_hi);
+}
+
+ParameterFit fit_parameter(const FeatureSet& recorded, const PairedFitPoints& points,
+                           const std::vector<std::string>& conditions, double range_lo,
+                           double range_hi) {
+  std::set<double> distinct{points.base_theta};
+  for (const FitPoint& p : points.differences) {
+    if (p.theta == points.base_theta)
+      throw std::invalid_argument(
+          "fit_parameter: a difference point at the base value; allowed: θ ≠ the base");
+    distinct.insert(p.theta);
+  }
+  if (distinct.size() < 2)
+    throw std::invalid_argument("fit_parameter: needs runs at 2 or more parameter values");
+  const int order = distinct.size() >= 3 ? 2 : 1;
+  const double c0 = 0.5 * (range_lo + range_hi), h = 0.5 * (range_hi - range_lo);
+  std::map<std::string, const Feature*> base;
+  for (const Feature& f : points.base) base.emplace(f.name, &f);
+  std::vector<CurveModel> models;
+  for (const Feature& r : recorded) {
+    if (!fitted_condition(r, conditions)) continue;
+    const auto b = base.find(r.name);
+    if (b == base.end()) continue;
+    std::vector<std::pair<double, const Feature*>> ys;
+    for (const FitPoint& p : points.differences)
+      for (const Feature& f : p.simulated)
+        if (f.name == r.name) ys.push_back({(p.theta - c0) / h, &f});
+    if (ys.size() < points.differences.size()) continue;  // a feature some runs lack
+    CurveModel m;
+    m.rec = r.value;
+    m.se_rec = r.se;
+    m.first = 1;  // through the base exactly: the differences are from it
+    m.u0 = (points.base_theta - c0) / h;
+    fit_curve(m, ys, order);
+    // The base's own error, shared by every point of the curve, once.
+    m.offset = b->second->value;
+    m.se_sim = std::hypot(m.se_sim, b->second->se);
+    models.push_back(std::move(m));
+  }
+  return profile_fit(models, order, c0, h, range_lo, range_hi);
 }
 
 BedJackknife widen_by_bed_jackknife(ParameterFit& fit, const std::vector<double>& leave_one_out,

@@ -231,6 +231,23 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
                            const std::vector<std::string>& conditions, double range_lo,
                            double range_hi);
 
+/// A fit's runs as differences from the base model (paired_difference, bed_pairing.h): the base
+/// model's features over every bed, and each other θ's Δ features, each with its own error.
+struct PairedFitPoints {
+  double base_theta = 0.0;            ///< parameter unit
+  FeatureSet base;                    ///< the base model: value and se, the curves' anchor
+  std::vector<FitPoint> differences;  ///< each at θ ≠ base_theta: Δ from the base, and its se
+};
+
+/// As above, each feature's response the base value plus a quadratic (linear with one other θ)
+/// through zero at the base, fitted to the differences by least squares weighted by 1/se²; σ² =
+/// se_rec² + se_base² + the curve's variance averaged over the points' θ. The base's error
+/// enters once, as the offset every point shares, not once per point. Needs one θ other than
+/// the base (std::invalid_argument, as for a difference point at the base value).
+ParameterFit fit_parameter(const FeatureSet& recorded, const PairedFitPoints& points,
+                           const std::vector<std::string>& conditions, double range_lo,
+                           double range_hi);
+
 /// What leaving out one fit bed at a time says about a fit whose levels ran on B ≥ 2 beds
 /// (DiagnoseOptions::fit_beds): the delete-one jackknife over the beds.
 struct BedJackknife {

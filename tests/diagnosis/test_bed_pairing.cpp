@@ -1,0 +1,207 @@
+// A fit level's runs less their own beds' base runs (diagnosis/bed_pairing.h), and the fit
+// through those differences (fit_parameter's paired form, diagnosis/ranking.h): hand values,
+// the estimate's error against a simulated one, and a fit bed's offset that the paired fit
+// removes and the pooled one reads as response.
+#include "diagnosis/bed_pairing.h"
+#include "diagnosis/ranking.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+using namespace furrow::diagnosis;
+using Approx = Catch::Detail::Approx;
+
+namespace {
+
+Feature feat(const std::string& name, double v, double se = 0.1, double spread = 0.4) {
+  Feature f{name, "c", "depth", "w1", "mm", v, se, 1, true};
+  f.spread = spread;
+  return f;
+}
+
+std::string fname(int k) {
+  std::string s("c.depth.w");
+  s += std::to_string(k);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("bed pairing: the regression of the run on the base, clamped, its residual spread",
+          "[diagnosis][pairing]") {
+  // Six beds: base offsets g; "a" follows 2 + 0.7 g + r with r = ±0.1 alternating (r sums to
+  // 0 and is orthogonal to g, so the regression is 0.7 exactly and the residual SD is
+  // √(6 · 0.01 / 4)); "b" follows 1.5 g (clamped to 1); "c" −g (clamped to 0); "d" only on 3
+  // beds; "e" over a base that does not vary.
+  const std::vector<double> g{-2.0, -1.0, 0.0, 0.0, 1.0, 2.0};
+  const std::vector<double> r{0.1, -0.1, 0.1, -0.1, -0.1, 0.1};  // Σ r = 0, Σ g r = 0
+  std::vector<FeatureSet> base(6), run(6);
+  for (std::size_t s = 0; s < 6; ++s) {
+    base[s] = {feat("a", g[s]), feat("b", g[s]), feat("c", g[s]), feat("e", 3.0)};
+    run[s] = {feat("a", 2.0 + 0.7 * g[s] + r[s]), feat("b", 1.5 * g[s]), feat("c", -g[s]),
+              feat("e", 3.0 + r[s])};
+    if (s < 3) {
+      base[s].push_back(feat("d", g[s]));
+      run[s].push_back(feat("d", g[s]));
+    }
+  }
+  const BedPairing p = measure_bed_pairing(base, run);
+  REQUIRE(p.terms.count("a") == 1);
+  CHECK(p.terms.at("a").beta == Approx(0.7).margin(1e-12));
+  CHECK(p.terms.at("a").residual_spread == Approx(std::sqrt(6 * 0.01 / 4)).margin(1e-12));
+  CHECK(p.terms.at("a").beds == 6);
+  CHECK(p.terms.at("b").beta == 1.0);
+  // Clamped at 1: the residual of 1.5 g − g = 0.5 g about its mean, over n − 2 = 4.
+  CHECK(p.terms.at("b").residual_spread == Approx(0.5 * std::sqrt(10.0 / 4.0)).margin(1e-12));
+  CHECK(p.terms.at("c").beta == 0.0);
+  CHECK(p.terms.count("d") == 0);  // three beds: too few for a regression with its residual
+  CHECK(p.terms.count("e") == 0);  // a base that does not vary: nothing to regress on
+  std::vector<FeatureSet> short_run(run.begin(), run.begin() + 5);
+  CHECK_THROWS_AS(measure_bed_pairing(base, short_run), std::invalid_argument);
+}
+
+TEST_CASE("bed pairing: the weaker of two, feature by feature", "[diagnosis][pairing]") {
+  BedPairing a, b;
+  a.terms["x"] = {0.9, 0.2, 16};
+  a.terms["y"] = {0.5, 0.6, 16};
+  b.terms["x"] = {0.7, 0.1, 15};
+  b.terms["z"] = {0.8, 0.3, 16};
+  const BedPairing w = weaker_pairing(a, b);
+  CHECK(w.terms.at("x").beta == 0.7);
+  CHECK(w.terms.at("x").residual_spread == 0.2);
+  CHECK(w.terms.at("x").beds == 15);
+  CHECK(w.terms.at("y").beta == 0.5);
+  CHECK(w.terms.at("z").beta == 0.8);
+  const BetaQuartiles q = beta_quartiles(w);
+  CHECK(q.terms == 3);
+  CHECK(q.q1 == 0.5);
+  CHECK(q.median == 0.7);
+  CHECK(q.q3 == 0.8);
+  CHECK(beta_quartiles(BedPairing{}).terms == 0);
+}
+
+TEST_CASE("paired difference: hand values, the unpaired fallback and a bed that lacks a feature",
+          "[diagnosis][pairing]") {
+  BedPairing p;
+  p.terms["a"] = {0.8, 0.3, 16};
+  // Every bed's base: a = 10 ± 0.2 (se), spread 0.5; b (no term) = 4 ± 0.1, spread 0.6.
+  const FeatureSet all{feat("a", 10.0, 0.2, 0.5), feat("b", 4.0, 0.1, 0.6)};
+  // Two fit beds: bed 0 has a and b, bed 1 only a.
+  const std::vector<FeatureSet> base{{feat("a", 12.0), feat("b", 5.0)}, {feat("a", 11.0)}};
+  const std::vector<FeatureSet> run{{feat("a", 15.0), feat("b", 6.5)}, {feat("a", 13.0)}};
+  const FeatureSet d = paired_difference(run, base, all, p);
+  REQUIRE(d.size() == 2);
+  // a: mean run 14, mean base 11.5: 14 − 0.8 · 11.5 − 0.2 · 10 = 2.8;
+  // se² = 0.3² / 2 + 0.2² · 0.2².
+  CHECK(d[0].name == "a");
+  CHECK(d[0].value == Approx(2.8).margin(1e-12));
+  CHECK(d[0].se == Approx(std::sqrt(0.09 / 2 + 0.04 * 0.04)).margin(1e-12));
+  CHECK(d[0].repeats == 2);
+  // b, unpaired: the one bed's run less every bed's mean, 6.5 − 4; se² = 0.6² + 0.1².
+  CHECK(d[1].name == "b");
+  CHECK(d[1].value == Approx(2.5).margin(1e-12));
+  CHECK(d[1].se == Approx(std::hypot(0.6, 0.1)).margin(1e-12));
+  CHECK(d[1].repeats == 1);
+  CHECK_THROWS_AS(paired_difference(run, {base[0]}, all, p), std::invalid_argument);
+}
+
+TEST_CASE("paired difference: on one fit bed, unbiased and its error as stated",
+          "[diagnosis][pairing]") {
+  // 16 beds, each with an offset g ~ N(0, 3²) that the base run and the mechanism's run on it
+  // share, and each run its own noise N(0, 0.3²); the mechanism moves the feature by 2. The
+  // pairing is measured on the 16 probe beds (at +2), the level runs on bed 0 alone at +1.
+  // Over many draws the paired Δ's error divided by its se has SD 1 (the stated error is
+  // right) and mean 0; the unpaired Δ (the bed's run less every bed's mean) errs by about g.
+  std::mt19937_64 rng(20261225);
+  std::normal_distribution<double> z(0.0, 1.0);
+  const int S = 16, draws = 2000;
+  double sum = 0.0, sum2 = 0.0, unpaired2 = 0.0, paired2 = 0.0;
+  for (int d = 0; d < draws; ++d) {
+    std::vector<FeatureSet> base(S), probe(S);
+    double mean = 0.0, g0 = 0.0;
+    for (int s = 0; s < S; ++s) {
+      const double g = 3.0 * z(rng);
+      if (s == 0) g0 = g;
+      const double b = g + 0.3 * z(rng);
+      base[static_cast<std::size_t>(s)] = {feat("a", b)};
+      probe[static_cast<std::size_t>(s)] = {feat("a", 2.0 + g + 0.3 * z(rng))};
+      mean += b / S;
+    }
+    double ss = 0.0;
+    for (const FeatureSet& f : base) ss += (f[0].value - mean) * (f[0].value - mean);
+    const double spread = std::sqrt(ss / (S - 1));
+    const FeatureSet all{feat("a", mean, spread / std::sqrt(1.0 * S), spread)};
+    const BedPairing p = measure_bed_pairing(base, probe);
+    const double level = 1.0 + g0 + 0.3 * z(rng);  // on bed 0: its offset, its own noise
+    const FeatureSet dp = paired_difference({{feat("a", level)}}, {base[0]}, all, p);
+    const double err = dp[0].value - 1.0;
+    sum += err / dp[0].se;
+    sum2 += err * err / (dp[0].se * dp[0].se);
+    paired2 += err * err;
+    const double unpaired = level - mean - 1.0;
+    unpaired2 += unpaired * unpaired;
+  }
+  const double m = sum / draws, sd = std::sqrt(sum2 / draws - m * m);
+  INFO("z mean " << m << ", z sd " << sd << ", rms paired " << std::sqrt(paired2 / draws)
+                 << ", rms unpaired " << std::sqrt(unpaired2 / draws));
+  CHECK(std::abs(m) < 0.1);  // 4.5 standard errors of a mean of 2000
+  CHECK(sd > 0.85);          // the stated error is not too small …
+  CHECK(sd < 1.15);          // … nor too large (β = 1 up to its noise: the base's error cancels)
+  // The bed's offset (SD 3) is what the unpaired difference errs by; paired, the runs' noise.
+  CHECK(std::sqrt(paired2 / draws) < 0.2 * std::sqrt(unpaired2 / draws));
+}
+
+TEST_CASE("paired fit: a fit bed's offset does not move θ̂; pooled against every bed, it does",
+          "[diagnosis][pairing]") {
+  // Eight features respond as a_k θ (a_k 1 … 2.4) over a base of 5 a_k, recorded at θ = 3.3.
+  // The only fit bed sits 2 a_k above the beds' mean in every run on it (the base run too);
+  // the probe at θ = 8 averages every bed. Paired, the levels' offset cancels and θ̂ = 3.3;
+  // pooled (each level the bed's run against every bed's mean), the offset reads as response
+  // and θ̂ moves down.
+  const int n = 8;
+  const double truth = 3.3, offset = 2.0;
+  auto a = [](int k) { return 1.0 + 0.2 * k; };
+  FeatureSet rec, base_all, bed0;
+  for (int k = 0; k < n; ++k) {
+    rec.push_back(feat(fname(k), 5 * a(k) + a(k) * truth, 0.05));
+    base_all.push_back(feat(fname(k), 5 * a(k), 0.05, 0.4));
+    bed0.push_back(feat(fname(k), 5 * a(k) + offset * a(k)));
+  }
+  BedPairing p;
+  for (int k = 0; k < n; ++k) p.terms[fname(k)] = {1.0, 0.1, 16};
+  auto run_at = [&](double t) {
+    FeatureSet f = bed0;
+    for (int k = 0; k < n; ++k) f[static_cast<std::size_t>(k)].value += a(k) * t;
+    return f;
+  };
+  auto shifted = [&](double t) {  // every bed's mean at θ = t (the probe)
+    FeatureSet f = base_all;
+    for (int k = 0; k < n; ++k) f[static_cast<std::size_t>(k)].value += a(k) * t;
+    return f;
+  };
+  PairedFitPoints paired{0.0, base_all, {}};
+  FeatureSet probe_diff = shifted(8.0);
+  for (int k = 0; k < n; ++k) probe_diff[static_cast<std::size_t>(k)].value -= 5 * a(k);
+  paired.differences.push_back({8.0, probe_diff});
+  std::vector<FitPoint> pooled{{0.0, base_all}, {8.0, shifted(8.0)}};
+  for (double t : {2.0, 4.0, 6.0}) {
+    paired.differences.push_back({t, paired_difference({run_at(t)}, {bed0}, base_all, p)});
+    FeatureSet lvl = run_at(t);
+    for (Feature& f : lvl) f.se = 0.1;
+    pooled.push_back({t, lvl});
+  }
+  const ParameterFit fp = fit_parameter(rec, paired, {"c"}, 0.0, 10.0);
+  CHECK(fp.theta == Approx(truth).margin(1e-3));
+  CHECK(fp.lo < truth);
+  CHECK(fp.hi > truth);
+  const ParameterFit fu = fit_parameter(rec, pooled, {"c"}, 0.0, 10.0);
+  CHECK(fu.theta < truth - 1.0);  // the levels read 2 too high: θ̂ near 3.3 − 2, bent by the base
+  // A difference point at the base value is refused, as is a fit with no other θ.
+  PairedFitPoints at_base{0.0, base_all, {{0.0, probe_diff}}};
+  CHECK_THROWS_AS(fit_parameter(rec, at_base, {"c"}, 0.0, 10.0), std::invalid_argument);
+  CHECK_THROWS_AS(fit_parameter(rec, PairedFitPoints{0.0, base_all, {}}, {"c"}, 0.0, 10.0),
+                  std::invalid_argument);
+}
