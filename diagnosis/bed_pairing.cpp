@@ -22,6 +22,11 @@ void same_beds(std::size_t a, std::size_t b, const char* what) {
 
 }  // namespace
 
+double BedPairing::Sums::residual_spread(double beta) const {
+  const double ss = srr - 2.0 * beta * sbr + beta * beta * sbb;
+  return beds > 2 ? std::sqrt(std::max(0.0, ss) / (beds - 2)) : 0.0;
+}
+
 BedPairing measure_bed_pairing(const std::vector<FeatureSet>& base_per_bed,
                                const std::vector<FeatureSet>& run_per_bed) {
   same_beds(run_per_bed.size(), base_per_bed.size(), "measure_bed_pairing");
@@ -44,36 +49,53 @@ BedPairing measure_bed_pairing(const std::vector<FeatureSet>& base_per_bed,
     }
     mb /= n;
     mr /= n;
-    double sbb = 0.0, sbr = 0.0;
+    BedPairing::Sums u;
+    u.beds = n;
     for (const auto& [b, r] : v) {
-      sbb += (b - mb) * (b - mb);
-      sbr += (b - mb) * (r - mr);
+      u.sbb += (b - mb) * (b - mb);
+      u.sbr += (b - mb) * (r - mr);
+      u.srr += (r - mr) * (r - mr);
     }
-    if (!(sbb > 0.0)) continue;  // the base runs alike on every bed: nothing to regress on
+    if (!(u.sbb > 0.0)) continue;  // the base runs alike on every bed: nothing to regress on
     BedPairing::Term t;
-    // Clamped: a bed's offset cannot carry over more than whole or against itself; a β
-    // estimated past either end from S beds is their noise.
-    t.beta = std::clamp(sbr / sbb, 0.0, 1.0);
-    double m = 0.0;
-    for (const auto& [b, r] : v) m += r - t.beta * b;
-    m /= n;
-    double ss = 0.0;
-    for (const auto& [b, r] : v) ss += (r - t.beta * b - m) * (r - t.beta * b - m);
-    t.residual_spread = std::sqrt(ss / (n - 2));
+    t.beta = std::clamp(u.sbr / u.sbb, 0.0, 1.0);
+    t.residual_spread = u.residual_spread(t.beta);
+    t.sbb = u.sbb;
     t.beds = n;
+    t.levels = {u};
     out.terms.emplace(name, t);
   }
   return out;
 }
 
-BedPairing weaker_pairing(const BedPairing& a, const BedPairing& b) {
-  BedPairing out = a;
-  for (const auto& [name, t] : b.terms) {
+BedPairing combine_pairings(const BedPairing& near, const BedPairing& far) {
+  BedPairing out = near;
+  for (const auto& [name, t] : far.terms) {
     const auto [it, fresh] = out.terms.emplace(name, t);
     if (fresh) continue;
-    it->second.beta = std::min(it->second.beta, t.beta);
-    it->second.residual_spread = std::max(it->second.residual_spread, t.residual_spread);
-    it->second.beds = std::min(it->second.beds, t.beds);
+    BedPairing::Term& c = it->second;
+    c.levels.insert(c.levels.end(), t.levels.begin(), t.levels.end());
+    // The larger residual spread at β: a maximum of functions convex in β (each the root of a
+    // quadratic with a non-negative leading term), so convex, and golden-section search finds
+    // its minimum on [0, 1].
+    auto worst = [&](double beta) {
+      double w = 0.0;
+      for (const BedPairing::Sums& u : c.levels) w = std::max(w, u.residual_spread(beta));
+      return w;
+    };
+    double a = 0.0, b = 1.0;
+    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+    for (int k = 0; k < 80; ++k) {
+      const double x1 = b - g * (b - a), x2 = a + g * (b - a);
+      if (worst(x1) <= worst(x2))
+        b = x2;
+      else
+        a = x1;
+    }
+    c.beta = 0.5 * (a + b);
+    c.residual_spread = worst(c.beta);
+    c.sbb = std::min(c.sbb, t.sbb);
+    c.beds = std::min(c.beds, t.beds);
   }
   return out;
 }
@@ -103,11 +125,16 @@ FeatureSet paired_difference(const std::vector<FeatureSet>& run_per_bed,
     }
     if (n == 0) continue;
     const auto it = pairing.terms.find(all.name);
-    const double beta = it != pairing.terms.end() ? it->second.beta : 0.0;
-    const double spread = it != pairing.terms.end() ? it->second.residual_spread : all.spread;
+    const bool paired = it != pairing.terms.end();
+    const double beta = paired ? it->second.beta : 0.0;
+    const double spread = paired ? it->second.residual_spread : all.spread;
+    // β's own error: a fit bed off the beds' mean by (b̄_F − b̄) carries (β − β̂)(b̄_F − b̄).
+    const double off = sb / n - all.value;
+    const double beta_var = paired ? off * off / it->second.sbb : 0.0;
     Feature d = *first;
     d.value = sr / n - beta * (sb / n) - (1.0 - beta) * all.value;
-    d.se = std::sqrt(spread * spread / n + (1.0 - beta) * (1.0 - beta) * all.se * all.se);
+    d.se = std::sqrt(spread * spread * (1.0 / n + beta_var) +
+                     (1.0 - beta) * (1.0 - beta) * all.se * all.se);
     d.spread = spread;
     d.repeats = n;
     out.push_back(std::move(d));
@@ -115,11 +142,16 @@ FeatureSet paired_difference(const std::vector<FeatureSet>& run_per_bed,
   return out;
 }
 
-BetaQuartiles beta_quartiles(const BedPairing& pairing) {
+BetaQuartiles beta_quartiles(const BedPairing& pairing, const FeatureSet& over) {
   std::vector<double> b;
-  for (const auto& [name, t] : pairing.terms) b.push_back(t.beta);
   BetaQuartiles q;
-  q.terms = static_cast<int>(b.size());
+  for (const Feature& f : over) {
+    if (!f.scored) continue;
+    ++q.scored;
+    if (const auto it = pairing.terms.find(f.name); it != pairing.terms.end())
+      b.push_back(it->second.beta);
+  }
+  q.paired = static_cast<int>(b.size());
   if (b.empty()) return q;
   std::sort(b.begin(), b.end());
   auto rank = [&](double p) {

@@ -705,15 +705,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     const std::vector<FeatureSet> far_bed =
         with_far ? bed_features(probe.far_per_seed) : std::vector<FeatureSet>{};
     BedPairing pairing = measure_bed_pairing(base_bed, probe_bed);
-    if (with_far) pairing = weaker_pairing(pairing, measure_bed_pairing(base_bed, far_bed));
-    // The base point averages every bed: its error is spread / √seeds at least. A run at
-    // another θ is, past the first few grains, another realisation of the bed (the dynamics are
-    // chaotic): without this floor the first same-bed test fitted 0.301 [0.275, 0.323] to a
-    // truth of 0.35.
+    if (with_far) pairing = combine_pairings(pairing, measure_bed_pairing(base_bed, far_bed));
+    // The base over every bed: its se is already the beds' spread / √seeds (combine_features).
     PairedFitPoints pts{L.base, restrict(sim_base), {}};
-    for (Feature& f : pts.base)
-      if (const auto it = sim_by_name.find(f.name); it != sim_by_name.end())
-        f.se = std::max(f.se, it->second->spread / std::sqrt(static_cast<double>(f.repeats)));
     pts.differences.push_back({L.probe, paired_difference(probe_bed, base_bed, pts.base, pairing)});
     if (with_far)
       pts.differences.push_back(
@@ -742,11 +736,18 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (double t : levels)
       if (std::optional<FitPoint> p = level_point(t, -1)) pts.differences.push_back(std::move(*p));
     pfit = fit_parameter(recorded, pts, fitted, L.lo, L.hi);
-    const BetaQuartiles bq = beta_quartiles(pairing);
-    progress << "diagnose: fit points paired with their beds' base runs: β " << num(bq.median, 2)
-             << " [" << num(bq.q1, 2) << ", " << num(bq.q3, 2) << "] (median and quartiles of "
-             << bq.terms << " features, from the " << (with_far ? "probes'" : "probe's")
-             << " beds)\n";
+    const BetaQuartiles bq = beta_quartiles(pairing, pts.base);
+    const std::string pairing_text =
+        bq.paired == 0
+            ? "the fit points unpaired: fewer than " + std::to_string(kMinBedsForPairing) +
+                  " beds measure how a bed's offset carries over, so each level is its beds' "
+                  "runs against every bed's base mean"
+            : "the fit points paired with their beds' base runs on " + std::to_string(bq.paired) +
+                  " of " + std::to_string(bq.scored) + " scored features (the rest unpaired): β " +
+                  num(bq.median, 2) + " [" + num(bq.q1, 2) + ", " + num(bq.q3, 2) +
+                  "] (median and quartiles, from the " + (with_far ? "probes'" : "probe's") +
+                  " beds)";
+    progress << "diagnose: " << pairing_text << "\n";
     // With two or more fit beds, the fit again with each bed's level runs left out (the same
     // fit of fewer runs): every bed that ran at least one fit run shapes θ̂, so each is a unit
     // of the jackknife; one that ran none is not.
@@ -762,7 +763,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                                     static_cast<std::ptrdiff_t>(shared_points))};
       for (double t : levels)
         if (std::optional<FitPoint> p = level_point(t, b)) own.differences.push_back(std::move(*p));
-      if (own.differences.size() != shared_points + levels.size()) continue;
+      if (own.differences.size() != pts.differences.size()) continue;
       leave_one_out.push_back(fit_parameter(recorded, own, fitted, L.lo, L.hi).theta);
     }
     const ParameterFit profile_fit = pfit;
@@ -825,10 +826,9 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
                                 "measured"))},
         {"profile_interval", {profile_fit.lo, profile_fit.hi}},
         {"bed_pairing",
-         {{"note",
-           "each point less its own beds' base runs, by β: the regression of the probe's run on "
-           "the base run bed by bed, clamped to [0, 1] (with a far level, the weaker)"},
-          {"features", bq.terms},
+         {{"note", pairing_text},
+          {"paired_features", bq.paired},
+          {"scored_features", bq.scored},
           {"beta_quartiles", {bq.q1, bq.median, bq.q3}}}},
         {"fit_beds", plan.fit_beds},
         {"leave_one_bed_out_theta", leave_one_out},
@@ -1385,16 +1385,10 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     md << " " << mech[lead].unit << " on the fitted conditions; χ²_min = " << fixed(pfit.chi2, 1)
        << " on " << pfit.n << " features; interval where Δχ² ≤ " << num(pfit.scale)
        << (pfit.at_bound ? " (the best fit is at the range's bound)" : "") << ".";
-    {
-      const auto& bp = fit_json.at("bed_pairing");
-      const auto& q = bp.at("beta_quartiles");
-      md << " Each run is taken less the base run on its own bed, by β (the regression of the "
-            "probe's run on the base run, bed by bed: median "
-         << num(q.at(1).get<double>(), 2) << ", quartiles " << num(q.at(0).get<double>(), 2)
-         << " and " << num(q.at(2).get<double>(), 2) << " over " << bp.at("features").get<int>()
-         << " features), so that a fit bed's own offset does not read as response "
-            "(docs/diagnosis.md, the twenty-first look).";
-    }
+    md << " Each point is its difference from the base runs on its own beds, so that a fit "
+          "bed's own offset does not read as response (docs/diagnosis.md, the twenty-first "
+          "look): "
+       << fit_json.at("bed_pairing").at("note").get<std::string>() << ".";
     if (plan.fit_beds > 1)
       md << " Each fit level ran on " << plan.fit_beds << " beds.";
     else

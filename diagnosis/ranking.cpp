@@ -680,9 +680,7 @@ struct CurveModel {
 // Weighted least squares of the points (u_k, y_k ± se_k) on the basis (u − u0)^j, j = first …
 // order: sets m.coef and m.se_sim (the curve's variance x(u)ᵀ(XᵀWX)⁻¹x(u) averaged over the
 // points' u; 0 when no point has an error). Each point is weighted by 1/se²: a point averaging
-// sixteen beds (the base) counts for more than one averaging a few (a fit level). Unweighted, the
-// fit levels' noise bent the curve away from the base point, and the rolling case's χ² profile
-// had a second minimum at the base model (docs/diagnosis.md, the nineteenth look).
+// many beds counts for more than one averaging a few.
 void fit_curve(CurveModel& m, const std::vector<std::pair<double, const Feature*>>& ys, int order) {
   const int terms = order + 1 - m.first;
   Eigen::MatrixXd X(ys.size(), terms);
@@ -798,6 +796,9 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const std::vector<FitPoin
   const int order = distinct.size() >= 3 ? 2 : 1;
   // Scale θ to [−1, 1] for a well-conditioned polynomial fit.
   const double c0 = 0.5 * (range_lo + range_hi), h = 0.5 * (range_hi - range_lo);
+  // Weighted: unweighted, the fit levels' noise bent the curve away from the base point (it
+  // averages sixteen beds), and the rolling case's χ² profile had a second minimum at the base
+  // model (docs/diagnosis.md, the nineteenth look).
   std::vector<CurveModel> models;
   for (const Feature& r : recorded) {
     if (!fitted_condition(r, conditions)) continue;

@@ -141,9 +141,7 @@ TEST_CASE(
       // and a fit of 0.304 gave downhill draft RMS z 1.91 → 0.79 (ratio 0.42), where the paired
       // fit's 0.3056 (2026-12-25, the twenty-first look) gives 1.91 → 1.39 (0.73). The truth
       // inside the 95 % interval it does not reach either (0.3056 [0.2716, 0.3313]); both stay
-      // in its output.
-      CHECK_THAT(test::read_text(dir.path() / (c + "_check.txt")),
-                 Catch::Contains("PASS ranked first"));
+      // in its output (rolling first is asserted above).
       int held_out = 0;
       for (const auto& e : d["errors"]["improvement"])
         if (e["set"] == "held_out") {
@@ -152,6 +150,12 @@ TEST_CASE(
           CHECK(e["ratio"].get<double>() < 1.0);
         }
       CHECK(held_out == 4);  // depth, draft, vertical, spring deflection
+      // Two beds cannot measure how a bed's offset carries over (bed_pairing.h needs four):
+      // the fit's points are unpaired, and the report says so.
+      const auto& pairing = d.at("fit").at("bed_pairing");
+      CHECK(pairing.at("paired_features") == 0);
+      CHECK(pairing.at("scored_features").get<int>() > 0);
+      CHECK_THAT(pairing.at("note").get<std::string>(), Catch::Contains("unpaired"));
       // The name survived its fit: the reruns at θ̂ bring downhill's scored features closer
       // together, not only channel by channel (diagnosis/held_out_check.h).
       const auto& h = d.at("held_out_check");
