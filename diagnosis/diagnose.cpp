@@ -731,7 +731,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
         base_of.push_back(base_bed.at(static_cast<std::size_t>(b)));
       }
       if (have.size() != fitted.size()) return std::nullopt;
-      return FitPoint{t, paired_difference(level_of, base_of, pts.base, pairing)};
+      return FitPoint{t, paired_difference(level_of, base_of, pts.base, pairing), true};
     };
     for (double t : levels)
       if (std::optional<FitPoint> p = level_point(t, -1)) pts.differences.push_back(std::move(*p));

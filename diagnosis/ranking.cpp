@@ -838,9 +838,13 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const PairedFitPoints& po
     const auto b = base.find(r.name);
     if (b == base.end()) continue;
     std::vector<std::pair<double, const Feature*>> ys;
+    double shared = 0.0;  // the smallest se of the points on the fit beds (0: none)
     for (const FitPoint& p : points.differences)
       for (const Feature& f : p.simulated)
-        if (f.name == r.name) ys.push_back({(p.theta - c0) / h, &f});
+        if (f.name == r.name) {
+          ys.push_back({(p.theta - c0) / h, &f});
+          if (p.on_fit_beds && (shared == 0.0 || f.se < shared)) shared = f.se;
+        }
     if (ys.size() < points.differences.size()) continue;  // a feature some runs lack
     CurveModel m;
     m.rec = r.value;
@@ -848,6 +852,7 @@ ParameterFit fit_parameter(const FeatureSet& recorded, const PairedFitPoints& po
     m.first = 1;  // through the base exactly: the differences are from it
     m.u0 = (points.base_theta - c0) / h;
     fit_curve(m, ys, order);
+    m.se_sim = std::max(m.se_sim, shared);
     // The base's own error, shared by every point of the curve, once.
     m.offset = b->second->value;
     m.se_sim = std::hypot(m.se_sim, b->second->se);

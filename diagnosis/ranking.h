@@ -208,6 +208,9 @@ double detection_limit(const std::vector<Residual>& res, const Signature& sig,
 struct FitPoint {
   double theta = 0.0;
   FeatureSet simulated;
+  /// The point's runs are on the fit beds, as every other such point's (the fit levels): what is
+  /// left of a bed's own response after pairing is in all of them alike (paired form only).
+  bool on_fit_beds = false;
 };
 
 struct ParameterFit {
@@ -241,9 +244,13 @@ struct PairedFitPoints {
 
 /// As above, each feature's response the base value plus a quadratic (linear with one other θ)
 /// through zero at the base, fitted to the differences by least squares weighted by 1/se²; σ² =
-/// se_rec² + se_base² + the curve's variance averaged over the points' θ. The base's error
-/// enters once, as the offset every point shares, not once per point. Needs one θ other than
-/// the base (std::invalid_argument, as for a difference point at the base value).
+/// se_rec² + se_base² + se_curve². The base's error enters once, as the offset every point
+/// shares, not once per point. se_curve is the curve's variance averaged over the points' θ,
+/// but at least the smallest se of the points `on_fit_beds`: those share their beds, so their
+/// errors may go together whole, and a curve through them is then no surer than one of them
+/// (counted as independent, a fit on one bed put the 15 mm linkage case's interval past the
+/// truth: docs/diagnosis.md, the twenty-first look). Needs one θ other than the base
+/// (std::invalid_argument, as for a difference point at the base value).
 ParameterFit fit_parameter(const FeatureSet& recorded, const PairedFitPoints& points,
                            const std::vector<std::string>& conditions, double range_lo,
                            double range_hi);

@@ -274,3 +274,50 @@ TEST_CASE("paired fit: a fit bed's offset does not move θ̂; pooled against eve
   CHECK_THROWS_AS(fit_parameter(rec, PairedFitPoints{0.0, base_all, {}}, {"c"}, 0.0, 10.0),
                   std::invalid_argument);
 }
+
+TEST_CASE("paired fit: levels that share their one bed's error are no surer together than one",
+          "[diagnosis][pairing]") {
+  // Eight features respond as a_k θ, recorded at θ = 3.3 (se 0.05), the base known to 0.01, a
+  // probe at θ = 8 on every bed (se 0.02). Three levels (2, 4, 6) run on one fit bed, and what
+  // is left of that bed's response after pairing, e_k ~ N(0, 0.3²), is the same in all three
+  // (each level's se 0.3). Counted as independent, the curve through them claims less than
+  // that error and the 95 % interval covers the truth less often than it says; flagged
+  // on_fit_beds, the curve's error is at least one level's and the coverage is the nominal
+  // 95 % (the precise probe pins the curve, so a little above it would be no fault). Each
+  // against 95 % ± 4 binomial standard errors of 2,000 draws (0.0049 each).
+  const int n = 8, draws = 2000;
+  const double truth = 3.3, sigma = 0.3;
+  auto a = [](int k) { return 1.0 + 0.2 * k; };
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> z(0.0, 1.0);
+  int covered_shared = 0, covered_independent = 0;
+  for (int d = 0; d < draws; ++d) {
+    FeatureSet rec, base;
+    std::vector<double> e(n);
+    for (int k = 0; k < n; ++k) {
+      rec.push_back(feat(fname(k), a(k) * truth + 0.05 * z(rng), 0.05));
+      base.push_back(feat(fname(k), 0.0, 0.01));
+      e[static_cast<std::size_t>(k)] = sigma * z(rng);
+    }
+    PairedFitPoints pts{0.0, base, {}};
+    FitPoint probe{8.0, {}, false};
+    for (int k = 0; k < n; ++k) probe.simulated.push_back(feat(fname(k), a(k) * 8.0, 0.02));
+    pts.differences.push_back(probe);
+    for (double t : {2.0, 4.0, 6.0}) {
+      FitPoint lvl{t, {}, true};
+      for (int k = 0; k < n; ++k)
+        lvl.simulated.push_back(feat(fname(k), a(k) * t + e[static_cast<std::size_t>(k)], sigma));
+      pts.differences.push_back(lvl);
+    }
+    const ParameterFit fs = fit_parameter(rec, pts, {"c"}, 0.0, 10.0);
+    if (fs.lo <= truth && truth <= fs.hi) ++covered_shared;
+    for (FitPoint& p : pts.differences) p.on_fit_beds = false;
+    const ParameterFit fi = fit_parameter(rec, pts, {"c"}, 0.0, 10.0);
+    if (fi.lo <= truth && truth <= fi.hi) ++covered_independent;
+  }
+  const double shared = static_cast<double>(covered_shared) / draws;
+  const double independent = static_cast<double>(covered_independent) / draws;
+  INFO("coverage: shared " << shared << ", independent " << independent);
+  CHECK(shared > 0.95 - 4 * 0.0049);
+  CHECK(independent < 0.95 - 4 * 0.0049);
+}
