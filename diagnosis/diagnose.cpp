@@ -772,6 +772,16 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     for (const std::string& f : fitted) progress << " " << f;
     progress << ": " << L.parameter << " = " << num(pfit.theta, 4) << " [" << num(pfit.lo, 4)
              << ", " << num(pfit.hi, 4) << "]" << (L.unit == "1" ? "" : " " + L.unit) << "\n";
+    // A second stretch of θ within the interval's Δχ²: where its minimum is, if inside the range.
+    const std::string other_text =
+        std::isnan(profile_fit.other_minimum)
+            ? std::string("another stretch of the range within the interval's Δχ²")
+            : "another minimum about as deep, at " + num(profile_fit.other_minimum, 4) +
+                  (L.unit == "1" ? "" : " " + L.unit);
+    if (profile_fit.disjoint)
+      progress << "diagnose: the χ² profile has " << other_text
+               << ": the fitted conditions cannot tell it from the best fit, and the interval "
+                  "holds both\n";
     if (plan.fit_beds >= 2 && leave_one_out.size() < 2)
       progress << "diagnose: fewer than two of the " << plan.fit_beds
                << " fit beds ran: the jackknife is not measured, the interval is the "
@@ -837,6 +847,14 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
           {"half_width", jackknife.half_width},
           {"widened", jackknife.widened}}},
         {"at_range_bound", pfit.at_bound},
+        {"profile_disjoint", profile_fit.disjoint},
+        {"profile_note", profile_fit.disjoint ? "The χ² profile has " + other_text +
+                                                    ": the fitted conditions cannot tell it "
+                                                    "from the best fit, and the interval holds both"
+                                              : std::string()},
+        {"other_minimum", std::isnan(profile_fit.other_minimum)
+                              ? ordered_json(nullptr)
+                              : ordered_json(profile_fit.other_minimum)},
         {"chi2", pfit.chi2},
         {"features", pfit.n},
         {"fitted_on", fitted},
@@ -1385,6 +1403,8 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     md << " " << mech[lead].unit << " on the fitted conditions; χ²_min = " << fixed(pfit.chi2, 1)
        << " on " << pfit.n << " features; interval where Δχ² ≤ " << num(pfit.scale)
        << (pfit.at_bound ? " (the best fit is at the range's bound)" : "") << ".";
+    if (fit_json.at("profile_disjoint").get<bool>())
+      md << " " << fit_json.at("profile_note").get<std::string>() << ".";
     md << " Each point is its difference from the base runs on its own beds, so that a fit "
           "bed's own offset does not read as response (docs/diagnosis.md, the twenty-first "
           "look): "

@@ -779,6 +779,45 @@ ParameterFit profile_fit(const std::vector<CurveModel>& models, int order, doubl
   };
   F.lo = crossing(F.theta, range_lo);
   F.hi = crossing(F.theta, range_hi);
+  const double piece_lo = F.lo, piece_hi = F.hi;  // the piece about θ̂
+  // The confidence set is every θ with χ² ≤ level, not only the piece about θ̂: a profile with
+  // two minima of about equal depth (the rolling case's, at 0.105 and 0.310: the quadratic
+  // responses pass the recorded values twice) says the fitted conditions cannot tell them
+  // apart, and the interval must hold both. Its hull, each outer end refined on its grid cell.
+  auto refine = [&](double below, double above) {  // χ²(below) ≤ level < χ²(above)
+    for (int i = 0; i < 50; ++i) {
+      const double mid = 0.5 * (below + above);
+      (chi2_at(mid) > level ? above : below) = mid;
+    }
+    return 0.5 * (below + above);
+  };
+  for (int k = 0; k <= N; ++k) {
+    if (F.grid_chi2[static_cast<std::size_t>(k)] > level) continue;
+    const double t = F.grid_theta[static_cast<std::size_t>(k)];
+    if (t < F.lo) {
+      F.lo = k == 0 ? range_lo : refine(t, F.grid_theta[static_cast<std::size_t>(k - 1)]);
+      F.disjoint = true;
+    }
+    break;
+  }
+  for (int k = N; k >= 0; --k) {
+    if (F.grid_chi2[static_cast<std::size_t>(k)] > level) continue;
+    const double t = F.grid_theta[static_cast<std::size_t>(k)];
+    if (t > F.hi) {
+      F.hi = k == N ? range_hi : refine(t, F.grid_theta[static_cast<std::size_t>(k + 1)]);
+      F.disjoint = true;
+    }
+    break;
+  }
+  // The deepest minimum of the profile away from θ̂'s piece (for the report).
+  if (F.disjoint)
+    for (int k = 1; k < N; ++k) {
+      const std::size_t i = static_cast<std::size_t>(k);
+      const double t = F.grid_theta[i], c = F.grid_chi2[i];
+      const bool own_piece = t >= piece_lo && t <= piece_hi;
+      if (own_piece || c > level || c > F.grid_chi2[i - 1] || c > F.grid_chi2[i + 1]) continue;
+      if (std::isnan(F.other_minimum) || c < chi2_at(F.other_minimum)) F.other_minimum = t;
+    }
   const double span = range_hi - range_lo;
   F.at_bound = F.theta <= range_lo + 1e-3 * span || F.theta >= range_hi - 1e-3 * span;
   return F;

@@ -8,6 +8,7 @@
 #include "diagnosis/feature_correlation.h"
 #include "diagnosis/features.h"
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -215,9 +216,15 @@ struct FitPoint {
 
 struct ParameterFit {
   double theta = 0.0;  ///< best fit, parameter unit
-  /// 95 % interval: Δχ² ≤ 3.84 max(1, χ²_min / dof) (profile likelihood, scaled by the misfit)
+  /// 95 % interval: Δχ² ≤ 3.84 max(1, χ²_min / dof) (profile likelihood, scaled by the misfit);
+  /// the hull of every θ within it, so it holds a second minimum as deep (see `disjoint`)
   double lo = 0.0;
   double hi = 0.0;
+  /// The θ within Δχ² of the minimum are not one piece about θ̂: the profile has another
+  /// minimum about as deep (at `other_minimum`, parameter unit), which the fitted conditions
+  /// cannot tell from θ̂; lo and hi span both (since 2026-12-25: the piece about θ̂ alone before).
+  bool disjoint = false;
+  double other_minimum = std::numeric_limits<double>::quiet_NaN();
   double chi2 = 0.0;
   int n = 0;           ///< scored features used
   double scale = 1.0;  ///< the Δχ² of the interval

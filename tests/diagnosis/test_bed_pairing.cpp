@@ -209,7 +209,7 @@ TEST_CASE("paired difference: on one fit bed, unbiased and its error as stated",
   }
 }
 
-TEST_CASE("paired fit: a fit bed's offset does not move θ̂; pooled against every bed, it does",
+TEST_CASE("paired fit: a fit bed's offset does not move θ̂ where pooling it against every bed does",
           "[diagnosis][pairing]") {
   // Eight features respond as a_k θ (a_k 1 … 2.4) over a base of 5 a_k, recorded at θ = 3.3.
   // The only fit bed sits 2 a_k above the beds' mean in every run on it (the base run too);

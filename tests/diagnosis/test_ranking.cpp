@@ -212,6 +212,8 @@ TEST_CASE("a parameter fitted from runs along its range recovers the truth", "[d
   CHECK(F.hi > 3.3);
   CHECK(F.hi - F.lo < 0.2);  // σ 0.2 over slopes 1…6: a tight interval
   CHECK_FALSE(F.at_bound);
+  CHECK_FALSE(F.disjoint);
+  CHECK(std::isnan(F.other_minimum));
   // Another condition's features are not used.
   CHECK_THROWS_AS(fit_parameter(rec, pts, {"other"}, 0.0, 10.0), std::invalid_argument);
 }
@@ -935,4 +937,30 @@ TEST_CASE("a channel's features together: Σ z², and zᵀC⁻¹z with their cor
       if (i != j && is_d(i) && is_d(j)) bad.matrix[i * n + j] = -0.5;
   CHECK_THROWS_WITH(channel_mismatches(res, bad),
                     Catch::Contains("c depth's features is not positive definite"));
+}
+
+TEST_CASE("a χ² profile with two minima as deep: the interval holds both", "[diagnosis]") {
+  // Six features respond as a_k (θ − 5)², exactly (points at 0, 2, …, 10), recorded at θ = 3
+  // (σ 0.2): the responses pass the recorded values at 3 and again at 7, so χ² is 0 at both
+  // and the data cannot tell them apart. The interval is the hull of both minima's
+  // neighbourhoods, and the other minimum is reported (on the profile's grid, 0.0125 apart).
+  auto sim_at = [](double t) {
+    FeatureSet f;
+    for (int k = 1; k <= 6; ++k)
+      f.push_back({fname(k, "c.depth.f"), "c", "depth", "w", "mm", 0.5 * k * (t - 5) * (t - 5),
+                   0.05, 1, true});
+    return f;
+  };
+  FeatureSet rec = sim_at(3.0);
+  for (Feature& f : rec) f.se = 0.2;
+  std::vector<FitPoint> pts;
+  for (double t : {0.0, 2.0, 4.0, 6.0, 8.0, 10.0}) pts.push_back({t, sim_at(t)});
+  const ParameterFit F = fit_parameter(rec, pts, {"c"}, 0.0, 10.0);
+  const double best = F.theta, other = best < 5 ? 7.0 : 3.0;
+  CHECK(std::min(std::abs(best - 3.0), std::abs(best - 7.0)) < 1e-3);
+  CHECK(F.disjoint);
+  CHECK(F.other_minimum == Approx(other).margin(0.0125));
+  CHECK(F.lo < 3.0);
+  CHECK(F.hi > 7.0);
+  CHECK(F.hi - F.lo < 4.5);  // each minimum's neighbourhood is narrow: slopes ±2 a_k
 }
