@@ -781,9 +781,9 @@ ParameterFit profile_fit(const std::vector<CurveModel>& models, int order, doubl
   F.hi = crossing(F.theta, range_hi);
   const double piece_lo = F.lo, piece_hi = F.hi;  // the piece about θ̂
   // The confidence set is every θ with χ² ≤ level, not only the piece about θ̂: a profile with
-  // two minima of about equal depth (the rolling case's, at 0.105 and 0.310: the quadratic
-  // responses pass the recorded values twice) says the fitted conditions cannot tell them
-  // apart, and the interval must hold both. Its hull, each outer end refined on its grid cell.
+  // two minima about as deep (the rolling case's, χ² 1.23 at 0.1075 and 1.31 near 0.309: the
+  // quadratic responses pass the recorded values twice) says the fitted conditions cannot tell
+  // them apart, and the interval must hold both. Its hull, each outer end refined on its cell.
   auto refine = [&](double below, double above) {  // χ²(below) ≤ level < χ²(above)
     for (int i = 0; i < 50; ++i) {
       const double mid = 0.5 * (below + above);
