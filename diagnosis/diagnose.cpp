@@ -690,7 +690,7 @@ DiagnosisResult run_diagnosis(const DiagnoseOptions& o, std::ostream& progress) 
     // level runs on the first fit_beds beds only, and pooled against every bed's base mean a fit
     // bed's own offset read as response (the twenty-first look). How much of a bed's offset
     // carries over to the mechanism's run on it (β) is measured on the probe's beds, where every
-    // bed ran both; with a far level, the weaker of the two.
+    // bed ran both; with a far level, one β for both probes (combine_pairings).
     const Realisations::Probe& probe = real.probes.at(static_cast<std::size_t>(probe_of[lead]));
     const bool with_far = far_used[static_cast<std::size_t>(lead)] != 0;
     auto bed_features = [&](const std::vector<std::vector<io::Recording>>& per_bed) {
